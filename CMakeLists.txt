@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(dgtex VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Differential geometry of texture mapping and shading")
+
+option(DGTEX_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(DGTEX_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(DGTEX_BUILD_TOOLS "Build the dgtex command line" ${PROJECT_IS_TOP_LEVEL})
+option(DGTEX_WERROR "Treat warnings in dgtex's own code as errors" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# Warnings for dgtex's own targets only; dependencies come in as SYSTEM includes.
+add_library(dgtex_warnings INTERFACE)
+target_compile_options(dgtex_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${DGTEX_WERROR}>:-Werror>)
+
+add_subdirectory(src)
+
+if(DGTEX_BUILD_TOOLS)
+  add_subdirectory(tools/dgtex)
+endif()
+if(DGTEX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DGTEX_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# Install: headers, the library and an exported package for find_package(dgtex CONFIG).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/dgtex DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS dgtex EXPORT dgtexTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT dgtexTargets NAMESPACE dgtex:: FILE dgtexTargets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dgtex)
+configure_package_config_file(cmake/dgtexConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/dgtexConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dgtex)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/dgtexConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dgtexConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/dgtexConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dgtex)

@@ -1,0 +1,83 @@
+// ns per Neighborhood (issue: analytic surfaces ≤ 30 ns; autodiff user surface ≤ 3× its
+// analytic twin). Parameters cycle through a fixed table so the work cannot be hoisted.
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <random>
+
+#include "dgtex/geometry/autodiff_surface.hpp"
+#include "dgtex/geometry/implicit_surfaces.hpp"
+#include "dgtex/geometry/neighborhood.hpp"
+#include "dgtex/geometry/parametric_surfaces.hpp"
+
+namespace {
+
+constexpr int kTable = 1024;
+
+template <class S>
+const std::array<dgtex::Vec2<S>, kTable>& parameters() {
+  static const auto table = [] {
+    std::array<dgtex::Vec2<S>, kTable> t;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> d(0.05, 0.95);
+    for (auto& p : t)
+      p = dgtex::Vec2<S>(S(d(rng)), S(d(rng)));
+    return t;
+  }();
+  return table;
+}
+
+template <class S, class Surface>
+void parametric(benchmark::State& state, const Surface& surface) {
+  const auto& uv = parameters<S>();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto& p = uv[i++ & (kTable - 1)];
+    benchmark::DoNotOptimize(dgtex::neighborhood(surface, p(0), p(1)));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+template <class S>
+void BM_Sphere(benchmark::State& s) {
+  parametric<S>(s, dgtex::Sphere<S>{});
+}
+template <class S>
+void BM_Torus(benchmark::State& s) {
+  parametric<S>(s, dgtex::Torus<S>{});
+}
+template <class S>
+void BM_Bezier(benchmark::State& s) {
+  parametric<S>(s, dgtex::BezierPatch<S>::example());
+}
+template <class S>
+void BM_TorusAutodiff(benchmark::State& s) {
+  const dgtex::Torus<S> torus;
+  parametric<S>(s, dgtex::make_surface([torus](auto u, auto v) { return torus.position(u, v); }));
+}
+template <class S>
+void BM_ImplicitTorus(benchmark::State& state) {
+  // Points on the torus, so the neighbourhood is that of the surface itself.
+  std::array<dgtex::Vec3<S>, kTable> points;
+  const auto& uv = parameters<S>();
+  for (int k = 0; k < kTable; ++k)
+    points[k] = dgtex::Torus<S>{}.derivatives(uv[k](0), uv[k](1)).position;
+  const dgtex::ImplicitTorus<S> torus;
+  std::size_t i = 0;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(dgtex::implicit_neighborhood(torus, points[i++ & (kTable - 1)]));
+  state.SetItemsProcessed(state.iterations());
+}
+
+}  // namespace
+
+BENCHMARK_TEMPLATE(BM_Sphere, float);
+BENCHMARK_TEMPLATE(BM_Sphere, double);
+BENCHMARK_TEMPLATE(BM_Torus, float);
+BENCHMARK_TEMPLATE(BM_Torus, double);
+BENCHMARK_TEMPLATE(BM_Bezier, float);
+BENCHMARK_TEMPLATE(BM_Bezier, double);
+BENCHMARK_TEMPLATE(BM_TorusAutodiff, float);
+BENCHMARK_TEMPLATE(BM_TorusAutodiff, double);
+BENCHMARK_TEMPLATE(BM_ImplicitTorus, float);
+BENCHMARK_TEMPLATE(BM_ImplicitTorus, double);

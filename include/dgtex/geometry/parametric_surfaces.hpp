@@ -1,0 +1,251 @@
+// Built-in parametric surfaces p(u,v) with analytic first and second derivatives (seed §1).
+//
+// Every built-in is parametrized over the unit square (u,v) ∈ [0,1]², ready for texturing;
+// angles are φ = 2πu etc. Each has
+//   - `position(u, v)`: generic in the scalar, so the same formula can be evaluated on
+//     Eigen AutoDiffScalar (its "autodiff twin", used by tests and benchmarks), and
+//   - `derivatives(u, v)`: the analytic SurfaceDerivatives.
+// Closed surfaces have outward normals n = x_u × x_v / |x_u × x_v| (so a sphere has κ = −1/R,
+// conventions.hpp §4). Degenerate points — the sphere's poles (v = 0, 1), the cone's apex
+// (v = 1) — give degenerate tangents and an invalid Neighborhood, never NaN.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <numbers>
+
+#include "dgtex/geometry/surface_derivatives.hpp"
+
+namespace dgtex {
+
+namespace detail {
+template <class S>
+inline constexpr S two_pi = S(2) * std::numbers::pi_v<S>;
+}  // namespace detail
+
+/// p = origin + u·edge_u + v·edge_v.
+template <class S>
+struct Plane {
+  Vec3<S> origin = Vec3<S>(0, 0, 0);
+  Vec3<S> edge_u = Vec3<S>(1, 0, 0);
+  Vec3<S> edge_v = Vec3<S>(0, 1, 0);
+
+  template <class T>
+  Vec3<T> position(const T& u, const T& v) const {
+    return Vec3<T>(T(origin(0)) + u * edge_u(0) + v * edge_v(0),
+                   T(origin(1)) + u * edge_u(1) + v * edge_v(1),
+                   T(origin(2)) + u * edge_u(2) + v * edge_v(2));
+  }
+  SurfaceDerivatives<S> derivatives(S u, S v) const {
+    SurfaceDerivatives<S> d;
+    d.position = origin + u * edge_u + v * edge_v;
+    d.dpdu = edge_u;
+    d.dpdv = edge_v;
+    return d;
+  }
+};
+
+/// Sphere of radius R about the origin: longitude φ = 2πu, latitude θ = π(v − ½),
+/// p = R(cos θ cos φ, cos θ sin φ, sin θ). Poles at v = 0 and v = 1.
+template <class S>
+struct Sphere {
+  S radius = S(1);
+
+  template <class T>
+  Vec3<T> position(const T& u, const T& v) const {
+    using std::cos, std::sin;
+    const T phi = detail::two_pi<S> * u;
+    const T theta = std::numbers::pi_v<S> * (v - S(0.5));
+    const T ct = cos(theta);
+    return Vec3<T>(radius * ct * cos(phi), radius * ct * sin(phi), radius * sin(theta));
+  }
+  SurfaceDerivatives<S> derivatives(S u, S v) const {
+    const S a = detail::two_pi<S>, b = std::numbers::pi_v<S>;
+    const S phi = a * u, theta = b * (v - S(0.5));
+    const S cp = std::cos(phi), sp = std::sin(phi), ct = std::cos(theta), st = std::sin(theta);
+    const Vec3<S> radial(ct * cp, ct * sp, st), east(-sp, cp, 0), horiz(cp, sp, 0);
+    SurfaceDerivatives<S> d;
+    d.position = radius * radial;
+    d.dpdu = a * radius * ct * east;
+    d.dpdv = b * radius * Vec3<S>(-st * cp, -st * sp, ct);
+    d.d2pdu2 = -a * a * radius * ct * horiz;
+    d.d2pdudv = -a * b * radius * st * east;
+    d.d2pdv2 = -b * b * radius * radial;
+    return d;
+  }
+};
+
+/// Open cylinder about the z axis: φ = 2πu, p = (r cos φ, r sin φ, h·v).
+template <class S>
+struct Cylinder {
+  S radius = S(1);
+  S height = S(2);
+
+  template <class T>
+  Vec3<T> position(const T& u, const T& v) const {
+    using std::cos, std::sin;
+    const T phi = detail::two_pi<S> * u;
+    return Vec3<T>(radius * cos(phi), radius * sin(phi), height * v);
+  }
+  SurfaceDerivatives<S> derivatives(S u, S v) const {
+    const S a = detail::two_pi<S>, phi = a * u;
+    const S cp = std::cos(phi), sp = std::sin(phi);
+    SurfaceDerivatives<S> d;
+    d.position = Vec3<S>(radius * cp, radius * sp, height * v);
+    d.dpdu = a * radius * Vec3<S>(-sp, cp, 0);
+    d.dpdv = Vec3<S>(0, 0, height);
+    d.d2pdu2 = -a * a * radius * Vec3<S>(cp, sp, 0);
+    return d;
+  }
+};
+
+/// Cone with base radius r at z = 0 and apex at z = h (v = 1):
+/// p = ((1 − v) r cos φ, (1 − v) r sin φ, h v), φ = 2πu.
+template <class S>
+struct Cone {
+  S radius = S(1);
+  S height = S(2);
+
+  template <class T>
+  Vec3<T> position(const T& u, const T& v) const {
+    using std::cos, std::sin;
+    const T phi = detail::two_pi<S> * u;
+    const T rho = radius * (S(1) - v);
+    return Vec3<T>(rho * cos(phi), rho * sin(phi), height * v);
+  }
+  SurfaceDerivatives<S> derivatives(S u, S v) const {
+    const S a = detail::two_pi<S>, phi = a * u;
+    const S cp = std::cos(phi), sp = std::sin(phi), rho = radius * (S(1) - v);
+    const Vec3<S> east(-sp, cp, 0);
+    SurfaceDerivatives<S> d;
+    d.position = Vec3<S>(rho * cp, rho * sp, height * v);
+    d.dpdu = a * rho * east;
+    d.dpdv = Vec3<S>(-radius * cp, -radius * sp, height);
+    d.d2pdu2 = -a * a * rho * Vec3<S>(cp, sp, 0);
+    d.d2pdudv = -a * radius * east;
+    return d;
+  }
+};
+
+/// Torus about the z axis, major radius R, minor (tube) radius r: φ = 2πu around z,
+/// ψ = 2πv around the tube, p = ((R + r cos ψ) cos φ, (R + r cos ψ) sin φ, r sin ψ).
+/// With the outward normal κ_tube = −1/r and κ_around = −cos ψ / (R + r cos ψ).
+template <class S>
+struct Torus {
+  S major_radius = S(3);
+  S minor_radius = S(1);
+
+  template <class T>
+  Vec3<T> position(const T& u, const T& v) const {
+    using std::cos, std::sin;
+    const T phi = detail::two_pi<S> * u, psi = detail::two_pi<S> * v;
+    const T rho = major_radius + minor_radius * cos(psi);
+    return Vec3<T>(rho * cos(phi), rho * sin(phi), minor_radius * sin(psi));
+  }
+  SurfaceDerivatives<S> derivatives(S u, S v) const {
+    const S a = detail::two_pi<S>, phi = a * u, psi = a * v;
+    const S cp = std::cos(phi), sp = std::sin(phi), cs = std::cos(psi), ss = std::sin(psi);
+    const S r = minor_radius, rho = major_radius + r * cs;
+    const Vec3<S> east(-sp, cp, 0), horiz(cp, sp, 0);
+    SurfaceDerivatives<S> d;
+    d.position = Vec3<S>(rho * cp, rho * sp, r * ss);
+    d.dpdu = a * rho * east;
+    d.dpdv = a * r * Vec3<S>(-ss * cp, -ss * sp, cs);
+    d.d2pdu2 = -a * a * rho * horiz;
+    d.d2pdudv = -a * a * r * ss * east;
+    d.d2pdv2 = -a * a * r * Vec3<S>(cs * cp, cs * sp, ss);
+    return d;
+  }
+};
+
+/// Bilinear patch through four corners: p(0,0) = p00, p(1,0) = p10, p(0,1) = p01, p(1,1) = p11.
+template <class S>
+struct BilinearPatch {
+  Vec3<S> p00 = Vec3<S>(0, 0, 0);
+  Vec3<S> p10 = Vec3<S>(1, 0, 0);
+  Vec3<S> p01 = Vec3<S>(0, 1, 0);
+  Vec3<S> p11 = Vec3<S>(1, 1, 1);  ///< out of the plane of the others: a hyperbolic paraboloid
+
+  template <class T>
+  Vec3<T> position(const T& u, const T& v) const {
+    Vec3<T> p;
+    for (int k = 0; k < 3; ++k) {
+      const T bottom = p00(k) + u * (p10(k) - p00(k));
+      const T top = p01(k) + u * (p11(k) - p01(k));
+      p(k) = bottom + v * (top - bottom);
+    }
+    return p;
+  }
+  SurfaceDerivatives<S> derivatives(S u, S v) const {
+    SurfaceDerivatives<S> d;
+    d.position = (1 - u) * (1 - v) * p00 + u * (1 - v) * p10 + (1 - u) * v * p01 + u * v * p11;
+    d.dpdu = (1 - v) * (p10 - p00) + v * (p11 - p01);
+    d.dpdv = (1 - u) * (p01 - p00) + u * (p11 - p10);
+    d.d2pdudv = p00 - p10 - p01 + p11;
+    return d;
+  }
+};
+
+/// Bicubic Bézier patch: p(u,v) = Σ_ij B_i(u) B_j(v) P_ij with cubic Bernstein B_i;
+/// control[i][j] is P_ij (i along u, j along v).
+template <class S>
+struct BezierPatch {
+  std::array<std::array<Vec3<S>, 4>, 4> control;
+
+  /// A gently curved, non-symmetric 2×2 patch (heights chosen so that K changes sign).
+  static BezierPatch example() {
+    static constexpr S height[4][4] = {
+        {0.0, 0.4, 0.1, -0.2}, {0.3, 1.0, 0.6, 0.0}, {-0.1, 0.5, 0.9, 0.4}, {0.2, -0.3, 0.2, 0.8}};
+    BezierPatch b;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j)
+        b.control[i][j] = Vec3<S>(S(2) * S(i) / 3 + S(0.1) * S(j), S(2) * S(j) / 3, height[i][j]);
+    return b;
+  }
+
+  template <class T>
+  Vec3<T> position(const T& u, const T& v) const {
+    const std::array<T, 4> bu = bernstein(u), bv = bernstein(v);
+    Vec3<T> p(T(0), T(0), T(0));
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) {
+        const T w = bu[i] * bv[j];
+        for (int k = 0; k < 3; ++k)
+          p(k) += w * control[i][j](k);
+      }
+    return p;
+  }
+  SurfaceDerivatives<S> derivatives(S u, S v) const {
+    S bu[3][4], bv[3][4];  // [derivative order][basis index]
+    bernstein_with_derivatives(u, bu);
+    bernstein_with_derivatives(v, bv);
+    SurfaceDerivatives<S> d;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) {
+        const Vec3<S>& c = control[i][j];
+        d.position += bu[0][i] * bv[0][j] * c;
+        d.dpdu += bu[1][i] * bv[0][j] * c;
+        d.dpdv += bu[0][i] * bv[1][j] * c;
+        d.d2pdu2 += bu[2][i] * bv[0][j] * c;
+        d.d2pdudv += bu[1][i] * bv[1][j] * c;
+        d.d2pdv2 += bu[0][i] * bv[2][j] * c;
+      }
+    return d;
+  }
+
+ private:
+  template <class T>
+  static std::array<T, 4> bernstein(const T& t) {
+    const T s = S(1) - t;
+    return {s * s * s, S(3) * t * s * s, S(3) * t * t * s, t * t * t};
+  }
+  static void bernstein_with_derivatives(S t, S (&b)[3][4]) {
+    const S s = 1 - t;
+    b[0][0] = s * s * s, b[0][1] = 3 * t * s * s, b[0][2] = 3 * t * t * s, b[0][3] = t * t * t;
+    b[1][0] = -3 * s * s, b[1][1] = 3 * s * (1 - 3 * t), b[1][2] = 3 * t * (2 - 3 * t);
+    b[1][3] = 3 * t * t;
+    b[2][0] = 6 * s, b[2][1] = 18 * t - 12, b[2][2] = 6 - 18 * t, b[2][3] = 6 * t;
+  }
+};
+
+}  // namespace dgtex

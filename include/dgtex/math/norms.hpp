@@ -1,0 +1,140 @@
+// Matrix norms of 2×2 and 2×3 Jacobians (seed §1.12, §1.16, §13), in the row convention of
+// conventions.hpp: [du dv] = [di dj]·J, ‖J‖_p = max ‖x J‖_p / ‖x‖_p over row vectors x.
+//
+// Which norm to use for a circular (isotropic) footprint, from formulas.md §13:
+//  - sigma1 (‖J‖₂, the ellipse's semi-major axis) is the smallest circle that contains the
+//    pixel's ellipse: alias-free, maximal blur across the minor axis;
+//  - heckbert (max row length) is exactly the OpenGL/D3D LOD scale ρ; always in
+//    [σ₁/√2, σ₁], so it may under-filter by up to √2;
+//  - sqrt_abs_det (√(σ₁σ₂)) is the area-matched circle;
+//  - l1 and linf are each below σ₁ for ~14% of Jacobians: neither alone is conservative,
+//    only max(L1, L∞) ≥ σ₁ always.
+#pragma once
+
+#include <cmath>
+#include <optional>
+#include <string_view>
+
+#include "dgtex/math/conventions.hpp"
+
+namespace dgtex {
+
+/// L1 norm in the row convention: the maximum absolute row sum (§13).
+template <class S, int R, int C>
+S norm_l1(const Eigen::Matrix<S, R, C>& j) {
+  return j.cwiseAbs().rowwise().sum().maxCoeff();
+}
+
+/// L∞ norm in the row convention: the maximum absolute column sum (§13).
+template <class S, int R, int C>
+S norm_linf(const Eigen::Matrix<S, R, C>& j) {
+  return j.cwiseAbs().colwise().sum().maxCoeff();
+}
+
+/// Heckbert's norm: the maximum row length, max_i √(Σ_j a_ij²) (§13; §1.12's printed
+/// "max_i Σ_j √(a_ij²)" is just L1). For J = ∂(u,v)/∂(i,j) it is OpenGL's LOD scale ρ.
+template <class S, int R, int C>
+S norm_heckbert(const Eigen::Matrix<S, R, C>& j) {
+  return j.rowwise().norm().maxCoeff();
+}
+
+/// The singular values σ₁ ≥ σ₂ ≥ 0: the semi-axes of the image of the unit circle.
+template <class S>
+struct SingularValues {
+  S sigma1;
+  S sigma2;
+};
+
+/// Closed-form singular values of a 2×2 (no squaring of entries, so no overflow or
+/// cancellation in σ₁; σ₂ from |det|/σ₁ when the ellipse is thin).
+template <class S>
+SingularValues<S> singular_values(const Mat2<S>& m) {
+  const S e = (m(0, 0) + m(1, 1)) / 2, f = (m(0, 0) - m(1, 1)) / 2;
+  const S g = (m(1, 0) + m(0, 1)) / 2, h = (m(1, 0) - m(0, 1)) / 2;
+  const S q = std::hypot(e, h), r = std::hypot(f, g);
+  const S s1 = q + r;
+  S s2 = std::abs(q - r);
+  if (s1 > S(0)) {
+    const S det = std::abs(m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0));
+    if (s2 < S(1e-2) * s1) s2 = det / s1;  // avoids the cancellation in |q − r|
+  }
+  return {s1, s2};
+}
+
+/// Singular values of a 2×3 (§1.16) from the 2×2 Gram matrix M = J Jᵀ, with
+/// σ₁σ₂ = |row0 × row1| computed exactly rather than as det M = tr²-cancellation.
+template <class S>
+SingularValues<S> singular_values(const Mat23<S>& j) {
+  const Vec3<S> r0 = j.row(0), r1 = j.row(1);
+  const S m00 = r0.squaredNorm(), m11 = r1.squaredNorm(), m01 = r0.dot(r1);
+  const S lambda1 = (m00 + m11) / 2 + std::hypot((m00 - m11) / 2, m01);
+  const S s1 = std::sqrt(lambda1);
+  const S area = r0.cross(r1).norm();
+  return {s1, s1 > S(0) ? area / s1 : S(0)};
+}
+
+/// ‖J‖₂ = σ₁, the spectral norm.
+template <class S, int C>
+S sigma1(const Eigen::Matrix<S, 2, C>& j) {
+  return singular_values(j).sigma1;
+}
+
+/// σ₂, the ellipse's semi-minor axis.
+template <class S, int C>
+S sigma2(const Eigen::Matrix<S, 2, C>& j) {
+  return singular_values(j).sigma2;
+}
+
+/// √(σ₁σ₂): the radius of the circle with the ellipse's area (√|det J| for a 2×2).
+template <class S, int C>
+S sqrt_area_scale(const Eigen::Matrix<S, 2, C>& j) {
+  if constexpr (C == 2) {
+    return std::sqrt(std::abs(j(0, 0) * j(1, 1) - j(0, 1) * j(1, 0)));
+  } else {
+    const Vec3<S> r0 = j.row(0), r1 = j.row(1);
+    return std::sqrt(r0.cross(r1).norm());
+  }
+}
+
+/// The 2×2 "L2 norm" exactly as printed in the seed (§1.12 and §13):
+/// √((|a00 + a11| + √((a00 + a11)² − 4 det J)) / 2).
+/// INCORRECT — kept only so that its failure can be shown and tested: it is built from J's
+/// eigenvalues, not its singular values; it is complex (nullopt here) for ~40% of random J and
+/// off by up to 344% where real. Use sigma1().
+template <class S>
+std::optional<S> seed_printed_l2_incorrect(const Mat2<S>& j) {
+  const S tr = j(0, 0) + j(1, 1);
+  const S det = j(0, 0) * j(1, 1) - j(0, 1) * j(1, 0);
+  const S radicand = tr * tr - S(4) * det;
+  if (radicand < S(0)) return std::nullopt;
+  const S outer = (std::abs(tr) + std::sqrt(radicand)) / S(2);
+  if (outer < S(0)) return std::nullopt;
+  return std::sqrt(outer);
+}
+
+/// The norms that can size an isotropic footprint (§1.12, §13).
+enum class Norm { l1, linf, heckbert, sigma1, sqrt_area };
+
+/// Parses "L1", "Linf", "heckbert", "sigma1", "area" (case-sensitive, the CLI's spelling).
+std::optional<Norm> parse_norm(std::string_view name);
+std::string_view to_string(Norm n);
+
+/// The chosen norm of a 2×2 or 2×3 Jacobian.
+template <class S, int C>
+S norm(const Eigen::Matrix<S, 2, C>& j, Norm which) {
+  switch (which) {
+    case Norm::l1:
+      return norm_l1(j);
+    case Norm::linf:
+      return norm_linf(j);
+    case Norm::heckbert:
+      return norm_heckbert(j);
+    case Norm::sigma1:
+      return sigma1(j);
+    case Norm::sqrt_area:
+      return sqrt_area_scale(j);
+  }
+  return sigma1(j);
+}
+
+}  // namespace dgtex

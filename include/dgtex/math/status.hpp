@@ -1,0 +1,22 @@
+// Why a computed quantity is not usable. Every value type that can fail carries one of these
+// instead of silently holding NaN or zero (non-negotiable: bad input never crashes or lies).
+#pragma once
+
+#include <string_view>
+
+namespace dgtex {
+
+enum class Status {
+  ok,
+  non_finite_input,     ///< a parameter, point or coefficient was NaN or ±Inf
+  degenerate_tangents,  ///< x_u × x_v ≈ 0 (a pole, a cone apex, a collapsed patch edge)
+  zero_gradient,        ///< ∇f ≈ 0 at an implicit-surface point: no normal is defined
+  singular,             ///< a matrix that must be inverted is singular (e.g. §11.1's F)
+  pole,                 ///< on the axis of a functional map, where the angle is undefined
+  non_finite_result,    ///< the inputs were finite but the result overflowed
+};
+
+/// A short English phrase for messages and JSON ("degenerate tangents", ...).
+std::string_view to_string(Status s);
+
+}  // namespace dgtex

@@ -1,0 +1,14 @@
+add_library(dgtex
+  geometry/neighborhood.cpp
+  geometry/implicit_neighborhood.cpp
+  mapping/functional_maps.cpp
+  math/norms.cpp
+  math/status.cpp
+)
+add_library(dgtex::dgtex ALIAS dgtex)
+target_include_directories(dgtex PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(dgtex PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:dgtex_warnings>)
+target_compile_features(dgtex PUBLIC cxx_std_20)
+set_target_properties(dgtex PROPERTIES POSITION_INDEPENDENT_CODE ON)

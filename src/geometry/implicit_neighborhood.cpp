@@ -1,0 +1,100 @@
+#include <cmath>
+#include <limits>
+
+#include "curvature_analysis.hpp"
+#include "dgtex/geometry/implicit_surfaces.hpp"
+
+namespace dgtex {
+
+namespace {
+
+/// A right-handed orthonormal frame (e1, e2, n) for a unit n, continuous except across
+/// n_z = 0's sign change (Duff et al. 2017, "Building an orthonormal basis, revisited").
+template <class S>
+void tangent_frame(const Vec3<S>& n, Vec3<S>& e1, Vec3<S>& e2) {
+  const S sign = std::copysign(S(1), n(2));
+  const S a = S(-1) / (sign + n(2));
+  const S b = n(0) * n(1) * a;
+  e1 = Vec3<S>(S(1) + sign * n(0) * n(0) * a, sign * b, -sign * n(0));
+  e2 = Vec3<S>(b, sign + n(1) * n(1) * a, -n(1));
+}
+
+template <class S>
+bool gradient_vanishes(const ImplicitDerivatives<S>& d, S gnorm) {
+  // Relative to how fast ∇f itself changes across the point's scale: a plain |g| = 0 test
+  // would depend on the arbitrary scale of f.
+  const S scale = d.hessian.norm() * d.position.norm();
+  return !(gnorm > S(16) * std::numeric_limits<S>::epsilon() * scale) || gnorm == S(0);
+}
+
+}  // namespace
+
+template <class S>
+Neighborhood<S> neighborhood_from_implicit(const ImplicitDerivatives<S>& d) {
+  const NormalSource src = NormalSource::gradient;
+  const Vec2<S> uv = Vec2<S>::Zero();
+  if (!(d.position.allFinite() && std::isfinite(d.value) && d.gradient.allFinite() &&
+        d.hessian.allFinite()))
+    return detail::invalid(Status::non_finite_input, d.position, uv, src);
+  const S gnorm = d.gradient.norm();
+  if (gradient_vanishes(d, gnorm))
+    return detail::invalid(Status::zero_gradient, d.position, uv, src);
+
+  Neighborhood<S> nb;
+  nb.position = d.position;
+  nb.normal_source = src;
+  nb.normal = d.gradient / gnorm;  // §1.2
+  Vec3<S> e1, e2;
+  tangent_frame(nb.normal, e1, e2);
+  nb.tangents << e1, e2;
+  nb.metric = Mat2<S>::Identity();
+  // §1.9, row form: κ(dx) = −dx H_f dxᵀ / (|g| dx·dx) for tangent dx, so D = −E H_f Eᵀ / |g|.
+  const Mat2<S> dd = -(nb.tangents * d.hessian * nb.tangents.transpose()) / gnorm;
+  const S duv = (dd(0, 1) + dd(1, 0)) / 2;
+  nb.curvature << dd(0, 0), duv, duv, dd(1, 1);
+  nb.hessian[0] = nb.curvature(0, 0) * nb.normal;  // the Monge patch's second derivatives
+  nb.hessian[1] = duv * nb.normal;
+  nb.hessian[2] = nb.curvature(1, 1) * nb.normal;
+  detail::analyse_curvature(nb, Mat2<S>(Mat2<S>::Identity()), S(1));
+  if (!detail::all_finite(nb))
+    return detail::invalid(Status::non_finite_result, d.position, uv, src);
+  return nb;
+}
+
+template <class S>
+Vec3<S> implicit_normal_differential(const ImplicitDerivatives<S>& d, const Vec3<S>& dx) {
+  const Vec3<S>& g = d.gradient;
+  const S gg = g.squaredNorm();
+  const Vec3<S> dg = dx * d.hessian;
+  return (dg * (gg * Mat3<S>::Identity() - g.transpose() * g)) / (gg * std::sqrt(gg));
+}
+
+template <class S>
+S implicit_normal_curvature(const ImplicitDerivatives<S>& d, const Vec3<S>& direction, bool* ok) {
+  const S gnorm = d.gradient.norm();
+  const bool usable = direction.allFinite() && d.gradient.allFinite() && d.hessian.allFinite() &&
+                      !gradient_vanishes(d, gnorm);
+  if (!usable) {
+    if (ok) *ok = false;
+    return S(0);
+  }
+  const Vec3<S> n = d.gradient / gnorm;
+  const Vec3<S> dx = direction - direction.dot(n) * n;  // must be tangent (§1.9 flag)
+  const S dxdx = dx.squaredNorm();
+  if (!(dxdx > S(64) * std::numeric_limits<S>::epsilon() * direction.squaredNorm())) {
+    if (ok) *ok = false;
+    return S(0);
+  }
+  if (ok) *ok = true;
+  return -(dx * d.hessian * dx.transpose())(0) / (gnorm * dxdx);
+}
+
+#define DGTEX_INSTANTIATE(S)                                                                    \
+  template Neighborhood<S> neighborhood_from_implicit(const ImplicitDerivatives<S>&);           \
+  template Vec3<S> implicit_normal_differential(const ImplicitDerivatives<S>&, const Vec3<S>&); \
+  template S implicit_normal_curvature(const ImplicitDerivatives<S>&, const Vec3<S>&, bool*);
+DGTEX_INSTANTIATE(float)
+DGTEX_INSTANTIATE(double)
+#undef DGTEX_INSTANTIATE
+
+}  // namespace dgtex

@@ -1,0 +1,90 @@
+#include "dgtex/geometry/neighborhood.hpp"
+
+#include <limits>
+#include <utility>
+
+#include "curvature_analysis.hpp"
+#include "dgtex/math/small_matrix.hpp"
+
+namespace dgtex {
+
+template <class S>
+Neighborhood<S> neighborhood_from_derivatives(const SurfaceDerivatives<S>& d, Vec2<S> uv) {
+  const NormalSource src = NormalSource::tangent_cross;
+  if (!(uv.allFinite() && d.position.allFinite() && d.dpdu.allFinite() && d.dpdv.allFinite() &&
+        d.d2pdu2.allFinite() && d.d2pdudv.allFinite() && d.d2pdv2.allFinite()))
+    return detail::invalid(Status::non_finite_input, d.position, uv, src);
+
+  // §1.2. Degenerate when |x_u × x_v| is rounding noise against the longer tangent: this
+  // catches poles (one tangent → 0) as well as collapsed or parallel tangents.
+  const Vec3<S> cross = d.dpdu.cross(d.dpdv);
+  const S cross_len = cross.norm();
+  const S scale = std::max(d.dpdu.squaredNorm(), d.dpdv.squaredNorm());
+  if (!std::isfinite(cross_len) || !std::isfinite(scale))
+    return detail::invalid(Status::non_finite_result, d.position, uv, src);
+  if (!(cross_len > S(16) * std::numeric_limits<S>::epsilon() * scale))
+    return detail::invalid(Status::degenerate_tangents, d.position, uv, src);
+
+  Neighborhood<S> nb;
+  nb.position = d.position;
+  nb.uv = uv;
+  nb.normal = cross / cross_len;
+  nb.tangents << d.dpdu, d.dpdv;  // §1.4
+  nb.hessian[0] = d.d2pdu2;       // §1.5
+  nb.hessian[1] = d.d2pdudv;
+  nb.hessian[2] = d.d2pdv2;
+  nb.metric = nb.tangents * nb.tangents.transpose();  // §1.6
+  const S duv = nb.normal.dot(d.d2pdudv);             // §1.7, D = n·H, D_vu = D_uv
+  nb.curvature << nb.normal.dot(d.d2pdu2), duv, duv, nb.normal.dot(d.d2pdv2);
+  nb.normal_source = src;
+
+  // det G = |x_u × x_v|² exactly (Lagrange's identity), without G's cancellation.
+  const S det_metric = cross_len * cross_len;
+  const Mat2<S> inv_metric = adjugate(nb.metric) / det_metric;
+  detail::analyse_curvature(nb, inv_metric, det_metric);
+
+  if (!detail::all_finite(nb))
+    return detail::invalid(Status::non_finite_result, d.position, uv, src);
+  return nb;
+}
+
+template <class S>
+Neighborhood<S> flip_orientation(const Neighborhood<S>& nb) {
+  Neighborhood<S> f = nb;
+  if (!nb.valid()) return f;
+  f.normal = -nb.normal;
+  f.curvature = -nb.curvature;
+  f.mean_curvature = -nb.mean_curvature;
+  f.kappa1 = -nb.kappa2;
+  f.kappa2 = -nb.kappa1;
+  // Keep (direction1, direction2, n) right-handed: d1' = d2, d2' = n' × d1' = d1.
+  f.direction1 = nb.direction2;
+  f.direction2 = nb.direction1;
+  f.flipped = !nb.flipped;
+  return f;
+}
+
+template <class S>
+Vec2<S> parameter_direction(const Neighborhood<S>& nb, const Vec3<S>& direction3d) {
+  const Vec3<S> cross = nb.tangents.row(0).cross(nb.tangents.row(1));
+  const Mat2<S> inv_metric = adjugate(nb.metric) / cross.squaredNorm();
+  return direction3d * nb.tangents.transpose() * inv_metric;
+}
+
+template <class S>
+Mat23<S> normal_derivatives(const Neighborhood<S>& nb) {
+  const Vec3<S> cross = nb.tangents.row(0).cross(nb.tangents.row(1));
+  const Mat2<S> inv_metric = adjugate(nb.metric) / cross.squaredNorm();
+  return -nb.curvature * inv_metric * nb.tangents;
+}
+
+#define DGTEX_INSTANTIATE(S)                                                                     \
+  template Neighborhood<S> neighborhood_from_derivatives(const SurfaceDerivatives<S>&, Vec2<S>); \
+  template Neighborhood<S> flip_orientation(const Neighborhood<S>&);                             \
+  template Vec2<S> parameter_direction(const Neighborhood<S>&, const Vec3<S>&);                  \
+  template Mat23<S> normal_derivatives(const Neighborhood<S>&);
+DGTEX_INSTANTIATE(float)
+DGTEX_INSTANTIATE(double)
+#undef DGTEX_INSTANTIATE
+
+}  // namespace dgtex

@@ -1,0 +1,25 @@
+#include "dgtex/math/status.hpp"
+
+namespace dgtex {
+
+std::string_view to_string(Status s) {
+  switch (s) {
+    case Status::ok:
+      return "ok";
+    case Status::non_finite_input:
+      return "non-finite input";
+    case Status::degenerate_tangents:
+      return "degenerate tangents (x_u x x_v = 0)";
+    case Status::zero_gradient:
+      return "zero gradient";
+    case Status::singular:
+      return "singular matrix";
+    case Status::pole:
+      return "on the axis of the map (angle undefined)";
+    case Status::non_finite_result:
+      return "non-finite result";
+  }
+  return "unknown status";
+}
+
+}  // namespace dgtex

@@ -1,0 +1,37 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per module keeps rebuilds small; tests mirror the source tree.
+function(dgtex_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE dgtex::dgtex GTest::gtest_main dgtex_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+dgtex_test(math_test
+  math/norms_test.cpp
+  math/small_matrix_test.cpp)
+dgtex_test(geometry_test
+  geometry/parametric_surfaces_test.cpp
+  geometry/autodiff_surface_test.cpp
+  geometry/neighborhood_test.cpp
+  geometry/implicit_surfaces_test.cpp
+  geometry/bad_input_test.cpp)
+dgtex_test(mapping_test
+  mapping/functional_maps_test.cpp)
+
+if(DGTEX_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+
+# find_package(dgtex CONFIG) from a fresh install prefix, by a tiny consumer project.
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DDGTEX_BINARY_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work
+    -DGENERATOR=${CMAKE_GENERATOR}
+    "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+    "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)

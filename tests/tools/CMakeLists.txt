@@ -1,0 +1,18 @@
+# The dgtex CLI: the default job prints a valid neighbourhood as JSON; usage errors exit 2;
+# an invalid neighbourhood exits 1 and says why.
+add_test(NAME cli_default_job COMMAND dgtex_cli)
+set_tests_properties(cli_default_job PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"gaussian_curvature\": 0\\.0933863424")
+add_test(NAME cli_sphere_pole_is_bad_input
+  COMMAND dgtex_cli neighborhood --surface sphere -u 0.2 -v 0)
+set_tests_properties(cli_sphere_pole_is_bad_input PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli_sphere_pole_says_why
+  COMMAND dgtex_cli neighborhood --surface sphere -u 0.2 -v 0)
+set_tests_properties(cli_sphere_pole_says_why PROPERTIES
+  PASS_REGULAR_EXPRESSION "degenerate tangents")
+add_test(NAME cli_unknown_surface_is_usage_error
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli> "-DARGS=neighborhood --surface klein"
+          -DEXPECTED=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+add_test(NAME cli_implicit_float
+  COMMAND dgtex_cli neighborhood --surface implicit-ellipsoid --precision float)
+set_tests_properties(cli_implicit_float PROPERTIES PASS_REGULAR_EXPRESSION "\"valid\": true")

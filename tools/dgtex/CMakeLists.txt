@@ -1,0 +1,7 @@
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+add_executable(dgtex_cli main.cpp neighborhood_command.cpp)
+set_target_properties(dgtex_cli PROPERTIES OUTPUT_NAME dgtex)
+target_link_libraries(dgtex_cli PRIVATE dgtex::dgtex CLI11::CLI11 nlohmann_json::nlohmann_json
+                      dgtex_warnings)
+install(TARGETS dgtex_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,24 @@
+// dgtex — the command line. Exit codes: 0 ok, 1 bad input, 2 usage.
+//
+// With no subcommand it runs its main job; until the renderer exists, that is
+// `dgtex neighborhood` of the built-in torus.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "neighborhood_command.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"dgtex: the differential geometry of texture mapping and shading"};
+  app.require_subcommand(0, 1);
+  dgtex::cli::NeighborhoodOptions neighborhood;
+  CLI::App* neighborhood_cmd = dgtex::cli::add_neighborhood_command(app, neighborhood);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  if (*neighborhood_cmd || app.get_subcommands().empty())
+    return dgtex::cli::run_neighborhood(neighborhood);
+  return 0;
+}
