@@ -69,8 +69,41 @@ void BM_ImplicitTorus(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
+/// The surface-independent kernel alone: neighborhood_from_derivatives on precomputed
+/// torus derivatives (what a mesh or any other derivative source pays).
+template <class S>
+void BM_KernelOnly(benchmark::State& state) {
+  std::array<dgtex::SurfaceDerivatives<S>, kTable> derivs;
+  const auto& uv = parameters<S>();
+  for (int k = 0; k < kTable; ++k)
+    derivs[k] = dgtex::Torus<S>{}.derivatives(uv[k](0), uv[k](1));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ & (kTable - 1);
+    benchmark::DoNotOptimize(dgtex::neighborhood_from_derivatives(derivs[k], uv[k]));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+/// The analytic torus derivatives alone (the trigonometry).
+template <class S>
+void BM_TorusDerivativesOnly(benchmark::State& state) {
+  const auto& uv = parameters<S>();
+  const dgtex::Torus<S> torus;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto& p = uv[i++ & (kTable - 1)];
+    benchmark::DoNotOptimize(torus.derivatives(p(0), p(1)));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
 }  // namespace
 
+BENCHMARK_TEMPLATE(BM_KernelOnly, float);
+BENCHMARK_TEMPLATE(BM_KernelOnly, double);
+BENCHMARK_TEMPLATE(BM_TorusDerivativesOnly, float);
+BENCHMARK_TEMPLATE(BM_TorusDerivativesOnly, double);
 BENCHMARK_TEMPLATE(BM_Sphere, float);
 BENCHMARK_TEMPLATE(BM_Sphere, double);
 BENCHMARK_TEMPLATE(BM_Torus, float);

@@ -33,8 +33,7 @@ template <class S>
 Neighborhood<S> neighborhood_from_implicit(const ImplicitDerivatives<S>& d) {
   const NormalSource src = NormalSource::gradient;
   const Vec2<S> uv = Vec2<S>::Zero();
-  if (!(d.position.allFinite() && std::isfinite(d.value) && d.gradient.allFinite() &&
-        d.hessian.allFinite()))
+  if (!detail::all_finite<S>(d.position, d.value, d.gradient, d.hessian))
     return detail::invalid(Status::non_finite_input, d.position, uv, src);
   const S gnorm = d.gradient.norm();
   if (gradient_vanishes(d, gnorm))
@@ -55,8 +54,8 @@ Neighborhood<S> neighborhood_from_implicit(const ImplicitDerivatives<S>& d) {
   nb.hessian[0] = nb.curvature(0, 0) * nb.normal;  // the Monge patch's second derivatives
   nb.hessian[1] = duv * nb.normal;
   nb.hessian[2] = nb.curvature(1, 1) * nb.normal;
-  detail::analyse_curvature(nb, Mat2<S>(Mat2<S>::Identity()), S(1));
-  if (!detail::all_finite(nb))
+  detail::analyse_curvature(nb, S(1));  // orthonormal frame: |e1 × e2| = 1
+  if (!detail::computed_fields_finite(nb))
     return detail::invalid(Status::non_finite_result, d.position, uv, src);
   return nb;
 }

@@ -11,8 +11,7 @@ namespace dgtex {
 template <class S>
 Neighborhood<S> neighborhood_from_derivatives(const SurfaceDerivatives<S>& d, Vec2<S> uv) {
   const NormalSource src = NormalSource::tangent_cross;
-  if (!(uv.allFinite() && d.position.allFinite() && d.dpdu.allFinite() && d.dpdv.allFinite() &&
-        d.d2pdu2.allFinite() && d.d2pdudv.allFinite() && d.d2pdv2.allFinite()))
+  if (!detail::all_finite<S>(uv, d.position, d.dpdu, d.dpdv, d.d2pdu2, d.d2pdudv, d.d2pdv2))
     return detail::invalid(Status::non_finite_input, d.position, uv, src);
 
   // §1.2. Degenerate when |x_u × x_v| is rounding noise against the longer tangent: this
@@ -28,22 +27,23 @@ Neighborhood<S> neighborhood_from_derivatives(const SurfaceDerivatives<S>& d, Ve
   Neighborhood<S> nb;
   nb.position = d.position;
   nb.uv = uv;
-  nb.normal = cross / cross_len;
+  // One reciprocal instead of several divisions: sqrt and division latency dominate here.
+  const S inv_cross = S(1) / cross_len;
+  nb.normal = cross * inv_cross;
   nb.tangents << d.dpdu, d.dpdv;  // §1.4
   nb.hessian[0] = d.d2pdu2;       // §1.5
   nb.hessian[1] = d.d2pdudv;
   nb.hessian[2] = d.d2pdv2;
   nb.metric = nb.tangents * nb.tangents.transpose();  // §1.6
-  const S duv = nb.normal.dot(d.d2pdudv);             // §1.7, D = n·H, D_vu = D_uv
-  nb.curvature << nb.normal.dot(d.d2pdu2), duv, duv, nb.normal.dot(d.d2pdv2);
+  // §1.7, D = n·H (D_vu = D_uv), from the unnormalized cross product so that it does not wait
+  // for the square root.
+  const S duv = cross.dot(d.d2pdudv) * inv_cross;
+  nb.curvature << cross.dot(d.d2pdu2) * inv_cross, duv, duv, cross.dot(d.d2pdv2) * inv_cross;
   nb.normal_source = src;
 
-  // det G = |x_u × x_v|² exactly (Lagrange's identity), without G's cancellation.
-  const S det_metric = cross_len * cross_len;
-  const Mat2<S> inv_metric = adjugate(nb.metric) / det_metric;
-  detail::analyse_curvature(nb, inv_metric, det_metric);
+  detail::analyse_curvature(nb, cross_len);
 
-  if (!detail::all_finite(nb))
+  if (!detail::computed_fields_finite(nb))
     return detail::invalid(Status::non_finite_result, d.position, uv, src);
   return nb;
 }
