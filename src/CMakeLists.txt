@@ -2,7 +2,13 @@ add_library(dgtex
   geometry/neighborhood.cpp
   geometry/implicit_neighborhood.cpp
   mapping/functional_maps.cpp
+  camera/camera.cpp
+  camera/ray.cpp
+  camera/wavefront.cpp
+  footprint/texture_jacobian.cpp
+  footprint/footprint.cpp
   math/norms.cpp
+  math/projective_map.cpp
   math/status.cpp
 )
 add_library(dgtex::dgtex ALIAS dgtex)

@@ -35,3 +35,15 @@ add_test(NAME install_consumer
     "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
     "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+
+dgtex_test(camera_test
+  camera/camera_test.cpp
+  camera/ray_test.cpp
+  camera/wavefront_test.cpp)
+dgtex_test(footprint_test
+  footprint/texture_jacobian_test.cpp
+  footprint/footprint_test.cpp
+  footprint/bad_input_test.cpp)
+dgtex_test(projective_test
+  math/projective_map_test.cpp
+  math/affine_map_test.cpp)

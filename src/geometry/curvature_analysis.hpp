@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "dgtex/geometry/neighborhood.hpp"
+#include "dgtex/math/finite.hpp"
+#include "dgtex/math/symmetric_eigen2.hpp"
 
 namespace dgtex::detail {
 
@@ -30,35 +32,13 @@ void analyse_curvature(Neighborhood<S>& nb, S cross_len) {
   const S a = alpha * alpha * d(0, 0);
   const S b = alpha * (beta * d(0, 0) + gamma * d(0, 1));
   const S c = beta * beta * d(0, 0) + 2 * beta * gamma * d(0, 1) + gamma * gamma * d(1, 1);
+  const SymmetricEigen2<S> eig = symmetric_eigen2(a, b, c);
   nb.mean_curvature = (a + c) / 2;
-  const S h = (a - c) / 2;
-  const S r = std::sqrt(h * h + b * b);  // curvatures squared cannot overflow in practice
-  nb.kappa1 = nb.mean_curvature + r;
-  nb.kappa2 = nb.mean_curvature - r;
-  // The κ1 eigenvector, (κ1 − c, b) or (b, κ1 − a), whichever has no cancellation: the same
-  // direction as the robust θ = ½ atan2(2b, a − c) of formulas.md §12, without trigonometry.
-  // At an umbilic (r = 0) every direction is principal and e1 is taken.
-  Vec2<S> w = h >= S(0) ? Vec2<S>(h + r, b) : Vec2<S>(b, r - h);
-  const S len2 = w.squaredNorm();
-  w = len2 > S(0) ? Vec2<S>(w * (S(1) / std::sqrt(len2))) : Vec2<S>(1, 0);
+  nb.kappa1 = eig.lambda1;
+  nb.kappa2 = eig.lambda2;
+  const Vec2<S>& w = eig.v1;  // at an umbilic, e1
   nb.direction1 = w(0) * e1 + w(1) * e2;
   nb.direction2 = nb.normal.cross(nb.direction1);
-}
-
-/// x·0 is 0 for finite x and NaN for ±Inf or NaN, so a sum of such products is 0 exactly when
-/// every entry is finite (branch-free, and cheaper than Eigen's allFinite here). Requires
-/// IEEE semantics: dgtex is never built with -ffast-math.
-template <class S, int R, int C>
-S zero_if_finite(const Eigen::Matrix<S, R, C>& m) {
-  return (m.array() * S(0)).sum();
-}
-template <class S>
-S zero_if_finite(S x) {
-  return x * S(0);
-}
-template <class S, class... Ts>
-bool all_finite(const Ts&... xs) {
-  return (S(0) + ... + zero_if_finite(xs)) == S(0);
 }
 
 /// True when every *computed* field is finite. The copied inputs (position, tangents,

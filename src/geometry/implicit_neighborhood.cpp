@@ -33,7 +33,7 @@ template <class S>
 Neighborhood<S> neighborhood_from_implicit(const ImplicitDerivatives<S>& d) {
   const NormalSource src = NormalSource::gradient;
   const Vec2<S> uv = Vec2<S>::Zero();
-  if (!detail::all_finite<S>(d.position, d.value, d.gradient, d.hessian))
+  if (!all_finite<S>(d.position, d.value, d.gradient, d.hessian))
     return detail::invalid(Status::non_finite_input, d.position, uv, src);
   const S gnorm = d.gradient.norm();
   if (gradient_vanishes(d, gnorm))

@@ -11,7 +11,7 @@ namespace dgtex {
 template <class S>
 Neighborhood<S> neighborhood_from_derivatives(const SurfaceDerivatives<S>& d, Vec2<S> uv) {
   const NormalSource src = NormalSource::tangent_cross;
-  if (!detail::all_finite<S>(uv, d.position, d.dpdu, d.dpdv, d.d2pdu2, d.d2pdudv, d.d2pdv2))
+  if (!all_finite<S>(uv, d.position, d.dpdu, d.dpdv, d.d2pdu2, d.d2pdudv, d.d2pdv2))
     return detail::invalid(Status::non_finite_input, d.position, uv, src);
 
   // §1.2. Degenerate when |x_u × x_v| is rounding noise against the longer tangent: this

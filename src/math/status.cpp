@@ -18,6 +18,14 @@ std::string_view to_string(Status s) {
       return "on the axis of the map (angle undefined)";
     case Status::non_finite_result:
       return "non-finite result";
+    case Status::no_derivatives:
+      return "no derivatives available";
+    case Status::behind_eye:
+      return "behind the eye";
+    case Status::at_infinity:
+      return "at infinity (w = 0)";
+    case Status::edge_on:
+      return "surface seen edge-on (singular screen Jacobian)";
   }
   return "unknown status";
 }

@@ -34,6 +34,16 @@
 // │ 7. TRANSFORM NAMES read destination_from_source; in the row convention a composition     │
 // │    reads left to right along the pipeline:  screen_from_model = model·view·camera·screen │
 // │    (q = p·M·V·C·S, §4).                                                                  │
+// │                                                                                          │
+// │ 8. SCREEN.  (i, j) are continuous pixel coordinates: origin at the image's top-left      │
+// │    corner, i to the right, j downwards.  Pixel (col, row) covers [col, col+1) ×          │
+// │    [row, row+1); its centre is (col + ½, row + ½).  A pixel is the unit square.          │
+// │                                                                                          │
+// │      (0,0) ──── i ────▶ (W,0)        camera space: right-handed, x right, y down,         │
+// │        │   ┌───┐                     z forward (the camera looks along +z).  NDC         │
+// │        j   │ ● │ centre (½,½)        x, y ∈ [−1, 1] map to i ∈ [0, W], j ∈ [0, H];       │
+// │        ▼   └───┘                     depth k ∈ [0, 1] runs near → far; the eye is at     │
+// │      (0,H)                           w = 0 (k = ±∞, §4).                                 │
 // └──────────────────────────────────────────────────────────────────────────────────────────┘
 //
 // Scalars: core functions are templates on the scalar S (float for speed, double for accuracy;

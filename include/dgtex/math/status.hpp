@@ -14,6 +14,10 @@ enum class Status {
   singular,             ///< a matrix that must be inverted is singular (e.g. §11.1's F)
   pole,                 ///< on the axis of a functional map, where the angle is undefined
   non_finite_result,    ///< the inputs were finite but the result overflowed
+  no_derivatives,       ///< no screen derivatives are available (never a silent zero Jacobian)
+  behind_eye,           ///< the point projects with w ≤ 0: it is behind the eye (invisible)
+  at_infinity,          ///< w = 0: the point or the whole screen line is at infinity (§5.1 case 4)
+  edge_on,              ///< the surface is seen edge-on: ∂(i,j)/∂(u,v) is singular (silhouette)
 };
 
 /// A short English phrase for messages and JSON ("degenerate tangents", ...).

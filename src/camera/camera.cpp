@@ -1,0 +1,128 @@
+#include "dgtex/camera/camera.hpp"
+
+#include <Eigen/LU>
+#include <cmath>
+
+#include "dgtex/math/finite.hpp"
+
+namespace dgtex {
+
+template <class S>
+Camera<S> make_camera(const Mat4<S>& a, int width, int height) {
+  Camera<S> c;
+  c.width = width, c.height = height;
+  c.screen_from_world = a;
+  if (!all_finite<S>(a)) {
+    c.status = Status::non_finite_input;
+    return c;
+  }
+  const Eigen::FullPivLU<Mat4<S>> lu(a);
+  if (!lu.isInvertible()) {
+    c.status = Status::singular;
+    return c;
+  }
+  c.world_from_screen = lu.inverse();
+  if (!all_finite<S>(c.world_from_screen)) c.status = Status::singular;
+  return c;
+}
+
+template <class S>
+Camera<S> make_camera(const Mat4<S>& model, const Mat4<S>& view, const Mat4<S>& projection,
+                      const Mat4<S>& screen, int width, int height) {
+  return make_camera<S>(model * view * projection * screen, width, height);  // §4: q = p·MVCS
+}
+
+template <class S>
+std::optional<Mat4<S>> look_at_view(const Vec3<S>& eye, const Vec3<S>& target, const Vec3<S>& up) {
+  if (!all_finite<S>(eye, target, up)) return std::nullopt;
+  const Vec3<S> forward = target - eye;
+  const S flen = forward.norm();
+  if (!(flen > S(0))) return std::nullopt;
+  const Vec3<S> z = forward / flen;
+  const Vec3<S> down = -(up - up.dot(z) * z);  // camera y points down on screen
+  const S dlen = down.norm();
+  if (!(dlen > S(64) * std::numeric_limits<S>::epsilon() * up.norm())) return std::nullopt;
+  const Vec3<S> y = down / dlen;
+  const Vec3<S> x = y.cross(z);  // right-handed: x × y = z
+  // Row convention: p_cam = (p − eye)·R with R's columns the camera axes in world space.
+  Mat4<S> v = Mat4<S>::Identity();
+  v.template block<3, 1>(0, 0) = x.transpose();
+  v.template block<3, 1>(0, 1) = y.transpose();
+  v.template block<3, 1>(0, 2) = z.transpose();
+  v.template block<1, 3>(3, 0) = -eye * v.template block<3, 3>(0, 0);
+  return v;
+}
+
+template <class S>
+Mat4<S> perspective_projection(S fov_y, S aspect, S near, S far) {
+  const S c11 = S(1) / std::tan(fov_y / 2);
+  Mat4<S> c = Mat4<S>::Zero();
+  c(0, 0) = c11 / aspect;
+  c(1, 1) = c11;
+  c(2, 2) = far / (far - near);          // k = f(z − n) / ((f − n) z)
+  c(2, 3) = S(1);                        // w = z
+  c(3, 2) = -near * far / (far - near);  // c32, lost in the seed's printed C
+  return c;
+}
+
+template <class S>
+Mat4<S> orthographic_projection(S width, S height, S near, S far) {
+  Mat4<S> c = Mat4<S>::Zero();
+  c(0, 0) = S(2) / width;
+  c(1, 1) = S(2) / height;
+  c(2, 2) = S(1) / (far - near);
+  c(3, 2) = -near / (far - near);
+  c(3, 3) = S(1);
+  return c;
+}
+
+template <class S>
+Mat4<S> oblique(Mat4<S> projection, S c20, S c21) {
+  projection(2, 0) = c20;
+  projection(2, 1) = c21;
+  return projection;
+}
+
+template <class S>
+Mat4<S> screen_map(int width, int height) {
+  const S hw = S(width) / 2, hh = S(height) / 2;
+  Mat4<S> s = Mat4<S>::Identity();
+  s(0, 0) = hw, s(1, 1) = hh;
+  s(3, 0) = hw, s(3, 1) = hh;
+  return s;
+}
+
+template <class S>
+ScreenPoint<S> project(const Camera<S>& camera, const Vec3<S>& world) {
+  ScreenPoint<S> p;
+  if (!all_finite<S>(world)) {
+    p.status = Status::non_finite_input;
+    return p;
+  }
+  const Vec4<S> q = world.homogeneous() * camera.screen_from_world;
+  p.w = q(3);
+  if (!(std::abs(q(3)) > S(0))) {
+    p.status = Status::at_infinity;
+    return p;
+  }
+  p.ij = Vec2<S>(q(0) / q(3), q(1) / q(3));
+  p.k = q(2) / q(3);
+  if (q(3) < S(0)) p.status = Status::behind_eye;
+  return p;
+}
+
+#define DGTEX_INSTANTIATE(S)                                                                     \
+  template Camera<S> make_camera(const Mat4<S>&, int, int);                                      \
+  template Camera<S> make_camera(const Mat4<S>&, const Mat4<S>&, const Mat4<S>&, const Mat4<S>&, \
+                                 int, int);                                                      \
+  template std::optional<Mat4<S>> look_at_view(const Vec3<S>&, const Vec3<S>&, const Vec3<S>&);  \
+  template Mat4<S> perspective_projection(S, S, S, S);                                           \
+  template Mat4<S> orthographic_projection(S, S, S, S);                                          \
+  template Mat4<S> oblique(Mat4<S>, S, S);                                                       \
+  template Mat4<S> screen_map(int, int);                                                         \
+  template ScreenPoint<S> project(const Camera<S>&, const Vec3<S>&);
+DGTEX_INSTANTIATE(float)
+DGTEX_INSTANTIATE(double)
+#undef DGTEX_INSTANTIATE
+
+}  // namespace dgtex

@@ -1,0 +1,90 @@
+// Bad input for Jacobians: points behind the eye, w = 0, edge-on surfaces, degenerate
+// correspondences and NaN — each a documented status, never NaN in a "valid" result.
+#include <gtest/gtest.h>
+
+#include "dgtex/footprint/texture_jacobian.hpp"
+#include "footprint/ray_cast.hpp"
+
+namespace dgtex {
+namespace {
+
+Camera<double> front_camera() {
+  const auto v =
+      look_at_view<double>(Vec3<double>(0, 0, -5), Vec3<double>(0, 0, 0), Vec3<double>(0, 1, 0));
+  return make_camera<double>(Mat4<double>::Identity(), *v,
+                             perspective_projection<double>(1, 1, 0.1, 100),
+                             screen_map<double>(100, 100), 100, 100);
+}
+
+const Mat23<double> kFacing = (Mat23<double>() << 1, 0, 0, 0, 1, 0).finished();  // plane z = c
+
+TEST(JacobianBadInput, BehindTheEyeAndAtInfinity) {
+  const Camera<double> cam = front_camera();
+  const Mat4<double>& a = cam.screen_from_world;
+  EXPECT_EQ(jacobian_by_tangents(a, Vec3<double>(0, 0, -10), kFacing).status, Status::behind_eye);
+  EXPECT_EQ(jacobian_by_tangents(a, Vec3<double>(1, 1, -5), kFacing).status, Status::at_infinity);
+  EXPECT_EQ(jacobian_by_slide(cam, Vec3<double>(0, 0, -10), Vec3<double>(0, 0, -1), kFacing).status,
+            Status::behind_eye);
+  EXPECT_TRUE(jacobian_by_tangents(a, Vec3<double>(0, 0, 0), kFacing).valid());
+}
+
+TEST(JacobianBadInput, EdgeOnSurfaces) {
+  // The plane x = 0.0 seen edge-on from the eye at (0, 0, −5): its tangents are y and z.
+  const Camera<double> cam = front_camera();
+  const Mat23<double> edge = (Mat23<double>() << 0, 1, 0, 0, 0, 1).finished();
+  const auto j71 = jacobian_by_tangents(cam.screen_from_world, Vec3<double>(0, 0.3, 1), edge);
+  EXPECT_EQ(j71.status, Status::edge_on);
+  EXPECT_EQ(j71.duv_dij, Mat2<double>::Zero());
+  const auto j8 = jacobian_by_slide(cam, Vec3<double>(0, 0.3, 1), Vec3<double>(1, 0, 0), edge);
+  EXPECT_EQ(j8.status, Status::edge_on);
+  bool ok = true;
+  slide_onto_surface(Mat23<double>(Mat23<double>::Ones()), Vec3<double>(0, 0, 1),
+                     Vec3<double>(1, 0, 0), &ok);
+  EXPECT_FALSE(ok);
+}
+
+TEST(JacobianBadInput, DegenerateTangentsAndNaN) {
+  const Camera<double> cam = front_camera();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Mat23<double> t = kFacing;
+  t(0, 1) = nan;
+  EXPECT_EQ(jacobian_by_tangents(cam.screen_from_world, Vec3<double>(0, 0, 0), t).status,
+            Status::non_finite_input);
+  EXPECT_EQ(jacobian_by_tangents(cam.screen_from_world, Vec3<double>(nan, 0, 0), kFacing).status,
+            Status::non_finite_input);
+  const Mat23<double> collapsed = (Mat23<double>() << 1, 0, 0, 2, 0, 0).finished();
+  EXPECT_EQ(jacobian_from_surface_differentials(kFacing, collapsed).status,
+            Status::degenerate_tangents);
+  EXPECT_EQ(
+      jacobian_from_projective_map(Mat3<double>(Mat3<double>::Zero()), Vec2<double>(1, 2)).status,
+      Status::at_infinity);
+}
+
+TEST(JacobianBadInput, DegenerateCorrespondences) {
+  // Collinear screen points, and w = 0.
+  std::array<Correspondence<double>, 3> line{{{Vec2<double>(0, 0), Vec2<double>(0, 0), 1},
+                                              {Vec2<double>(1, 1), Vec2<double>(1, 0), 1},
+                                              {Vec2<double>(2, 2), Vec2<double>(0, 1), 1}}};
+  EXPECT_FALSE(projective_map_from_correspondences(line).has_value());
+  auto zero_w = line;
+  zero_w[2] = {Vec2<double>(0, 2), Vec2<double>(0, 1), 0};
+  EXPECT_FALSE(projective_map_from_correspondences(zero_w).has_value());
+  // Fewer than three points: no derivatives, not zeros.
+  const auto js = jacobians_from_correspondences(
+      std::vector<Correspondence<double>>(line.begin(), line.begin() + 2));
+  ASSERT_EQ(js.size(), 2u);
+  EXPECT_EQ(js[0].status, Status::no_derivatives);
+  // Three collinear: singular.
+  const auto jl =
+      jacobians_from_correspondences(std::vector<Correspondence<double>>(line.begin(), line.end()));
+  EXPECT_EQ(jl[1].status, Status::singular);
+}
+
+TEST(JacobianBadInput, DefaultJacobianHasNoDerivatives) {
+  const TextureJacobian<float> j;
+  EXPECT_FALSE(j.valid());
+  EXPECT_EQ(j.status, Status::no_derivatives);
+}
+
+}  // namespace
+}  // namespace dgtex
