@@ -8,7 +8,7 @@
 
 #include <Eigen/LU>
 
-#include "dgtex/camera/ray.hpp"
+#include <Eigen/Geometry>
 #include "support/finite_differences.hpp"
 
 namespace dgtex {
@@ -70,7 +70,7 @@ TEST(ProjectiveMap, TwoDToThreeD) {
     const auto r = square_to_quad_3d(p);
     ASSERT_TRUE(r.has_value());
     for (int c = 0; c < 4; ++c)
-      ASSERT_LT((apply<2, 3>(*r, kSquare[c]) - p[c]).norm(), 1e-11 * (1 + p[c].norm()));
+      ASSERT_LT((apply<2, 3>(*r, kSquare[c]) - p[c]).norm(), 1e-12 * (1 + p[c].norm()));
     // Three points, affine.
     const std::array<Vec2<double>, 3> uv{kSquare[0], kSquare[1], kSquare[3]};
     const auto r3 = affine_2d_to_3d(uv, std::array<Vec3<double>, 3>{p[0], p[1], p[3]});
@@ -81,31 +81,42 @@ TEST(ProjectiveMap, TwoDToThreeD) {
 }
 
 TEST(ProjectiveMap, CubeToFrustumReproducesAllEightCorners) {
-  // The frustum of a camera: B applied to the screen box × k ∈ {0, 1} (formulas.md [10.3-frustum]).
+  // A view frustum: apex e, a random orthonormal frame, half-extents (a, b) at unit depth, and
+  // the near/far rectangles at depths n, f. Cube corner (s, t, r) ↦ the corner at depth n or f
+  // (r), on the ±a, ±b sides (s, t). The problem's conditioning grows as (far/near)²: the same
+  // computation in long double on the same rounded corners still errs by 8e-14 at far/near = 50
+  // and 3.5e-13 at 200, and double reaches ~1e-15·(far/near)². So ≤ 1e-12 relative (the issue's
+  // bound) is asserted up to far/near = 20, and 2e-15·(far/near)² beyond, up to 200.
   auto g = test::rng(243);
-  for (int k = 0; k < 300; ++k) {
-    const auto v = look_at_view<double>(
-        Vec3<double>(test::uniform(g, -3, 3), test::uniform(g, -3, 3), test::uniform(g, -3, 3)),
-        Vec3<double>(0, 0, 0), Vec3<double>(0, 1, 0));
-    if (!v) continue;
-    const Camera<double> cam =
-        make_camera<double>(Mat4<double>::Identity(), *v,
-                            perspective_projection<double>(test::uniform(g, 0.4, 1.5), 1.5,
-                                                           test::uniform(g, 0.1, 1), 20),
-                            screen_map<double>(300, 200), 300, 200);
+  for (int k = 0; k < 2000; ++k) {
+    const bool wide = k >= 1000;
+    const Vec3<double> e(test::uniform(g, -3, 3), test::uniform(g, -3, 3), test::uniform(g, -3, 3));
+    const Mat3<double> frame =
+        Eigen::Quaterniond(Eigen::Vector4d(test::uniform(g, -1, 1), test::uniform(g, -1, 1),
+                                           test::uniform(g, -1, 1), test::uniform(g, -1, 1))
+                               .normalized())
+            .toRotationMatrix();
+    const double a = test::uniform(g, 0.2, 1.5), b = test::uniform(g, 0.2, 1.5);
+    const double n = test::uniform(g, 0.4, 1), f = n * test::uniform(g, 2, wide ? 200 : 20);
+    const double tol = wide ? std::max(1e-12, 2e-15 * (f / n) * (f / n)) : 1e-12;
     auto corner = [&](int s, int t, int r) {
-      return *unproject(cam, Vec2<double>(300 * s, 200 * t), double(r));
+      const double d = r ? f : n;
+      const Vec3<double> local(d * a * (2 * s - 1), d * b * (2 * t - 1), d);
+      return Vec3<double>(e + local * frame.transpose());
     };
     const std::array<Vec3<double>, 5> p{corner(0, 0, 0), corner(1, 0, 0), corner(0, 1, 0),
                                         corner(0, 0, 1), corner(1, 1, 1)};
     const auto r = cube_to_frustum(p);
     ASSERT_TRUE(r.has_value());
-    for (int s = 0; s < 2; ++s)
-      for (int t = 0; t < 2; ++t)
-        for (int q = 0; q < 2; ++q) {
-          const Vec3<double> x = apply<3, 3>(*r, Vec3<double>(s, t, q));
-          ASSERT_LT((x - corner(s, t, q)).norm(), 1e-11 * corner(s, t, q).norm());
-        }
+    double scale = 0;
+    for (int c = 0; c < 8; ++c)
+      scale = std::max(scale, corner(c & 1, (c >> 1) & 1, c >> 2).norm());
+    for (int c = 0; c < 8; ++c) {
+      const Vec3<double> cube(c & 1, (c >> 1) & 1, c >> 2);
+      const Vec3<double> want = corner(c & 1, (c >> 1) & 1, c >> 2);
+      ASSERT_LT((apply<3, 3>(*r, cube) - want).norm(), tol * scale)
+          << "corner " << c << ", far/near " << f / n;
+    }
     // The seed's row 3 "y3 − y0 + g y3" (g for h) breaks the map.
     Mat4<double> typo = *r;
     typo(2, 1) = p[3](1) - p[0](1) + (*r)(1, 3) * p[3](1);

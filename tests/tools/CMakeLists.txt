@@ -16,3 +16,10 @@ add_test(NAME cli_unknown_surface_is_usage_error
 add_test(NAME cli_implicit_float
   COMMAND dgtex_cli neighborhood --surface implicit-ellipsoid --precision float)
 set_tests_properties(cli_implicit_float PROPERTIES PASS_REGULAR_EXPRESSION "\"valid\": true")
+add_test(NAME cli_footprint_figures
+  COMMAND dgtex_cli footprint -o ${CMAKE_CURRENT_BINARY_DIR}/footprint --table --samples 20000)
+set_tests_properties(cli_footprint_figures PROPERTIES
+  PASS_REGULAR_EXPRESSION "max\\(L1, Linf\\) >= sigma1 \\| holds in 100\\.0%")
+add_test(NAME cli_footprint_unwritable_is_bad_input
+  COMMAND dgtex_cli footprint -o /nonexistent-dir/footprint)
+set_tests_properties(cli_footprint_unwritable_is_bad_input PROPERTIES WILL_FAIL TRUE)

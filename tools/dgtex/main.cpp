@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "footprint_command.hpp"
 #include "neighborhood_command.hpp"
 
 int main(int argc, char** argv) {
@@ -12,12 +13,15 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   dgtex::cli::NeighborhoodOptions neighborhood;
   CLI::App* neighborhood_cmd = dgtex::cli::add_neighborhood_command(app, neighborhood);
+  dgtex::cli::FootprintOptions footprint;
+  CLI::App* footprint_cmd = dgtex::cli::add_footprint_command(app, footprint);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  if (*footprint_cmd) return dgtex::cli::run_footprint(footprint);
   if (*neighborhood_cmd || app.get_subcommands().empty())
     return dgtex::cli::run_neighborhood(neighborhood);
   return 0;

@@ -1,0 +1,95 @@
+// ns per pixel for the §6 → §1 → §8 → §1.10 chain (issue: ≤ 20 ns scalar, float): the camera
+// ray differentials, the neighbourhood at the hit, the slide onto the tangent plane, the
+// Jacobian and the ellipse footprint. The hit parameters (u, v, t) are precomputed per pixel
+// (intersection is the renderer's, not part of this chain).
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "dgtex/camera/wavefront.hpp"
+#include "dgtex/footprint/footprint.hpp"
+#include "dgtex/geometry/neighborhood.hpp"
+#include "dgtex/geometry/parametric_surfaces.hpp"
+
+namespace {
+
+using namespace dgtex;
+
+struct PixelHit {
+  Vec2<float> ij;
+  float u, v;
+};
+
+/// The pixels of a 256×256 view whose ray hits the surface, with their (u, v).
+template <class Surface>
+std::vector<PixelHit> hits(const Surface& surface, const Camera<double>& cam) {
+  std::vector<PixelHit> out;
+  for (int row = 0; row < 256; row += 2)
+    for (int col = 0; col < 256; col += 2) {
+      const Vec2<double> ij = pixel_center<double>(col, row);
+      const Ray<double> ray = ray_from_screen(cam, ij);
+      // March to the first sign change of a coarse distance proxy, then Newton on (u, v, t).
+      double best = 1e9, bu = 0, bv = 0, bt = 0;
+      for (int a = 0; a < 64; ++a)
+        for (int b = 0; b < 32; ++b) {
+          const double u = (a + 0.5) / 64, v = (b + 0.5) / 32;
+          const Vec3<double> p = surface.derivatives(u, v).position;
+          const double t = (p - ray.origin).dot(ray.direction);
+          const double d = (ray.origin + t * ray.direction - p).norm();
+          if (d < best && t > 0) best = d, bu = u, bv = v, bt = t;
+        }
+      if (best > 0.3) continue;
+      Vec3<double> uvt(bu, bv, bt);
+      bool converged = false;
+      for (int it = 0; it < 20 && !converged; ++it) {
+        const auto d = surface.derivatives(uvt(0), uvt(1));
+        const Vec3<double> f = d.position - (ray.origin + uvt(2) * ray.direction);
+        Mat3<double> j;
+        j << d.dpdu.transpose(), d.dpdv.transpose(), -ray.direction.transpose();
+        uvt -= j.partialPivLu().solve(f.transpose()).transpose();
+        converged = f.norm() < 1e-12;
+      }
+      if (converged) out.push_back({ij.cast<float>(), float(uvt(0)), float(uvt(1))});
+    }
+  return out;
+}
+
+Camera<double> view_of(const Vec3<double>& eye) {
+  const auto v = look_at_view<double>(eye, Vec3<double>(0, 0, 0), Vec3<double>(0, 0, 1));
+  return make_camera<double>(Mat4<double>::Identity(), *v,
+                             perspective_projection<double>(0.9, 1, 0.1, 100),
+                             screen_map<double>(256, 256), 256, 256);
+}
+
+template <class Surface>
+void chain(benchmark::State& state, const Surface& surface, const std::vector<PixelHit>& px,
+           const Camera<float>& cam) {
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const PixelHit& p = px[i++ % px.size()];
+    const RayDifferentials<float> rd = camera_ray_differentials(cam, p.ij);  // §6
+    const Neighborhood<float> nb = neighborhood(surface, p.u, p.v);          // §1
+    const float t = (nb.position - rd.origin).dot(rd.direction);
+    const Mat23<float> xh = slide_onto_surface(transfer(rd, t), rd.direction, nb.normal);  // §8
+    const Footprint<float> f = make_footprint(jacobian_from_surface_differentials(xh, nb.tangents));
+    benchmark::DoNotOptimize(f.ellipse());  // §1.10
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_PixelFootprintSphere(benchmark::State& state) {
+  const Camera<double> cam = view_of(Vec3<double>(3, 1, 1.5));
+  static const auto px = hits(Sphere<double>{1}, cam);
+  chain(state, Sphere<float>{1}, px, make_camera<float>(cam.screen_from_world.cast<float>()));
+}
+
+void BM_PixelFootprintTorus(benchmark::State& state) {
+  const Camera<double> cam = view_of(Vec3<double>(6, 2, 4));
+  static const auto px = hits(Torus<double>{2, 0.7}, cam);
+  chain(state, Torus<float>{2, 0.7f}, px, make_camera<float>(cam.screen_from_world.cast<float>()));
+}
+
+}  // namespace
+
+BENCHMARK(BM_PixelFootprintSphere);
+BENCHMARK(BM_PixelFootprintTorus);
