@@ -8,6 +8,10 @@ add_library(dgtex
   footprint/texture_jacobian.cpp
   footprint/footprint.cpp
   math/norms.cpp
+  wavefront/interface.cpp
+  wavefront/ray_differential_tracing.cpp
+  wavefront/specular_footprint.cpp
+  wavefront/wavefront_tracing.cpp
   math/projective_map.cpp
   math/status.cpp
 )

@@ -47,3 +47,7 @@ dgtex_test(footprint_test
 dgtex_test(projective_test
   math/projective_map_test.cpp
   math/affine_map_test.cpp)
+dgtex_test(wavefront_test
+  wavefront/tracing_test.cpp
+  wavefront/specular_footprint_test.cpp
+  wavefront/events_test.cpp)

@@ -26,6 +26,12 @@ std::string_view to_string(Status s) {
       return "at infinity (w = 0)";
     case Status::edge_on:
       return "surface seen edge-on (singular screen Jacobian)";
+    case Status::total_internal_reflection:
+      return "total internal reflection";
+    case Status::focus:
+      return "wavefront at a focus or caustic";
+    case Status::missed:
+      return "the ray hit nothing";
   }
   return "unknown status";
 }

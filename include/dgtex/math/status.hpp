@@ -18,6 +18,9 @@ enum class Status {
   behind_eye,           ///< the point projects with w ≤ 0: it is behind the eye (invisible)
   at_infinity,          ///< w = 0: the point or the whole screen line is at infinity (§5.1 case 4)
   edge_on,              ///< the surface is seen edge-on: ∂(i,j)/∂(u,v) is singular (silhouette)
+  total_internal_reflection,  ///< refraction impossible: the ray reflects totally (§12)
+  focus,   ///< a wavefront transferred onto a focus or caustic: 1 − dκ = 0 (§12)
+  missed,  ///< a traced ray hit nothing
 };
 
 /// A short English phrase for messages and JSON ("degenerate tangents", ...).

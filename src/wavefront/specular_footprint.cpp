@@ -1,0 +1,63 @@
+#include "dgtex/wavefront/specular_footprint.hpp"
+
+namespace dgtex {
+
+namespace {
+
+/// Advances r to the point `x` on it (t = (x − o)·d: exact when x lies on the ray).
+template <class S>
+RayDifferentials<S> advance_to(const RayDifferentials<S>& r, const Vec3<S>& x) {
+  return advance(r, (x - r.origin).dot(r.direction));
+}
+
+}  // namespace
+
+template <class S>
+RayDifferentials<S> trace_specular(const RayDifferentials<S>& camera_ray,
+                                   std::span<const SpecularEvent<S>> events) {
+  RayDifferentials<S> r = camera_ray;
+  for (const SpecularEvent<S>& e : events) {
+    if (!r.valid()) return r;
+    if (!e.hit.valid()) {
+      r = RayDifferentials<S>{};
+      r.status = e.hit.status;
+      return r;
+    }
+    r = advance_to(r, e.hit.position);
+    const Interface<S> s = facing_interface(e.hit, r.direction);
+    r = e.kind == SpecularEvent<S>::Kind::reflection ? reflect(r, s)
+                                                     : refract(r, s, e.eta_i, e.eta_t);
+  }
+  return r;
+}
+
+template <class S>
+TextureJacobian<S> specular_footprint(const RayDifferentials<S>& camera_ray,
+                                      std::span<const SpecularEvent<S>> events,
+                                      const Neighborhood<S>& target) {
+  TextureJacobian<S> j;
+  const RayDifferentials<S> r = trace_specular(camera_ray, events);
+  if (!r.valid() || !target.valid()) {
+    j.status = r.valid() ? target.status : r.status;
+    return j;
+  }
+  const RayDifferentials<S> at = advance_to(r, target.position);
+  bool ok = false;
+  const Mat23<S> xh = slide_onto_surface(at.dorigin_dij, at.direction, target.normal, &ok);
+  if (!ok) {
+    j.status = Status::edge_on;
+    return j;
+  }
+  return jacobian_from_surface_differentials(xh, target.tangents);  // §8: X_h Tᵀ G⁻¹
+}
+
+#define DGTEX_INSTANTIATE(S)                                                                  \
+  template TextureJacobian<S> specular_footprint(                                             \
+      const RayDifferentials<S>&, std::span<const SpecularEvent<S>>, const Neighborhood<S>&); \
+  template RayDifferentials<S> trace_specular(const RayDifferentials<S>&,                     \
+                                              std::span<const SpecularEvent<S>>);
+DGTEX_INSTANTIATE(float)
+DGTEX_INSTANTIATE(double)
+#undef DGTEX_INSTANTIATE
+
+}  // namespace dgtex

@@ -1,0 +1,148 @@
+#include "dgtex/wavefront/wavefront_tracing.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "dgtex/math/finite.hpp"
+#include "dgtex/math/small_matrix.hpp"
+#include "dgtex/math/symmetric_eigen2.hpp"
+
+namespace dgtex {
+
+namespace {
+
+template <class S>
+Wavefront<S> failed(Status why) {
+  Wavefront<S> w;
+  w.status = why;
+  return w;
+}
+
+template <class S>
+Mat2<S> symmetric(const Mat2<S>& m) {
+  return (m + m.transpose()) / 2;
+}
+
+/// The common frame u′ and the incident Q rotated into (u′, d × u′).
+template <class S>
+struct CommonFrame {
+  Vec3<S> u;
+  Mat2<S> q;
+  Mat2<S> d_surface;  ///< D′ = −E W Eᵀ, E = [u′; u′ × n_s]
+};
+
+template <class S>
+CommonFrame<S> common_frame(const Wavefront<S>& w, const Interface<S>& s) {
+  CommonFrame<S> f;
+  const Vec3<S> c = w.direction.cross(s.normal);
+  const S len = c.norm();
+  // Normal incidence: every u′ ⊥ d is common; keep the wavefront's own e1.
+  f.u = len > S(64) * std::numeric_limits<S>::epsilon() ? Vec3<S>(c / len) : w.e1;
+  const Vec3<S> v = w.direction.cross(f.u);  // v_i′ = n_i × u′
+  Mat2<S> r;
+  r << f.u.dot(w.e1), f.u.dot(w.e2), v.dot(w.e1), v.dot(w.e2);
+  f.q = r * w.q * r.transpose();  // Q′ = R Q Rᵀ
+  Mat23<S> e;
+  e << f.u, f.u.cross(s.normal);
+  f.d_surface = symmetric<S>(-(e * s.dndx * e.transpose()));
+  return f;
+}
+
+template <class S>
+Wavefront<S> finish(Wavefront<S> w) {
+  if (!all_finite<S>(w.position, w.direction, w.e1, w.e2, w.q))
+    return failed<S>(Status::non_finite_result);
+  w.status = Status::ok;
+  return w;
+}
+
+}  // namespace
+
+template <class S>
+Wavefront<S> wavefront_from_differentials(const RayDifferentials<S>& r) {
+  const WavefrontCurvature<S> c = wavefront_curvature(r);
+  if (!c.valid()) return failed<S>(c.status);
+  Wavefront<S> w;
+  w.position = r.origin;
+  w.direction = r.direction;
+  w.e1 = c.e1;
+  w.e2 = c.e2;
+  w.q = symmetric<S>(c.q);
+  return finish(w);
+}
+
+template <class S>
+Wavefront<S> transfer(const Wavefront<S>& w, S distance) {
+  if (!w.valid()) return failed<S>(w.status);
+  const Mat2<S> m = Mat2<S>::Identity() - distance * w.q;
+  // A focus: I − dQ singular (to rounding, relative to its terms).
+  const S det = m.determinant();
+  const S scale = std::max(S(1), std::abs(distance) * w.q.norm());
+  if (!(std::abs(det) > S(64) * std::numeric_limits<S>::epsilon() * scale * scale))
+    return failed<S>(Status::focus);
+  Wavefront<S> out = w;
+  out.position = w.position + distance * w.direction;
+  out.q = symmetric<S>(Mat2<S>(w.q * adjugate(m) / det));  // Q (I − dQ)⁻¹
+  return finish(out);
+}
+
+template <class S>
+Wavefront<S> reflect(const Wavefront<S>& w, const Interface<S>& s) {
+  if (!w.valid()) return failed<S>(w.status);
+  if (!s.valid()) return failed<S>(s.status);
+  const S cos_i = -w.direction.dot(s.normal);
+  if (!(cos_i > S(64) * std::numeric_limits<S>::epsilon())) return failed<S>(Status::edge_on);
+  const CommonFrame<S> f = common_frame(w, s);
+  const Mat2<S> ci = Eigen::Matrix<S, 2, 1>(S(1), cos_i).asDiagonal();
+  const Mat2<S> cr_inv = Eigen::Matrix<S, 2, 1>(S(1), S(-1) / cos_i).asDiagonal();
+  Wavefront<S> out;
+  out.position = s.position;
+  out.direction = reflect_direction(w.direction, s.normal);
+  out.e1 = f.u;
+  out.e2 = out.direction.cross(f.u);  // v_r′ = n_r × u′
+  out.q = symmetric<S>(Mat2<S>(cr_inv * (ci * f.q * ci + S(2) * cos_i * f.d_surface) * cr_inv));
+  return finish(out);
+}
+
+template <class S>
+Wavefront<S> refract(const Wavefront<S>& w, const Interface<S>& s, S eta_i, S eta_t) {
+  if (!w.valid()) return failed<S>(w.status);
+  if (!s.valid()) return failed<S>(s.status);
+  const Refraction<S> t = refract_direction(w.direction, s.normal, eta_i, eta_t);
+  if (!t.valid) return failed<S>(Status::total_internal_reflection);
+  if (!(t.cos_i > S(64) * std::numeric_limits<S>::epsilon() && t.cos_t > S(0)))
+    return failed<S>(Status::edge_on);
+  const CommonFrame<S> f = common_frame(w, s);
+  const Mat2<S> ci = Eigen::Matrix<S, 2, 1>(S(1), t.cos_i).asDiagonal();
+  const Mat2<S> ct_inv = Eigen::Matrix<S, 2, 1>(S(1), S(1) / t.cos_t).asDiagonal();
+  Wavefront<S> out;
+  out.position = s.position;
+  out.direction = t.direction;
+  out.e1 = f.u;
+  out.e2 = out.direction.cross(f.u);  // v_t′ = n_t × u′
+  out.q = symmetric<S>(Mat2<S>(ct_inv * (t.mu * ci * f.q * ci + t.gamma * f.d_surface) * ct_inv));
+  return finish(out);
+}
+
+template <class S>
+WavefrontAxes<S> principal_axes(const Wavefront<S>& w) {
+  const SymmetricEigen2<S> e = symmetric_eigen2(w.q(0, 0), (w.q(0, 1) + w.q(1, 0)) / 2, w.q(1, 1));
+  WavefrontAxes<S> a;
+  a.kappa1 = e.lambda1;
+  a.kappa2 = e.lambda2;
+  a.axis1 = e.v1(0) * w.e1 + e.v1(1) * w.e2;
+  a.axis2 = w.direction.cross(a.axis1);
+  return a;
+}
+
+#define DGTEX_INSTANTIATE(S)                                                      \
+  template Wavefront<S> wavefront_from_differentials(const RayDifferentials<S>&); \
+  template Wavefront<S> transfer(const Wavefront<S>&, S);                         \
+  template Wavefront<S> reflect(const Wavefront<S>&, const Interface<S>&);        \
+  template Wavefront<S> refract(const Wavefront<S>&, const Interface<S>&, S, S);  \
+  template WavefrontAxes<S> principal_axes(const Wavefront<S>&);
+DGTEX_INSTANTIATE(float)
+DGTEX_INSTANTIATE(double)
+#undef DGTEX_INSTANTIATE
+
+}  // namespace dgtex
