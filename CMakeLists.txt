@@ -17,6 +17,10 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# OpenImageIO by pkg-config: Debian 12's OpenImageIOConfig.cmake references /usr/include/opencv4
+# and the openimageio-tools binaries, which a plain libopenimageio-dev install lacks.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET GLOBAL OpenImageIO)
 
 # Warnings for dgtex's own targets only; dependencies come in as SYSTEM includes.
 add_library(dgtex_warnings INTERFACE)

@@ -8,6 +8,8 @@ add_library(dgtex
   footprint/texture_jacobian.cpp
   footprint/footprint.cpp
   math/norms.cpp
+  texture/image.cpp
+  texture/texture.cpp
   wavefront/interface.cpp
   wavefront/ray_differential_tracing.cpp
   wavefront/specular_footprint.cpp
@@ -19,6 +21,7 @@ add_library(dgtex::dgtex ALIAS dgtex)
 target_include_directories(dgtex PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(dgtex PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:dgtex_warnings>)
+target_link_libraries(dgtex PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:dgtex_warnings>
+                      PkgConfig::OIIO)
 target_compile_features(dgtex PUBLIC cxx_std_20)
 set_target_properties(dgtex PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -51,3 +51,5 @@ dgtex_test(wavefront_test
   wavefront/tracing_test.cpp
   wavefront/specular_footprint_test.cpp
   wavefront/events_test.cpp)
+dgtex_test(texture_test
+  texture/texture_test.cpp)

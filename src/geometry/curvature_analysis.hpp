@@ -49,15 +49,16 @@ bool computed_fields_finite(const Neighborhood<S>& nb) {
                        nb.kappa2, nb.direction1, nb.direction2);
 }
 
-/// An invalid neighbourhood: position and uv kept where finite, everything else zero.
+/// Turns `nb` into an invalid neighbourhood in place (every field zero but position and uv,
+/// where finite). In place, so that kernels return one named object and keep NRVO.
 template <class S>
-Neighborhood<S> invalid(Status why, const Vec3<S>& position, Vec2<S> uv, NormalSource src) {
-  Neighborhood<S> nb;
+void make_invalid(Neighborhood<S>& nb, Status why, const Vec3<S>& position, Vec2<S> uv) {
+  const NormalSource src = nb.normal_source;
+  nb = Neighborhood<S>{};
   nb.status = why;
   nb.normal_source = src;
   if (all_finite<S>(position)) nb.position = position;
   if (all_finite<S>(uv)) nb.uv = uv;
-  return nb;
 }
 
 }  // namespace dgtex::detail

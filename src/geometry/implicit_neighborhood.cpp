@@ -31,17 +31,20 @@ bool gradient_vanishes(const ImplicitDerivatives<S>& d, S gnorm) {
 
 template <class S>
 Neighborhood<S> neighborhood_from_implicit(const ImplicitDerivatives<S>& d) {
-  const NormalSource src = NormalSource::gradient;
+  Neighborhood<S> nb;  // every path returns this one object (NRVO)
+  nb.normal_source = NormalSource::gradient;
   const Vec2<S> uv = Vec2<S>::Zero();
-  if (!all_finite<S>(d.position, d.value, d.gradient, d.hessian))
-    return detail::invalid(Status::non_finite_input, d.position, uv, src);
+  if (!all_finite<S>(d.position, d.value, d.gradient, d.hessian)) {
+    detail::make_invalid(nb, Status::non_finite_input, d.position, uv);
+    return nb;
+  }
   const S gnorm = d.gradient.norm();
-  if (gradient_vanishes(d, gnorm))
-    return detail::invalid(Status::zero_gradient, d.position, uv, src);
+  if (gradient_vanishes(d, gnorm)) {
+    detail::make_invalid(nb, Status::zero_gradient, d.position, uv);
+    return nb;
+  }
 
-  Neighborhood<S> nb;
   nb.position = d.position;
-  nb.normal_source = src;
   nb.normal = d.gradient / gnorm;  // §1.2
   Vec3<S> e1, e2;
   tangent_frame(nb.normal, e1, e2);
@@ -56,7 +59,7 @@ Neighborhood<S> neighborhood_from_implicit(const ImplicitDerivatives<S>& d) {
   nb.hessian[2] = nb.curvature(1, 1) * nb.normal;
   detail::analyse_curvature(nb, S(1));  // orthonormal frame: |e1 × e2| = 1
   if (!detail::computed_fields_finite(nb))
-    return detail::invalid(Status::non_finite_result, d.position, uv, src);
+    detail::make_invalid(nb, Status::non_finite_result, d.position, uv);
   return nb;
 }
 

@@ -1,7 +1,6 @@
 #include "dgtex/geometry/neighborhood.hpp"
 
 #include <limits>
-#include <utility>
 
 #include "curvature_analysis.hpp"
 #include "dgtex/math/small_matrix.hpp"
@@ -10,21 +9,27 @@ namespace dgtex {
 
 template <class S>
 Neighborhood<S> neighborhood_from_derivatives(const SurfaceDerivatives<S>& d, Vec2<S> uv) {
-  const NormalSource src = NormalSource::tangent_cross;
-  if (!all_finite<S>(uv, d.position, d.dpdu, d.dpdv, d.d2pdu2, d.d2pdudv, d.d2pdv2))
-    return detail::invalid(Status::non_finite_input, d.position, uv, src);
+  Neighborhood<S> nb;  // every path returns this one object (NRVO: no 400-byte copies)
+  nb.normal_source = NormalSource::tangent_cross;
+  if (!all_finite<S>(uv, d.position, d.dpdu, d.dpdv, d.d2pdu2, d.d2pdudv, d.d2pdv2)) {
+    detail::make_invalid(nb, Status::non_finite_input, d.position, uv);
+    return nb;
+  }
 
   // §1.2. Degenerate when |x_u × x_v| is rounding noise against the longer tangent: this
   // catches poles (one tangent → 0) as well as collapsed or parallel tangents.
   const Vec3<S> cross = d.dpdu.cross(d.dpdv);
   const S cross_len = cross.norm();
   const S scale = std::max(d.dpdu.squaredNorm(), d.dpdv.squaredNorm());
-  if (!std::isfinite(cross_len) || !std::isfinite(scale))
-    return detail::invalid(Status::non_finite_result, d.position, uv, src);
-  if (!(cross_len > S(16) * std::numeric_limits<S>::epsilon() * scale))
-    return detail::invalid(Status::degenerate_tangents, d.position, uv, src);
+  if (!std::isfinite(cross_len) || !std::isfinite(scale)) {
+    detail::make_invalid(nb, Status::non_finite_result, d.position, uv);
+    return nb;
+  }
+  if (!(cross_len > S(16) * std::numeric_limits<S>::epsilon() * scale)) {
+    detail::make_invalid(nb, Status::degenerate_tangents, d.position, uv);
+    return nb;
+  }
 
-  Neighborhood<S> nb;
   nb.position = d.position;
   nb.uv = uv;
   // One reciprocal instead of several divisions: sqrt and division latency dominate here.
@@ -39,12 +44,11 @@ Neighborhood<S> neighborhood_from_derivatives(const SurfaceDerivatives<S>& d, Ve
   // for the square root.
   const S duv = cross.dot(d.d2pdudv) * inv_cross;
   nb.curvature << cross.dot(d.d2pdu2) * inv_cross, duv, duv, cross.dot(d.d2pdv2) * inv_cross;
-  nb.normal_source = src;
 
   detail::analyse_curvature(nb, cross_len);
 
   if (!detail::computed_fields_finite(nb))
-    return detail::invalid(Status::non_finite_result, d.position, uv, src);
+    detail::make_invalid(nb, Status::non_finite_result, d.position, uv);
   return nb;
 }
 

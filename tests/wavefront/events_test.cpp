@@ -8,6 +8,7 @@
 
 #include <numbers>
 
+#include "dgtex/geometry/implicit_surfaces.hpp"
 #include "dgtex/geometry/parametric_surfaces.hpp"
 #include "dgtex/wavefront/ray_differential_tracing.hpp"
 #include "dgtex/wavefront/wavefront_tracing.hpp"
@@ -188,6 +189,36 @@ TEST(SpecularEvents, CameraWavefrontStartsArePinned) {
   const double d = r.origin.norm();  // the eye is at the origin
   EXPECT_LT((w.q + Mat2<double>::Identity() / d).norm(), 1e-12);
   EXPECT_LT((transfer(w, 3.0).q + Mat2<double>::Identity() / (d + 3)).norm(), 1e-12);
+}
+
+}  // namespace
+}  // namespace dgtex
+
+namespace dgtex {
+namespace {
+
+TEST(SpecularEvents, ImplicitAndParametricInterfacesAgree) {
+  // The Monge-frame W of an implicit torus equals the parametric torus's on the tangent plane,
+  // so both give the same reflected wavefront.
+  auto g = test::rng(314);
+  const Torus<double> torus;
+  const ImplicitTorus<double> implicit;
+  for (int k = 0; k < 1000; ++k) {
+    const Neighborhood<double> p =
+        neighborhood(torus, test::uniform(g, 0, 1), test::uniform(g, 0, 1));
+    const Neighborhood<double> f = implicit_neighborhood(implicit, p.position);
+    Vec3<double> d = random_unit(g);
+    if (std::abs(d.dot(p.normal)) < 0.2) continue;
+    const Interface<double> sp = facing_interface(p, d), sf = facing_interface(f, d);
+    const Mat3<double> proj = Mat3<double>::Identity() - sp.normal.transpose() * sp.normal;
+    ASSERT_LT((proj * (sp.dndx - sf.dndx) * proj).norm(), 1e-9 * (1 + sp.dndx.norm()));
+    Mat2<double> q;
+    q << 0.2, 0.05, 0.05, -0.1;
+    const Wavefront<double> w = wave(p.position, d, q);
+    const auto a = reflect(w, sp), b = reflect(w, sf);
+    ASSERT_TRUE(a.valid() && b.valid());
+    ASSERT_LT((a.q - b.q).norm(), 1e-9 * (1 + a.q.norm()));
+  }
 }
 
 }  // namespace

@@ -1,0 +1,50 @@
+// Images for texturing: linear-light float texels, 1–4 interleaved channels, any size, read and
+// written through OpenImageIO (PNG, JPEG, EXR, TIFF, HDR; 8/16-bit and float). 8- and 16-bit
+// images and anything tagged sRGB are decoded from sRGB to linear on load (filtering must
+// happen in linear light) and encoded back on save for 8/16-bit formats.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace dgtex {
+
+struct Image {
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  std::vector<float> texels;  ///< row-major, row 0 at the top, channels interleaved
+
+  float& at(int x, int y, int c) { return texels[(std::size_t(y) * width + x) * channels + c]; }
+  float at(int x, int y, int c) const {
+    return texels[(std::size_t(y) * width + x) * channels + c];
+  }
+  bool empty() const { return width == 0 || height == 0 || channels == 0; }
+};
+
+/// An image in memory, zero-filled. Sizes must be positive and channels 1–4.
+Image make_image(int width, int height, int channels);
+
+enum class Transfer { automatic, srgb, linear };
+
+/// The result of loading: the image, or an error naming the file and the problem.
+struct ImageLoad {
+  Image image;
+  std::string error;  ///< empty on success
+  bool ok() const { return error.empty(); }
+};
+
+/// Reads `path`. Transfer::automatic decodes sRGB for 8/16-bit integer data unless the file
+/// says it is linear, and keeps float data as is.
+ImageLoad load_image(const std::string& path, Transfer transfer = Transfer::automatic);
+
+/// Writes `image` (linear) to `path`; 8/16-bit formats get the sRGB encoding. Returns an error
+/// message naming the file, or an empty string.
+std::string save_image(const Image& image, const std::string& path);
+
+/// The sRGB transfer functions (IEC 61966-2-1).
+float srgb_to_linear(float encoded);
+float linear_to_srgb(float linear);
+
+}  // namespace dgtex

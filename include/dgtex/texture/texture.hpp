@@ -1,0 +1,100 @@
+// A filtered texture: an Image's MIP pyramid and summed-area table, and one lookup API for
+// every filter, driven by the footprint J = ∂(u,v)/∂(i,j) of the footprint module.
+//
+// Texture coordinates: (u, v) ∈ [0,1]² covers the image; u → x (columns, left to right) and v
+// upwards: v = 0 is the bottom row, v = 1 the top (so the spherical map's north, v → 1, is the
+// top of an equirectangular image). Texel (x, y) has its centre at ((x + ½)/W, 1 − (y + ½)/H).
+//
+// MIP pyramid: level l has size max(1, ⌈W/2^l⌉) × max(1, ⌈H/2^l⌉); each level is made from the
+// one below with a separable tent filter two output texels wide, mapped continuously so that
+// non-power-of-two sizes are not shifted (for an exact 2:1 step it is the [1 3 3 1]/8 filter).
+// Memory: ≤ 4/3 of the base image (plus rounding for odd sizes).
+// Summed-area table: double precision (a float SAT of a 2048² image holds sums ~4·10⁶, where
+// float's 2⁻²⁴ relative step is ~0.25 of a texel value: box averages would be noise); memory
+// 2× the base image in doubles per channel.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "dgtex/footprint/texture_jacobian.hpp"
+#include "dgtex/math/norms.hpp"
+#include "dgtex/texture/image.hpp"
+
+namespace dgtex {
+
+enum class Wrap { repeat, clamp, mirror, black };
+
+enum class Filter {
+  nearest,      ///< level 0, nearest texel; ignores the footprint
+  bilinear,     ///< level 0, bilinear; ignores the footprint
+  trilinear,    ///< MIP, LOD = log2 of the circle diameter under FilterOptions::norm
+  anisotropic,  ///< trilinear probes along the ellipse's major axis (as GPUs do)
+  sat,          ///< summed-area table over the §1.11 rectangle (box filter)
+  ewa,          ///< elliptical weighted average, Gaussian over J's ellipse (Heckbert 1989)
+};
+
+struct FilterOptions {
+  Filter filter = Filter::ewa;
+  /// trilinear: which circle sizes the LOD (formulas.md §13: sigma1 never aliases; heckbert is
+  /// the GL/D3D choice and may under-filter by up to √2; area matches the ellipse's area).
+  Norm norm = Norm::sigma1;
+  /// anisotropic and ewa: the largest major/minor ratio honoured; beyond it the minor axis is
+  /// widened (blur rather than alias, and the cost stays bounded). 16, as common GPUs.
+  float max_anisotropy = 16;
+  /// Added to every LOD (log2 units): > 0 blurs, < 0 sharpens (and aliases).
+  float lod_bias = 0;
+  /// ewa: standard deviation of the Gaussian pixel filter, in pixels. 0.5 makes the Gaussian's
+  /// ±1σ span the unit pixel, a common match to the box pixel.
+  float ewa_sigma = 0.5f;
+};
+
+/// A filtered value: up to 4 channels (unused ones 0), the level of detail used, and why the
+/// lookup fell back, if it did (no_derivatives: J unusable, bilinear at level 0 was used;
+/// non_finite_input: (u, v) unusable, the value is 0).
+struct TextureSample {
+  Eigen::Array4f value = Eigen::Array4f::Zero();
+  float lod = 0;
+  Status status = Status::ok;
+};
+
+class Texture {
+ public:
+  Texture() = default;
+  /// Builds the pyramid and the summed-area table of `base` (non-empty).
+  explicit Texture(Image base, Wrap wrap = Wrap::repeat);
+
+  int levels() const { return int(levels_.size()); }
+  const Image& level(int l) const { return levels_[std::size_t(l)]; }
+  Wrap wrap() const { return wrap_; }
+  int channels() const { return levels_.empty() ? 0 : levels_[0].channels; }
+
+  /// The texel (x, y) of level l after applying the wrap mode to out-of-range coordinates.
+  Eigen::Array4f texel(int l, int x, int y) const;
+  /// Bilinear reconstruction of level l at texture point (u, v).
+  Eigen::Array4f bilinear(int l, float u, float v) const;
+  /// The average of the piecewise-constant level-0 image over the texel-space rectangle
+  /// [x0, x1] × [y0, y1] (x, y in texels, y down), from the summed-area table, with the wrap mode
+  /// (mirror is integrated as clamp).
+  Eigen::Array4f box_average(double x0, double y0, double x1, double y1) const;
+
+  /// The one lookup: (u, v) and J = ∂(u,v)/∂(i,j) (§7, §8) filtered as `options` says.
+  TextureSample sample(Vec2<float> uv, const TextureJacobian<float>& j,
+                       const FilterOptions& options = {}) const;
+
+ private:
+  std::vector<Image> levels_;
+  std::vector<double> sat_;  ///< (W+1)×(H+1)×channels, exclusive prefix sums of level 0
+  Wrap wrap_ = Wrap::repeat;
+
+  double sat_at(int x, int y, int c) const;
+  double integral(double x, double y, int c) const;  ///< ∫ over [0,x]×[0,y] of the extension
+  Eigen::Array4f trilinear(float u, float v, float lod) const;
+  Eigen::Array4f ewa(float u, float v, const Mat2<float>& jt, const FilterOptions& o,
+                     float& lod) const;
+};
+
+/// J in texel units of level 0: columns scaled by (W, −H) (v up, rows down).
+Mat2<float> jacobian_in_texels(const Mat2<float>& duv_dij, int width, int height);
+
+}  // namespace dgtex

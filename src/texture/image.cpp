@@ -1,0 +1,93 @@
+#include "dgtex/texture/image.hpp"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace dgtex {
+
+Image make_image(int width, int height, int channels) {
+  if (width <= 0 || height <= 0 || channels < 1 || channels > 4)
+    throw std::invalid_argument("make_image: need positive sizes and 1-4 channels");
+  Image im;
+  im.width = width, im.height = height, im.channels = channels;
+  im.texels.assign(std::size_t(width) * height * channels, 0.0f);
+  return im;
+}
+
+float srgb_to_linear(float e) {
+  return e <= 0.04045f ? e / 12.92f : std::pow((e + 0.055f) / 1.055f, 2.4f);
+}
+
+float linear_to_srgb(float l) {
+  return l <= 0.0031308f ? 12.92f * l : 1.055f * std::pow(l, 1 / 2.4f) - 0.055f;
+}
+
+ImageLoad load_image(const std::string& path, Transfer transfer) {
+  ImageLoad out;
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) {
+    out.error = path + ": cannot open (" + OIIO::geterror() + ")";
+    return out;
+  }
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels < 1) {
+    out.error = path + ": empty image";
+    return out;
+  }
+  const int channels = std::min(spec.nchannels, 4);  // extra channels are dropped
+  Image im = make_image(spec.width, spec.height, channels);
+  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, im.texels.data())) {
+    out.error = path + ": cannot read pixels (" + in->geterror() + ")";
+    return out;
+  }
+  const std::string space = spec.get_string_attribute("oiio:ColorSpace");
+  const bool integer = spec.format.basetype == OIIO::TypeDesc::UINT8 ||
+                       spec.format.basetype == OIIO::TypeDesc::UINT16;
+  bool decode = transfer == Transfer::srgb;
+  if (transfer == Transfer::automatic)
+    decode = space == "sRGB" || (integer && space != "Linear" && space != "linear");
+  if (decode) {
+    const int colour = channels == 2 || channels == 4 ? channels - 1 : channels;  // not alpha
+    for (std::size_t p = 0; p < std::size_t(im.width) * im.height; ++p)
+      for (int c = 0; c < colour; ++c) {
+        float& t = im.texels[p * channels + c];
+        t = srgb_to_linear(t);
+      }
+  }
+  for (float& t : im.texels)
+    if (!std::isfinite(t)) {
+      out.error = path + ": non-finite texel values";
+      return out;
+    }
+  out.image = std::move(im);
+  return out;
+}
+
+std::string save_image(const Image& im, const std::string& path) {
+  if (im.empty()) return path + ": empty image";
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) return path + ": cannot write (" + OIIO::geterror() + ")";
+  // Float formats keep linear values; everything else gets 8-bit sRGB.
+  const bool encode = !(path.ends_with(".exr") || path.ends_with(".hdr"));
+  OIIO::ImageSpec spec(im.width, im.height, im.channels,
+                       encode ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+  std::vector<float> data = im.texels;
+  if (encode) {
+    const int colour = im.channels == 2 || im.channels == 4 ? im.channels - 1 : im.channels;
+    for (std::size_t p = 0; p < std::size_t(im.width) * im.height; ++p)
+      for (int c = 0; c < colour; ++c) {
+        float& t = data[p * im.channels + c];
+        t = linear_to_srgb(std::clamp(t, 0.0f, 1.0f));
+      }
+    spec.attribute("oiio:ColorSpace", "sRGB");
+  }
+  if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, data.data()) ||
+      !out->close())
+    return path + ": cannot write (" + out->geterror() + ")";
+  return {};
+}
+
+}  // namespace dgtex

@@ -1,0 +1,283 @@
+#include "dgtex/texture/texture.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "dgtex/footprint/footprint.hpp"
+#include "dgtex/math/finite.hpp"
+#include "dgtex/math/symmetric_eigen2.hpp"
+
+namespace dgtex {
+
+namespace {
+
+/// Index i of a row or column of n texels under the wrap mode; nullopt-like -1 for black.
+int wrap_index(int i, int n, Wrap w) {
+  if (i >= 0 && i < n) return i;
+  switch (w) {
+    case Wrap::repeat:
+      return ((i % n) + n) % n;
+    case Wrap::clamp:
+      return std::clamp(i, 0, n - 1);
+    case Wrap::mirror: {
+      const int m = ((i % (2 * n)) + 2 * n) % (2 * n);
+      return m < n ? m : 2 * n - 1 - m;
+    }
+    case Wrap::black:
+      return -1;
+  }
+  return -1;
+}
+
+/// One separable pass: resamples `src` along x (axis 0) or y (axis 1) to `m` texels with a tent
+/// two output texels wide, centred continuously on each output texel.
+Image downsample_axis(const Image& src, int axis, int m, Wrap wrap) {
+  const int n = axis == 0 ? src.width : src.height;
+  Image out = make_image(axis == 0 ? m : src.width, axis == 0 ? src.height : m, src.channels);
+  const double s = double(n) / m;  // input texels per output texel
+  std::vector<std::pair<int, double>> taps;
+  for (int k = 0; k < m; ++k) {
+    const double c = (k + 0.5) * s;  // output centre in input coordinates
+    taps.clear();
+    double total = 0;
+    for (int i = int(std::floor(c - s)); i <= int(std::ceil(c + s)); ++i) {
+      const double w = std::max(0.0, 1 - std::abs(i + 0.5 - c) / s);
+      if (w > 0) taps.push_back({i, w}), total += w;
+    }
+    const int other = axis == 0 ? src.height : src.width;
+    for (int o = 0; o < other; ++o)
+      for (int ch = 0; ch < src.channels; ++ch) {
+        double acc = 0;
+        for (const auto& [i, w] : taps) {
+          const int j = wrap_index(i, n, wrap);
+          if (j < 0) continue;  // black border
+          acc += w * (axis == 0 ? src.at(j, o, ch) : src.at(o, j, ch));
+        }
+        (axis == 0 ? out.at(k, o, ch) : out.at(o, k, ch)) = float(acc / total);
+      }
+  }
+  return out;
+}
+
+Eigen::Array4f lerp(const Eigen::Array4f& a, const Eigen::Array4f& b, float t) {
+  return a + t * (b - a);
+}
+
+}  // namespace
+
+Mat2<float> jacobian_in_texels(const Mat2<float>& j, int width, int height) {
+  Mat2<float> t = j;
+  t.col(0) *= float(width);
+  t.col(1) *= -float(height);  // v up, rows down
+  return t;
+}
+
+Texture::Texture(Image base, Wrap wrap) : wrap_(wrap) {
+  if (base.empty()) throw std::invalid_argument("Texture: empty image");
+  levels_.push_back(std::move(base));
+  while (levels_.back().width > 1 || levels_.back().height > 1) {
+    const Image& prev = levels_.back();
+    const int w = std::max(1, (prev.width + 1) / 2), h = std::max(1, (prev.height + 1) / 2);
+    Image x = prev.width == w ? prev : downsample_axis(prev, 0, w, wrap);
+    levels_.push_back(x.height == h ? x : downsample_axis(x, 1, h, wrap));
+  }
+  const Image& b = levels_[0];
+  const int c = b.channels;
+  sat_.assign(std::size_t(b.width + 1) * (b.height + 1) * c, 0.0);
+  for (int y = 0; y < b.height; ++y)
+    for (int x = 0; x < b.width; ++x)
+      for (int ch = 0; ch < c; ++ch)
+        sat_[(std::size_t(y + 1) * (b.width + 1) + x + 1) * c + ch] =
+            b.at(x, y, ch) + sat_at(x, y + 1, ch) + sat_at(x + 1, y, ch) - sat_at(x, y, ch);
+}
+
+double Texture::sat_at(int x, int y, int c) const {
+  const int w = levels_[0].width + 1, ch = levels_[0].channels;
+  return sat_[(std::size_t(y) * w + x) * ch + c];
+}
+
+Eigen::Array4f Texture::texel(int l, int x, int y) const {
+  const Image& im = levels_[std::size_t(l)];
+  Eigen::Array4f v = Eigen::Array4f::Zero();
+  const int xi = wrap_index(x, im.width, wrap_), yi = wrap_index(y, im.height, wrap_);
+  if (xi < 0 || yi < 0) return v;
+  for (int c = 0; c < im.channels; ++c)
+    v(c) = im.at(xi, yi, c);
+  return v;
+}
+
+Eigen::Array4f Texture::bilinear(int l, float u, float v) const {
+  const Image& im = levels_[std::size_t(l)];
+  const float x = u * im.width - 0.5f, y = (1 - v) * im.height - 0.5f;
+  const float fx0 = std::floor(x), fy0 = std::floor(y);
+  const int x0 = int(fx0), y0 = int(fy0);
+  const float tx = x - fx0, ty = y - fy0;
+  return lerp(lerp(texel(l, x0, y0), texel(l, x0 + 1, y0), tx),
+              lerp(texel(l, x0, y0 + 1), texel(l, x0 + 1, y0 + 1), tx), ty);
+}
+
+double Texture::integral(double x, double y, int c) const {
+  const Image& b = levels_[0];
+  const int w = b.width, h = b.height;
+  // S(x, y) for x ∈ [0, W], y ∈ [0, H]: the bilinear interpolation of the table is the exact
+  // integral of the piecewise-constant image.
+  auto s = [&](double xx, double yy) {
+    const int xi = std::min(int(xx), w - 1), yi = std::min(int(yy), h - 1);
+    const double fx = xx - xi, fy = yy - yi;
+    const double s00 = sat_at(xi, yi, c), s10 = sat_at(xi + 1, yi, c);
+    const double s01 = sat_at(xi, yi + 1, c), s11 = sat_at(xi + 1, yi + 1, c);
+    return s00 + fx * (s10 - s00) + fy * (s01 - s00) + fx * fy * (s11 - s10 - s01 + s00);
+  };
+  if (wrap_ == Wrap::repeat) {  // the periodic extension, tile by tile
+    const double qx = std::floor(x / w), qy = std::floor(y / h);
+    const double rx = x - qx * w, ry = y - qy * h;
+    return qx * qy * s(w, h) + qx * s(w, ry) + qy * s(rx, h) + s(rx, ry);
+  }
+  const double xc = std::clamp(x, 0.0, double(w)), yc = std::clamp(y, 0.0, double(h));
+  if (wrap_ == Wrap::black) return s(xc, yc);
+  // clamp (and mirror, integrated as clamp): beyond an edge the edge texels continue.
+  const double ex = x - xc, ey = y - yc;
+  const int edge_x = ex > 0 ? w - 1 : 0, edge_y = ey > 0 ? h - 1 : 0;
+  const double column = s(edge_x + 1, yc) - s(edge_x, yc);  // ∫₀^yc of the edge column
+  const double row = s(xc, edge_y + 1) - s(xc, edge_y);
+  const double corner = b.at(edge_x, edge_y, c);
+  return s(xc, yc) + ex * column + ey * row + ex * ey * corner;
+}
+
+Eigen::Array4f Texture::box_average(double x0, double y0, double x1, double y1) const {
+  Eigen::Array4f v = Eigen::Array4f::Zero();
+  if (wrap_ == Wrap::repeat) {
+    // Periodicity: move the box's corner into the first tile, so that the table differences
+    // below never subtract two huge, nearly equal integrals (enormous footprints).
+    const double w = levels_[0].width, h = levels_[0].height;
+    const double sx = std::floor(x0 / w) * w, sy = std::floor(y0 / h) * h;
+    x0 -= sx, x1 -= sx, y0 -= sy, y1 -= sy;
+  }
+  const double area = (x1 - x0) * (y1 - y0);
+  if (!(area > 0)) return texel(0, int(std::floor(x0)), int(std::floor(y0)));
+  for (int c = 0; c < channels(); ++c)
+    v(c) = float(
+        (integral(x1, y1, c) - integral(x0, y1, c) - integral(x1, y0, c) + integral(x0, y0, c)) /
+        area);
+  return v;
+}
+
+Eigen::Array4f Texture::trilinear(float u, float v, float lod) const {
+  lod = std::clamp(lod, 0.0f, float(levels() - 1));
+  const int l0 = int(std::floor(lod));
+  const int l1 = std::min(l0 + 1, levels() - 1);
+  return lerp(bilinear(l0, u, v), bilinear(l1, u, v), lod - float(l0));
+}
+
+Eigen::Array4f Texture::ewa(float u, float v, const Mat2<float>& jt, const FilterOptions& o,
+                            float& lod) const {
+  // The pixel's Gaussian (σ in pixels) maps to texture covariance Σ = σ² JᵀJ (t = p·J). In
+  // double: squares of float texel-space Jacobians overflow float for enormous footprints.
+  const Mat2<double> jd = jt.cast<double>();
+  const double sigma = o.ewa_sigma;
+  const Mat2<double> c0 = sigma * sigma * (jd.transpose() * jd);
+  const SymmetricEigen2<double> e = symmetric_eigen2(c0(0, 0), (c0(0, 1) + c0(1, 0)) / 2, c0(1, 1));
+  const double aniso2 = double(o.max_anisotropy) * o.max_anisotropy;
+  const double lambda2 = std::max(e.lambda2, e.lambda1 / aniso2);  // blur rather than alias
+  const double lambda1 = std::max(e.lambda1, lambda2);
+  const Vec2<double> a = e.v1, b(-e.v1(1), e.v1(0));
+  const Mat2<double> cov = lambda1 * a.transpose() * a + lambda2 * b.transpose() * b;
+  // The level where the minor standard deviation is at least one texel.
+  const double lod_d = std::max(0.0, 0.5 * std::log2(std::max(lambda2, 1e-300)) + o.lod_bias);
+  if (!std::isfinite(lod_d) || !all_finite<double>(cov) || lod_d >= levels() - 1) {
+    lod = float(levels() - 1);  // the whole texture: the top level
+    return trilinear(u, v, lod);
+  }
+  lod = float(lod_d);
+  const int l = int(std::floor(lod));
+  const Image& im = levels_[std::size_t(l)];
+  const double scale = std::ldexp(1.0, -l);
+  // At level l, plus a reconstruction term of ½ texel so that magnified lookups still cover
+  // a texel neighbourhood (Heckbert's EWA).
+  const Mat2<float> cl = (cov * (scale * scale) + 0.25 * Mat2<double>::Identity()).cast<float>();
+  const float hx = 3 * std::sqrt(cl(0, 0)), hy = 3 * std::sqrt(cl(1, 1));
+  if (hx > 4.0f * im.width || hy > 4.0f * im.height)  // the whole level, many times over
+    return trilinear(u, v, float(levels() - 1));
+  const Mat2<float> inv = cl.inverse();
+  const float cx = u * im.width, cy = (1 - v) * im.height;
+  Eigen::Array4f acc = Eigen::Array4f::Zero();
+  float total = 0;
+  for (int y = int(std::ceil(cy - hy - 0.5f)); y <= int(std::floor(cy + hy - 0.5f)); ++y)
+    for (int x = int(std::ceil(cx - hx - 0.5f)); x <= int(std::floor(cx + hx - 0.5f)); ++x) {
+      const Vec2<float> d(x + 0.5f - cx, y + 0.5f - cy);
+      const float q = (d * inv * d.transpose())(0);
+      if (q >= 9) continue;  // beyond 3σ
+      const float w = std::exp(-0.5f * q);
+      acc += w * texel(l, x, y);
+      total += w;
+    }
+  return total > 0 ? Eigen::Array4f(acc / total) : bilinear(l, u, v);
+}
+
+TextureSample Texture::sample(Vec2<float> uv, const TextureJacobian<float>& j,
+                              const FilterOptions& o) const {
+  TextureSample s;
+  if (levels_.empty() || !all_finite<float>(uv)) {
+    s.status = Status::non_finite_input;
+    return s;
+  }
+  const float u = uv(0), v = uv(1);
+  const Image& b = levels_[0];
+  if (o.filter == Filter::nearest) {
+    s.value = texel(0, int(std::floor(u * b.width)), int(std::floor((1 - v) * b.height)));
+    return s;
+  }
+  if (o.filter == Filter::bilinear) {
+    s.value = bilinear(0, u, v);
+    return s;
+  }
+  if (!j.valid() || !all_finite<float>(j.duv_dij)) {  // explicit fallback, never a zero footprint
+    s.status = Status::no_derivatives;
+    s.value = bilinear(0, u, v);
+    return s;
+  }
+  const Mat2<float> jt = jacobian_in_texels(j.duv_dij, b.width, b.height);
+  switch (o.filter) {
+    case Filter::trilinear: {
+      s.lod = std::max(0.0f, std::log2(std::max(norm(jt, o.norm), 1e-30f)) + o.lod_bias);
+      s.value = trilinear(u, v, s.lod);
+      break;
+    }
+    case Filter::anisotropic: {
+      Footprint<float> f;
+      f.duv_dij = jt;
+      f.status = Status::ok;
+      const Ellipse<float> e = f.ellipse();  // diameters in texels
+      const float minor = std::max(e.minor_diameter, e.major_diameter / o.max_anisotropy);
+      const int probes = std::max(1, int(std::ceil(e.major_diameter / std::max(minor, 1e-30f))));
+      s.lod = std::max(0.0f, std::log2(std::max(minor, 1e-30f)) + o.lod_bias);
+      // Probes spread over the major diameter, converted back to (u, v).
+      const Vec2<float> axis(e.major_axis(0) / b.width, -e.major_axis(1) / b.height);
+      Eigen::Array4f acc = Eigen::Array4f::Zero();
+      for (int k = 0; k < probes; ++k) {
+        const float t = ((k + 0.5f) / probes - 0.5f) * e.major_diameter;
+        acc += trilinear(u + t * axis(0), v + t * axis(1), s.lod);
+      }
+      s.value = acc / float(probes);
+      break;
+    }
+    case Filter::sat: {
+      // §1.11's rectangle, at least one texel wide, centred on (u, v).
+      const float dx = std::max(1.0f, std::abs(jt(0, 0)) + std::abs(jt(1, 0)));
+      const float dy = std::max(1.0f, std::abs(jt(0, 1)) + std::abs(jt(1, 1)));
+      const double cx = double(u) * b.width, cy = (1 - double(v)) * b.height;
+      s.value = box_average(cx - dx / 2, cy - dy / 2, cx + dx / 2, cy + dy / 2);
+      s.lod = std::log2(std::max(dx, dy));
+      break;
+    }
+    case Filter::ewa:
+      s.value = ewa(u, v, jt, o, s.lod);
+      break;
+    default:
+      break;
+  }
+  return s;
+}
+
+}  // namespace dgtex

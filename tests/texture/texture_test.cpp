@@ -1,0 +1,270 @@
+// Texture filtering against independent computations: a constant texture is reproduced
+// exactly by every filter; a linear ramp is reproduced by bilinear and trilinear lookups in the
+// interior (the tent-filtered pyramid of a ramp is the same ramp); SAT box averages against
+// brute-force integration of the piecewise-constant image (every wrap mode); EWA against a
+// brute-force Gaussian average over level 0, converging as the footprint grows; the trilinear
+// LOD against each norm's value (formulas.md §13); pyramid sizes and means; and bad input.
+#include "dgtex/texture/texture.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+
+#include "support/finite_differences.hpp"
+
+namespace dgtex {
+namespace {
+
+constexpr Filter kAll[] = {Filter::nearest,     Filter::bilinear, Filter::trilinear,
+                           Filter::anisotropic, Filter::sat,      Filter::ewa};
+
+Image filled(int w, int h, int c, auto&& f) {
+  Image im = make_image(w, h, c);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int ch = 0; ch < c; ++ch)
+        im.at(x, y, ch) = float(f(x, y, ch));
+  return im;
+}
+
+TextureJacobian<float> jacobian(float a, float b, float c, float d) {
+  TextureJacobian<float> j;
+  j.duv_dij << a, b, c, d;
+  j.status = Status::ok;
+  return j;
+}
+
+TextureJacobian<float> random_jacobian(std::mt19937_64& g, double scale) {
+  return jacobian(float(test::uniform(g, -scale, scale)), float(test::uniform(g, -scale, scale)),
+                  float(test::uniform(g, -scale, scale)), float(test::uniform(g, -scale, scale)));
+}
+
+TEST(Texture, PyramidSizesAndMeans) {
+  auto g = test::rng(501);
+  const Image base = filled(100, 37, 1, [&](int, int, int) { return test::uniform(g, 0, 1); });
+  const Texture t(base, Wrap::repeat);
+  EXPECT_EQ(t.levels(), 8);  // 100×37, 50×19, 25×10, 13×5, 7×3, 4×2, 2×1, 1×1
+  EXPECT_EQ(t.level(1).width, 50);
+  EXPECT_EQ(t.level(1).height, 19);
+  EXPECT_EQ(t.level(7).width, 1);
+  std::size_t texels = 0;
+  for (int l = 0; l < t.levels(); ++l)
+    texels += std::size_t(t.level(l).width) * t.level(l).height;
+  EXPECT_LE(texels, 4 * 100 * 37 / 3 + 100);  // ≤ 4/3 of the base, plus odd-size rounding
+  // Power-of-two sizes with repeat: every level keeps the mean exactly ([1 3 3 1]/8 tent).
+  const Image pot = filled(64, 32, 2, [&](int, int, int) { return test::uniform(g, 0, 1); });
+  const Texture tp(pot, Wrap::repeat);
+  auto mean = [](const Image& im, int c) {
+    double s = 0;
+    for (int y = 0; y < im.height; ++y)
+      for (int x = 0; x < im.width; ++x)
+        s += im.at(x, y, c);
+    return s / (im.width * im.height);
+  };
+  for (int l = 1; l < tp.levels(); ++l)
+    for (int c = 0; c < 2; ++c)
+      EXPECT_NEAR(mean(tp.level(l), c), mean(pot, c), 1e-6);
+}
+
+TEST(Texture, EveryFilterReproducesAConstant) {
+  auto g = test::rng(502);
+  for (Wrap wrap : {Wrap::repeat, Wrap::clamp, Wrap::mirror}) {
+    const Texture t(filled(37, 53, 3, [](int, int, int c) { return 0.25 + 0.25 * c; }), wrap);
+    for (int k = 0; k < 2000; ++k) {
+      const Vec2<float> uv(float(test::uniform(g, -2, 3)), float(test::uniform(g, -2, 3)));
+      const auto j = random_jacobian(g, std::pow(10.0, test::uniform(g, -4, 1)));
+      for (Filter f : kAll) {
+        FilterOptions o;
+        o.filter = f;
+        const TextureSample s = t.sample(uv, j, o);
+        ASSERT_EQ(s.status, Status::ok);
+        for (int c = 0; c < 3; ++c)
+          ASSERT_NEAR(s.value(c), 0.25 + 0.25 * c, 2e-6) << int(f);
+        ASSERT_EQ(s.value(3), 0);
+      }
+    }
+  }
+}
+
+TEST(Texture, BilinearAndTrilinearReproduceALinearRamp) {
+  // texel (x, y) = 0.3 + 0.01 x + 0.02 y; its continuous value at texel-space (X, Y) is
+  // 0.3 + 0.01 (X − ½) + 0.02 (Y − ½). The tent pyramid of a ramp is the same ramp (clamp wrap,
+  // away from the borders), so every level reconstructs the same value.
+  const int n = 256;
+  const Texture t(filled(n, n, 1, [](int x, int y, int) { return 0.3 + 0.01 * x + 0.02 * y; }),
+                  Wrap::clamp);
+  auto g = test::rng(503);
+  for (int k = 0; k < 2000; ++k) {
+    const double u = test::uniform(g, 0.3, 0.7), v = test::uniform(g, 0.3, 0.7);
+    const double x = u * n, y = (1 - v) * n;
+    const double want = 0.3 + 0.01 * (x - 0.5) + 0.02 * (y - 0.5);
+    const TextureSample b = t.sample(Vec2<float>(float(u), float(v)), {}, {Filter::bilinear});
+    ASSERT_NEAR(b.value(0), want, 2e-5);
+    FilterOptions o;
+    o.filter = Filter::trilinear;
+    const TextureSample tl = t.sample(Vec2<float>(float(u), float(v)), random_jacobian(g, 0.05), o);
+    ASSERT_NEAR(tl.value(0), want, 2e-4) << "lod " << tl.lod;
+  }
+}
+
+TEST(Texture, SummedAreaTableMatchesBruteForce) {
+  auto g = test::rng(504);
+  const int w = 23, h = 17;
+  const Image im = filled(w, h, 2, [&](int, int, int) { return test::uniform(g, 0, 1); });
+  for (Wrap wrap : {Wrap::repeat, Wrap::clamp, Wrap::black}) {
+    const Texture t(im, wrap);
+    for (int k = 0; k < 500; ++k) {
+      // Rectangles inside, across the borders and several periods wide.
+      const double x0 = test::uniform(g, -30, 40), y0 = test::uniform(g, -30, 40);
+      const double x1 = x0 + test::uniform(g, 0.1, 50), y1 = y0 + test::uniform(g, 0.1, 50);
+      const Eigen::Array4f got = t.box_average(x0, y0, x1, y1);
+      // Brute force: ∫ of the extended piecewise-constant image, texel by texel.
+      for (int c = 0; c < 2; ++c) {
+        double sum = 0;
+        for (int y = int(std::floor(y0)); y < int(std::ceil(y1)); ++y)
+          for (int x = int(std::floor(x0)); x < int(std::ceil(x1)); ++x) {
+            const double ox = std::min(x1, x + 1.0) - std::max(x0, double(x));
+            const double oy = std::min(y1, y + 1.0) - std::max(y0, double(y));
+            if (ox > 0 && oy > 0) sum += ox * oy * t.texel(0, x, y)(c);
+          }
+        ASSERT_NEAR(got(c), sum / ((x1 - x0) * (y1 - y0)), 1e-5);
+      }
+    }
+  }
+}
+
+TEST(Texture, TrilinearLodFollowsTheChosenNorm) {
+  const Texture t(filled(512, 512, 1, [](int, int, int) { return 1.0; }));
+  // A thin ellipse rotated 45° in screen space: the norms differ (formulas.md §13).
+  const double c = std::cos(std::numbers::pi / 4);
+  Mat2<float> j;
+  j << float(c * 8 / 512), float(-c * 1 / 512), float(c * 8 / 512), float(c * 1 / 512);
+  TextureJacobian<float> tj;
+  tj.duv_dij = j;
+  tj.status = Status::ok;
+  const Mat2<float> jt = jacobian_in_texels(j, 512, 512);
+  for (Norm n : {Norm::l1, Norm::linf, Norm::heckbert, Norm::sigma1, Norm::sqrt_area}) {
+    FilterOptions o;
+    o.filter = Filter::trilinear;
+    o.norm = n;
+    EXPECT_NEAR(t.sample(Vec2<float>(0.5f, 0.5f), tj, o).lod, std::log2(norm(jt, n)), 1e-5);
+  }
+  // σ1 = 8 texels: LOD 3. Heckbert = √(32.5) < 8.
+  FilterOptions o;
+  o.filter = Filter::trilinear;
+  EXPECT_NEAR(t.sample(Vec2<float>(0.5f, 0.5f), tj, o).lod, 3, 1e-5);
+  o.norm = Norm::heckbert;
+  EXPECT_LT(t.sample(Vec2<float>(0.5f, 0.5f), tj, o).lod, 3);
+  o.lod_bias = 1;
+  EXPECT_NEAR(t.sample(Vec2<float>(0.5f, 0.5f), tj, o).lod, std::log2(norm(jt, Norm::heckbert)) + 1,
+              1e-5);
+}
+
+TEST(Texture, EwaConvergesToTheExactGaussianAverage) {
+  // Random texels; the reference is the same Gaussian (σ = ewa_sigma·J in texels) summed over
+  // level 0 by brute force. EWA reads a coarser level; its error shrinks as the footprint grows.
+  auto g = test::rng(505);
+  const int n = 256;
+  const Texture t(filled(n, n, 1, [&](int, int, int) { return test::uniform(g, 0, 1); }));
+  double previous = 1;
+  for (double scale : {4.0, 16.0, 64.0}) {
+    double worst = 0;
+    for (int k = 0; k < 20; ++k) {
+      const float u = float(test::uniform(g, 0, 1)), v = float(test::uniform(g, 0, 1));
+      const float a = float(test::uniform(g, 0, 2 * std::numbers::pi));
+      Mat2<float> jt;  // texels per pixel, anisotropy 2
+      jt << float(scale * std::cos(a)), float(scale * std::sin(a)),
+          float(-0.5 * scale * std::sin(a)), float(0.5 * scale * std::cos(a));
+      Mat2<float> j = jt;
+      j.col(0) /= float(n);
+      j.col(1) /= -float(n);
+      const TextureSample s =
+          t.sample(Vec2<float>(u, v), jacobian(j(0, 0), j(0, 1), j(1, 0), j(1, 1)));
+      const Mat2<double> cov = 0.25 * (jt.transpose() * jt).cast<double>();
+      const Mat2<double> inv = cov.inverse();
+      const double cx = u * n, cy = (1 - v) * n, r = 3 * std::sqrt(cov.diagonal().maxCoeff());
+      double acc = 0, total = 0;
+      for (int y = int(cy - r) - 1; y <= int(cy + r) + 1; ++y)
+        for (int x = int(cx - r) - 1; x <= int(cx + r) + 1; ++x) {
+          const Vec2<double> d(x + 0.5 - cx, y + 0.5 - cy);
+          const double q = (d * inv * d.transpose())(0);
+          if (q >= 9) continue;
+          acc += std::exp(-0.5 * q) * t.texel(0, x, y)(0), total += std::exp(-0.5 * q);
+        }
+      worst = std::max(worst, std::abs(s.value(0) - acc / total));
+    }
+    EXPECT_LT(worst, 0.05) << "scale " << scale;
+    EXPECT_LT(worst, previous) << "scale " << scale;
+    previous = worst;
+  }
+}
+
+TEST(Texture, BadInputHasDocumentedOutcomes) {
+  const Texture t(filled(64, 64, 1, [](int x, int, int) { return x % 2; }));
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (Filter f : kAll) {
+    FilterOptions o;
+    o.filter = f;
+    const TextureSample s = t.sample(Vec2<float>(nan, 0.5f), jacobian(0.01f, 0, 0, 0.01f), o);
+    EXPECT_EQ(s.status, Status::non_finite_input);
+    EXPECT_EQ(s.value(0), 0);
+  }
+  FilterOptions o;  // EWA
+  // No derivatives (a default Jacobian, or NaN in J): bilinear at level 0, said so.
+  EXPECT_EQ(t.sample(Vec2<float>(0.3f, 0.3f), TextureJacobian<float>{}, o).status,
+            Status::no_derivatives);
+  EXPECT_EQ(t.sample(Vec2<float>(0.3f, 0.3f), jacobian(nan, 0, 0, 1), o).status,
+            Status::no_derivatives);
+  // A zero Jacobian is a valid, magnified lookup.
+  const TextureSample z = t.sample(Vec2<float>(0.3f, 0.3f), jacobian(0, 0, 0, 0), o);
+  EXPECT_EQ(z.status, Status::ok);
+  EXPECT_TRUE(std::isfinite(z.value(0)));
+  // An enormous footprint reads the top level (the mean, 0.5) at bounded cost, for every filter.
+  for (Filter f : {Filter::trilinear, Filter::anisotropic, Filter::sat, Filter::ewa}) {
+    o.filter = f;
+    const TextureSample s = t.sample(Vec2<float>(0.3f, 0.3f), jacobian(1e30f, 0, 0, 1e29f), o);
+    EXPECT_EQ(s.status, Status::ok);
+    EXPECT_NEAR(s.value(0), 0.5, 1e-3) << int(f);
+  }
+}
+
+TEST(Image, RoundTripsAndErrorsNameTheFile) {
+  const std::string dir = ::testing::TempDir();
+  auto g = test::rng(506);
+  const Image im = filled(20, 10, 3, [&](int, int, int) { return test::uniform(g, 0, 1); });
+  // EXR keeps linear floats exactly (as half or float); PNG goes through 8-bit sRGB.
+  ASSERT_EQ(save_image(im, dir + "/t.exr"), "");
+  const ImageLoad exr = load_image(dir + "/t.exr");
+  ASSERT_TRUE(exr.ok()) << exr.error;
+  ASSERT_EQ(exr.image.width, 20);
+  for (std::size_t k = 0; k < im.texels.size(); ++k)
+    ASSERT_NEAR(exr.image.texels[k], im.texels[k], 1e-3);
+  ASSERT_EQ(save_image(im, dir + "/t.png"), "");
+  const ImageLoad png = load_image(dir + "/t.png");
+  ASSERT_TRUE(png.ok()) << png.error;
+  for (std::size_t k = 0; k < im.texels.size(); ++k) {  // one 8-bit sRGB step, in linear
+    const float l = im.texels[k];
+    const float step = srgb_to_linear(std::min(1.0f, linear_to_srgb(l) + 1 / 255.0f)) - l;
+    ASSERT_NEAR(png.image.texels[k], l, std::max(step, 1e-4f));
+  }
+  // sRGB transfer round trip and its linear segment.
+  for (float x = 0; x <= 1; x += 0.01f)
+    ASSERT_NEAR(linear_to_srgb(srgb_to_linear(x)), x, 1e-6);
+  EXPECT_NEAR(srgb_to_linear(0.5f), 0.21404f, 1e-5);
+  // Missing, corrupt and unsupported files: an error naming the file.
+  const ImageLoad missing = load_image(dir + "/no-such.png");
+  EXPECT_FALSE(missing.ok());
+  EXPECT_NE(missing.error.find("no-such.png"), std::string::npos);
+  std::ofstream(dir + "/corrupt.png") << "\x89PNG\r\n\x1a\n this is not a png";
+  const ImageLoad corrupt = load_image(dir + "/corrupt.png");
+  EXPECT_FALSE(corrupt.ok());
+  EXPECT_NE(corrupt.error.find("corrupt.png"), std::string::npos);
+  std::ofstream(dir + "/notes.txt") << "hello";
+  EXPECT_FALSE(load_image(dir + "/notes.txt").ok());
+  EXPECT_NE(save_image(Image{}, dir + "/empty.png"), "");
+}
+
+}  // namespace
+}  // namespace dgtex
