@@ -1,3 +1,10 @@
 find_package(benchmark REQUIRED)
 add_executable(dgtex_bench neighborhood_bench.cpp footprint_bench.cpp wavefront_bench.cpp)
 target_link_libraries(dgtex_bench PRIVATE dgtex::dgtex benchmark::benchmark_main dgtex_warnings)
+add_library(dgtex_bench_scenes STATIC texture_scenes.cpp)
+target_link_libraries(dgtex_bench_scenes PUBLIC dgtex::dgtex PRIVATE dgtex_warnings)
+add_executable(dgtex_texture_quality texture_quality.cpp)
+target_link_libraries(dgtex_texture_quality PRIVATE dgtex_bench_scenes PkgConfig::OIIO dgtex_warnings)
+add_executable(dgtex_texture_bench texture_bench.cpp)
+target_link_libraries(dgtex_texture_bench PRIVATE dgtex_bench_scenes PkgConfig::OIIO
+                      benchmark::benchmark_main dgtex_warnings)

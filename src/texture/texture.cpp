@@ -183,6 +183,15 @@ Eigen::Array4f Texture::ewa(float u, float v, const Mat2<float>& jt, const Filte
   const double lambda1 = std::max(e.lambda1, lambda2);
   const Vec2<double> a = e.v1, b(-e.v1(1), e.v1(0));
   const Mat2<double> cov = lambda1 * a.transpose() * a + lambda2 * b.transpose() * b;
+  // Magnification (the whole footprint within a texel's reconstruction kernel): the bilinear
+  // reconstruction itself, blended into EWA as the footprint grows from ¼ to ½ texel (σ).
+  const double major = std::sqrt(std::max(lambda1, 0.0));
+  if (major < 0.5 && std::isfinite(major)) {
+    lod = 0;
+    const Eigen::Array4f bl = bilinear(0, u, v);
+    if (major <= 0.25) return bl;
+    return lerp(bl, ewa_level(0, u, v, cov), float((major - 0.25) / 0.25));
+  }
   // The level where the minor standard deviation is at least one texel.
   const double lod_d = std::max(0.0, 0.5 * std::log2(std::max(lambda2, 1e-300)) + o.lod_bias);
   if (!std::isfinite(lod_d) || !all_finite<double>(cov) || lod_d >= levels() - 1) {
@@ -190,12 +199,21 @@ Eigen::Array4f Texture::ewa(float u, float v, const Mat2<float>& jt, const Filte
     return trilinear(u, v, lod);
   }
   lod = float(lod_d);
-  const int l = int(std::floor(lod));
+  // Blend the two levels around the LOD, as trilinear does: a hard level switch shows as
+  // bands along edges where the LOD crosses an integer.
+  const int l0 = int(std::floor(lod));
+  const int l1 = std::min(l0 + 1, levels() - 1);
+  const Eigen::Array4f a0 = ewa_level(l0, u, v, cov);
+  return l1 == l0 ? a0 : lerp(a0, ewa_level(l1, u, v, cov), lod - float(l0));
+}
+
+Eigen::Array4f Texture::ewa_level(int l, float u, float v, const Mat2<double>& cov) const {
   const Image& im = levels_[std::size_t(l)];
   const double scale = std::ldexp(1.0, -l);
-  // At level l, plus a reconstruction term of ½ texel so that magnified lookups still cover
-  // a texel neighbourhood (Heckbert's EWA).
-  const Mat2<float> cl = (cov * (scale * scale) + 0.25 * Mat2<double>::Identity()).cast<float>();
+  // At level l, plus the bilinear tent's variance (1/6 texel²) as the reconstruction term, so
+  // that magnified lookups still cover a texel neighbourhood (Heckbert's EWA adds one).
+  const Mat2<float> cl =
+      (cov * (scale * scale) + (1.0 / 6) * Mat2<double>::Identity()).cast<float>();
   const float hx = 3 * std::sqrt(cl(0, 0)), hy = 3 * std::sqrt(cl(1, 1));
   if (hx > 4.0f * im.width || hy > 4.0f * im.height)  // the whole level, many times over
     return trilinear(u, v, float(levels() - 1));

@@ -182,7 +182,8 @@ TEST(Texture, EwaConvergesToTheExactGaussianAverage) {
       j.col(1) /= -float(n);
       const TextureSample s =
           t.sample(Vec2<float>(u, v), jacobian(j(0, 0), j(0, 1), j(1, 0), j(1, 1)));
-      const Mat2<double> cov = 0.25 * (jt.transpose() * jt).cast<double>();
+      const double sigma = FilterOptions{}.ewa_sigma;
+      const Mat2<double> cov = sigma * sigma * (jt.transpose() * jt).cast<double>();
       const Mat2<double> inv = cov.inverse();
       const double cx = u * n, cy = (1 - v) * n, r = 3 * std::sqrt(cov.diagonal().maxCoeff());
       double acc = 0, total = 0;

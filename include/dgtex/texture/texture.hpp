@@ -46,7 +46,7 @@ struct FilterOptions {
   float lod_bias = 0;
   /// ewa: standard deviation of the Gaussian pixel filter, in pixels. 0.5 makes the Gaussian's
   /// ±1σ span the unit pixel, a common match to the box pixel.
-  float ewa_sigma = 0.5f;
+  float ewa_sigma = 0.2887f;
 };
 
 /// A filtered value: up to 4 channels (unused ones 0), the level of detail used, and why the
@@ -92,6 +92,7 @@ class Texture {
   Eigen::Array4f trilinear(float u, float v, float lod) const;
   Eigen::Array4f ewa(float u, float v, const Mat2<float>& jt, const FilterOptions& o,
                      float& lod) const;
+  Eigen::Array4f ewa_level(int l, float u, float v, const Mat2<double>& cov) const;
 };
 
 /// J in texel units of level 0: columns scaled by (W, −H) (v up, rows down).
