@@ -207,30 +207,74 @@ Eigen::Array4f Texture::ewa(float u, float v, const Mat2<float>& jt, const Filte
   return l1 == l0 ? a0 : lerp(a0, ewa_level(l1, u, v, cov), lod - float(l0));
 }
 
+namespace {
+
+/// exp(−q/2) for q ∈ [0, 9) (3σ) in 512 steps, as Heckbert's weight table.
+struct GaussianTable {
+  static constexpr int kSize = 512;
+  static constexpr float kScale = kSize / 9.0f;
+  float w[kSize + 1];
+  GaussianTable() {
+    for (int k = 0; k <= kSize; ++k)
+      w[k] = std::exp(-0.5f * (k + 0.5f) / kScale);
+  }
+};
+const GaussianTable kGaussian;
+
+}  // namespace
+
 Eigen::Array4f Texture::ewa_level(int l, float u, float v, const Mat2<double>& cov) const {
   const Image& im = levels_[std::size_t(l)];
   const double scale = std::ldexp(1.0, -l);
   // At level l, plus the bilinear tent's variance (1/6 texel²) as the reconstruction term, so
   // that magnified lookups still cover a texel neighbourhood (Heckbert's EWA adds one).
-  const Mat2<float> cl =
-      (cov * (scale * scale) + (1.0 / 6) * Mat2<double>::Identity()).cast<float>();
-  const float hx = 3 * std::sqrt(cl(0, 0)), hy = 3 * std::sqrt(cl(1, 1));
-  if (hx > 4.0f * im.width || hy > 4.0f * im.height)  // the whole level, many times over
+  const Mat2<double> cl = cov * (scale * scale) + (1.0 / 6) * Mat2<double>::Identity();
+  const double hx = 3 * std::sqrt(cl(0, 0)), hy = 3 * std::sqrt(cl(1, 1));
+  if (hx > 4.0 * im.width || hy > 4.0 * im.height)  // the whole level, many times over
     return trilinear(u, v, float(levels() - 1));
-  const Mat2<float> inv = cl.inverse();
-  const float cx = u * im.width, cy = (1 - v) * im.height;
-  Eigen::Array4f acc = Eigen::Array4f::Zero();
+  // q(d) = d Σ⁻¹ dᵀ = a dx² + b dx dy + c dy²; the Gaussian is cut at q = 9 (3σ).
+  const Mat2<double> inv = cl.inverse();
+  const double a = inv(0, 0), b = inv(0, 1) + inv(1, 0), c = inv(1, 1);
+  const double cx = double(u) * im.width, cy = (1 - double(v)) * im.height;
+  const int y0 = int(std::ceil(cy - hy - 0.5)), y1 = int(std::floor(cy + hy - 0.5));
+  const int xb0 = int(std::ceil(cx - hx - 0.5)), xb1 = int(std::floor(cx + hx - 0.5));
+  const bool inside = xb0 >= 0 && xb1 < im.width && y0 >= 0 && y1 < im.height;
+  const int nc = im.channels;
+  float acc[4] = {0, 0, 0, 0};
   float total = 0;
-  for (int y = int(std::ceil(cy - hy - 0.5f)); y <= int(std::floor(cy + hy - 0.5f)); ++y)
-    for (int x = int(std::ceil(cx - hx - 0.5f)); x <= int(std::floor(cx + hx - 0.5f)); ++x) {
-      const Vec2<float> d(x + 0.5f - cx, y + 0.5f - cy);
-      const float q = (d * inv * d.transpose())(0);
-      if (q >= 9) continue;  // beyond 3σ
-      const float w = std::exp(-0.5f * q);
-      acc += w * texel(l, x, y);
+  for (int y = y0; y <= y1; ++y) {
+    const double dy = y + 0.5 - cy;
+    // This row's extent of the ellipse: a dx² + b dy dx + (c dy² − 9) < 0.
+    const double disc = b * b * dy * dy - 4 * a * (c * dy * dy - 9);
+    if (disc <= 0) continue;
+    const double root = std::sqrt(disc), mid = -b * dy / (2 * a), half = root / (2 * a);
+    const int x0 = std::max(xb0, int(std::ceil(cx + mid - half - 0.5)));
+    const int x1 = std::min(xb1, int(std::floor(cx + mid + half - 0.5)));
+    // q along the row by forward differences: q(dx + 1) = q(dx) + (2a dx + a + b dy).
+    double dx = x0 + 0.5 - cx;
+    double q = a * dx * dx + b * dx * dy + c * dy * dy;
+    double dq = 2 * a * dx + a + b * dy;
+    const float* row = inside ? &im.texels[(std::size_t(y) * im.width) * nc] : nullptr;
+    for (int x = x0; x <= x1; ++x, q += dq, dq += 2 * a) {
+      if (q >= 9 || q < 0) continue;
+      const float w = kGaussian.w[int(q * GaussianTable::kScale)];
       total += w;
+      if (inside) {
+        const float* t = row + std::size_t(x) * nc;
+        for (int ch = 0; ch < nc; ++ch)
+          acc[ch] += w * t[ch];
+      } else {
+        const Eigen::Array4f t = texel(l, x, y);
+        for (int ch = 0; ch < nc; ++ch)
+          acc[ch] += w * t(ch);
+      }
     }
-  return total > 0 ? Eigen::Array4f(acc / total) : bilinear(l, u, v);
+  }
+  if (!(total > 0)) return bilinear(l, u, v);
+  Eigen::Array4f out = Eigen::Array4f::Zero();
+  for (int ch = 0; ch < nc; ++ch)
+    out(ch) = acc[ch] / total;
+  return out;
 }
 
 TextureSample Texture::sample(Vec2<float> uv, const TextureJacobian<float>& j,
