@@ -117,7 +117,12 @@ int main(int argc, char** argv) {
   std::printf(
       "| scene | filter | box truth: PSNR (dB) | box, σ₁ > 4 texels | Gaussian truth: PSNR | "
       "Gaussian, σ₁ > 4 texels |\n|---|---|---:|---:|---:|---:|\n");
-  for (const std::string name : {"checker-plane", "grid-plane", "checker-sphere"}) {
+  for (const std::string name : {"checker-plane", "grid-plane", "checker-sphere", "earth-sphere"}) {
+    if (name == "earth-sphere" && !std::filesystem::exists(bench::kEarthSpherical)) {
+      std::fprintf(stderr, "skipping earth-sphere: %s is missing (Debian: assimp-testmodels)\n",
+                   bench::kEarthSpherical);
+      continue;
+    }
     const bench::Scene scene = bench::make_scene(name);
     const Texture tex(scene.texture, Wrap::repeat);
     const auto lookups = scene.lookups();

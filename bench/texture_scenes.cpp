@@ -54,6 +54,14 @@ Scene make_scene(const std::string& name, int texture_size) {
         Plane<double>{Vec3<double>(-20, -20, 0), Vec3<double>(40, 0, 8), Vec3<double>(0, 40, 3)};
     s.camera = camera(Vec3<double>(-4, -26, 4), Vec3<double>(0, -5, 0), 0.9, s.width, s.height);
     s.texture = grid(texture_size, 16, 2);
+  } else if (name == "earth-sphere") {
+    // Debian's assimp-testmodels: an equirectangular photograph made for the spherical map.
+    s.kind = Scene::Kind::sphere;
+    s.sphere = Sphere<double>{1};
+    s.camera = camera(Vec3<double>(2.6, -1.2, 0.9), Vec3<double>(0, 0, 0), 0.8, s.width, s.height);
+    const ImageLoad earth = load_image(kEarthSpherical);
+    if (!earth.ok()) throw std::runtime_error(earth.error);
+    s.texture = earth.image;
   } else if (name == "checker-sphere") {
     s.kind = Scene::Kind::sphere;
     s.sphere = Sphere<double>{1};

@@ -36,8 +36,12 @@ struct Scene {
   std::vector<Lookup> lookups() const;
 };
 
+inline constexpr const char* kEarthSpherical =
+    "/usr/share/assimp/models/LWO/LWO2/MappingModes/earthSpherical.jpg";
+
 /// "checker-plane": a checkerboard plane to the horizon; "grid-plane": a tilted plane with a
-/// fine grid; "checker-sphere": a sphere with a latitude/longitude checker.
+/// fine grid; "checker-sphere": a sphere with a latitude/longitude checker; "earth-sphere": the
+/// sphere with assimp-testmodels' earthSpherical.jpg (throws if that file is missing).
 Scene make_scene(const std::string& name, int texture_size = 1024);
 
 }  // namespace dgtex::bench

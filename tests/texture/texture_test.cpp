@@ -267,5 +267,32 @@ TEST(Image, RoundTripsAndErrorsNameTheFile) {
   EXPECT_NE(save_image(Image{}, dir + "/empty.png"), "");
 }
 
+TEST(Image, LoadsTheRealTexturesOfAssimpTestmodels) {
+  // Installed by scripts/install-deps (Debian's assimp-testmodels).
+  const std::string earth = "/usr/share/assimp/models/LWO/LWO2/MappingModes/earthSpherical.jpg";
+  const std::string grid = "/usr/share/assimp/models/LWO/LWO2/uvtest.png";
+  if (!std::ifstream(earth) || !std::ifstream(grid))
+    GTEST_SKIP() << "assimp-testmodels is not installed (scripts/install-deps installs it)";
+  const ImageLoad e = load_image(earth);
+  ASSERT_TRUE(e.ok()) << e.error;
+  EXPECT_EQ(e.image.width, 2048);
+  EXPECT_EQ(e.image.height, 1024);
+  EXPECT_EQ(e.image.channels, 3);
+  const ImageLoad g = load_image(grid);
+  ASSERT_TRUE(g.ok()) << g.error;
+  EXPECT_EQ(g.image.width, 512);
+  // sRGB-decoded: linear values in [0, 1], with a mean well below the encoded mean.
+  double mean = 0, encoded = 0;
+  for (float t : e.image.texels) {
+    ASSERT_GE(t, 0.0f);
+    ASSERT_LE(t, 1.0f);
+    mean += t, encoded += linear_to_srgb(t);
+  }
+  EXPECT_LT(mean, encoded);
+  const Texture tex(e.image, Wrap::repeat);
+  EXPECT_EQ(tex.levels(), 12);  // 2048×1024 … 1×1
+  EXPECT_EQ(tex.level(11).width, 1);
+}
+
 }  // namespace
 }  // namespace dgtex
