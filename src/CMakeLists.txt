@@ -9,6 +9,7 @@ add_library(dgtex
   footprint/footprint.cpp
   math/norms.cpp
   texture/image.cpp
+  texture/solid_texture.cpp
   texture/texture.cpp
   wavefront/interface.cpp
   wavefront/ray_differential_tracing.cpp

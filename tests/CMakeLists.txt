@@ -52,4 +52,5 @@ dgtex_test(wavefront_test
   wavefront/specular_footprint_test.cpp
   wavefront/events_test.cpp)
 dgtex_test(texture_test
-  texture/texture_test.cpp)
+  texture/texture_test.cpp
+  texture/solid_texture_test.cpp)
