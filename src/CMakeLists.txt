@@ -8,6 +8,9 @@ add_library(dgtex
   footprint/texture_jacobian.cpp
   footprint/footprint.cpp
   math/norms.cpp
+  mesh/curvature.cpp
+  mesh/mesh.cpp
+  mesh/tangents.cpp
   texture/image.cpp
   texture/solid_texture.cpp
   texture/texture.cpp
@@ -23,6 +26,6 @@ target_include_directories(dgtex PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(dgtex PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:dgtex_warnings>
-                      PkgConfig::OIIO)
+                      PkgConfig::OIIO tinyobjloader::tinyobjloader)
 target_compile_features(dgtex PUBLIC cxx_std_20)
 set_target_properties(dgtex PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -54,3 +54,5 @@ dgtex_test(wavefront_test
 dgtex_test(texture_test
   texture/texture_test.cpp
   texture/solid_texture_test.cpp)
+dgtex_test(mesh_test
+  mesh/mesh_test.cpp)

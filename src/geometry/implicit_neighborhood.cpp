@@ -3,21 +3,11 @@
 
 #include "curvature_analysis.hpp"
 #include "dgtex/geometry/implicit_surfaces.hpp"
+#include "dgtex/math/orthonormal_frame.hpp"
 
 namespace dgtex {
 
 namespace {
-
-/// A right-handed orthonormal frame (e1, e2, n) for a unit n, continuous except across
-/// n_z = 0's sign change (Duff et al. 2017, "Building an orthonormal basis, revisited").
-template <class S>
-void tangent_frame(const Vec3<S>& n, Vec3<S>& e1, Vec3<S>& e2) {
-  const S sign = std::copysign(S(1), n(2));
-  const S a = S(-1) / (sign + n(2));
-  const S b = n(0) * n(1) * a;
-  e1 = Vec3<S>(S(1) + sign * n(0) * n(0) * a, sign * b, -sign * n(0));
-  e2 = Vec3<S>(b, sign + n(1) * n(1) * a, -n(1));
-}
 
 template <class S>
 bool gradient_vanishes(const ImplicitDerivatives<S>& d, S gnorm) {
@@ -47,7 +37,7 @@ Neighborhood<S> neighborhood_from_implicit(const ImplicitDerivatives<S>& d) {
   nb.position = d.position;
   nb.normal = d.gradient / gnorm;  // §1.2
   Vec3<S> e1, e2;
-  tangent_frame(nb.normal, e1, e2);
+  orthonormal_frame(nb.normal, e1, e2);
   nb.tangents << e1, e2;
   nb.metric = Mat2<S>::Identity();
   // §1.9, row form: κ(dx) = −dx H_f dxᵀ / (|g| dx·dx) for tangent dx, so D = −E H_f Eᵀ / |g|.

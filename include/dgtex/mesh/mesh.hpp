@@ -1,0 +1,41 @@
+// Triangle meshes (seed §2, §3): one index stream — a vertex is a unique (position, normal, uv)
+// combination, so vertices on UV seams and creases are split as the attributes require —
+// loaded from OBJ (tinyobjloader; polygons are fan-triangulated, so the §2 tangents vary over a
+// polygon as the seed suggests) or generated from a parametric surface for ground truth.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "dgtex/math/conventions.hpp"
+
+namespace dgtex {
+
+struct Mesh {
+  std::vector<Vec3<double>> positions;
+  std::vector<Vec3<double>> normals;  ///< per vertex; empty if the source had none
+  std::vector<Vec2<double>> uvs;      ///< per vertex; empty if the source had none
+  std::vector<std::array<int, 3>> triangles;
+
+  std::size_t vertex_count() const { return positions.size(); }
+};
+
+struct MeshLoad {
+  Mesh mesh;
+  std::string error;  ///< "file:line: what" or "file: what"; empty on success
+  bool ok() const { return error.empty(); }
+};
+
+/// Reads an OBJ file. Errors (missing file, malformed lines, out-of-range indices, NaN
+/// coordinates, no faces) name the file and, where tinyobjloader reports it, the line.
+MeshLoad load_obj(const std::string& path);
+
+/// Validates a mesh: every index in range, every coordinate finite, no triangle with a
+/// repeated vertex index. Returns an error naming the element, or an empty string.
+std::string validate(const Mesh& mesh);
+
+/// Area-weighted vertex normals from the faces (for meshes that have none).
+std::vector<Vec3<double>> face_weighted_normals(const Mesh& mesh);
+
+}  // namespace dgtex

@@ -1,0 +1,165 @@
+#include "dgtex/mesh/mesh.hpp"
+
+#include <tiny_obj_loader.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <tuple>
+
+namespace dgtex {
+
+std::string validate(const Mesh& m) {
+  const auto n = int(m.positions.size());
+  if (!m.normals.empty() && m.normals.size() != m.positions.size())
+    return "normals: " + std::to_string(m.normals.size()) + " for " + std::to_string(n) +
+           " vertices";
+  if (!m.uvs.empty() && m.uvs.size() != m.positions.size())
+    return "uvs: " + std::to_string(m.uvs.size()) + " for " + std::to_string(n) + " vertices";
+  for (int v = 0; v < n; ++v) {
+    if (!m.positions[v].allFinite()) return "vertex " + std::to_string(v) + ": non-finite position";
+    if (!m.normals.empty() && !m.normals[v].allFinite())
+      return "vertex " + std::to_string(v) + ": non-finite normal";
+    if (!m.uvs.empty() && !m.uvs[v].allFinite())
+      return "vertex " + std::to_string(v) + ": non-finite uv";
+  }
+  for (std::size_t f = 0; f < m.triangles.size(); ++f) {
+    const auto& t = m.triangles[f];
+    for (int k = 0; k < 3; ++k)
+      if (t[k] < 0 || t[k] >= n)
+        return "face " + std::to_string(f) + ": vertex index " + std::to_string(t[k]) +
+               " out of range (" + std::to_string(n) + " vertices)";
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
+      return "face " + std::to_string(f) + ": repeated vertex " + std::to_string(t[0]) + "/" +
+             std::to_string(t[1]) + "/" + std::to_string(t[2]);
+  }
+  return {};
+}
+
+std::vector<Vec3<double>> face_weighted_normals(const Mesh& m) {
+  std::vector<Vec3<double>> n(m.positions.size(), Vec3<double>::Zero());
+  for (const auto& t : m.triangles) {
+    // |(p1 − p0) × (p2 − p0)| = 2·area: the cross product is the area-weighted face normal.
+    const Vec3<double> c =
+        (m.positions[t[1]] - m.positions[t[0]]).cross(m.positions[t[2]] - m.positions[t[0]]);
+    for (int k = 0; k < 3; ++k)
+      n[t[k]] += c;
+  }
+  for (auto& v : n) {
+    const double len = v.norm();
+    v = len > 0 ? Vec3<double>(v / len) : Vec3<double>(0, 0, 1);  // isolated: any unit normal
+  }
+  return n;
+}
+
+MeshLoad load_obj(const std::string& path) {
+  MeshLoad out;
+  if (!std::ifstream(path)) {
+    out.error = path + ": cannot open";
+    return out;
+  }
+  // tinyobjloader reads an unparsable number (e.g. "nan") as 0 without a word; check the vertex
+  // lines' numbers first so that a malformed file is reported with its line, not silently fixed.
+  {
+    std::ifstream in(path);
+    std::string line;
+    for (int number = 1; std::getline(in, line); ++number) {
+      if (line.size() < 2 || line[0] != 'v' || (line[1] != ' ' && line[1] != 't' && line[1] != 'n'))
+        continue;
+      const char* c = line.c_str() + (line[1] == ' ' ? 1 : 2);
+      int values = 0;
+      while (true) {
+        while (*c == ' ' || *c == '\t')
+          ++c;
+        if (*c == '\0' || *c == '\r' || *c == '#') break;
+        char* end = nullptr;
+        const double x = std::strtod(c, &end);
+        if (end == c || !std::isfinite(x)) {
+          out.error =
+              path + ":" + std::to_string(number) + ": not a finite number in '" + line + "'";
+          return out;
+        }
+        c = end, ++values;
+      }
+      if (values < (line[1] == 't' ? 2 : 3)) {
+        out.error = path + ":" + std::to_string(number) + ": too few coordinates in '" + line + "'";
+        return out;
+      }
+    }
+  }
+  tinyobj::ObjReaderConfig config;
+  config.triangulate = true;  // fan triangulation of polygons
+  config.vertex_color = false;
+  tinyobj::ObjReader reader;
+  if (!reader.ParseFromFile(path, config)) {
+    out.error = path + ": " + (reader.Error().empty() ? "cannot parse" : reader.Error());
+    while (!out.error.empty() && (out.error.back() == '\n'))
+      out.error.pop_back();
+    return out;
+  }
+  const tinyobj::attrib_t& a = reader.GetAttrib();
+  const int nv = int(a.vertices.size() / 3), nn = int(a.normals.size() / 3),
+            nt = int(a.texcoords.size() / 2);
+  Mesh& m = out.mesh;
+  std::map<std::tuple<int, int, int>, int> unique;  // (v, vn, vt) → vertex
+  bool has_normals = true, has_uvs = true;
+  int face = 0;
+  for (const tinyobj::shape_t& shape : reader.GetShapes()) {
+    const auto& idx = shape.mesh.indices;
+    for (std::size_t k = 0; k + 2 < idx.size(); k += 3, ++face) {
+      std::array<int, 3> tri;
+      for (int c = 0; c < 3; ++c) {
+        const tinyobj::index_t& i = idx[k + c];
+        if (i.vertex_index < 0 || i.vertex_index >= nv || i.normal_index >= nn ||
+            i.texcoord_index >= nt) {
+          out.error = path + ": face " + std::to_string(face) + " (shape '" + shape.name +
+                      "') references a vertex, normal or uv out of range";
+          return out;
+        }
+        has_normals = has_normals && i.normal_index >= 0;
+        has_uvs = has_uvs && i.texcoord_index >= 0;
+        const auto key = std::make_tuple(i.vertex_index, i.normal_index, i.texcoord_index);
+        auto [it, fresh] = unique.try_emplace(key, int(m.positions.size()));
+        if (fresh) {
+          const int v = i.vertex_index;
+          m.positions.emplace_back(a.vertices[3 * v], a.vertices[3 * v + 1], a.vertices[3 * v + 2]);
+          m.normals.push_back(i.normal_index >= 0 ? Vec3<double>(a.normals[3 * i.normal_index],
+                                                                 a.normals[3 * i.normal_index + 1],
+                                                                 a.normals[3 * i.normal_index + 2])
+                                                  : Vec3<double>::Zero());
+          m.uvs.push_back(i.texcoord_index >= 0
+                              ? Vec2<double>(a.texcoords[2 * i.texcoord_index],
+                                             a.texcoords[2 * i.texcoord_index + 1])
+                              : Vec2<double>::Zero());
+        }
+        tri[c] = it->second;
+      }
+      m.triangles.push_back(tri);
+    }
+  }
+  if (m.triangles.empty()) {
+    out.error = path + ": no faces";
+    return out;
+  }
+  if (!has_normals) m.normals.clear();
+  if (!has_uvs) m.uvs.clear();
+  for (auto& n : m.normals) {
+    const double len = n.norm();
+    if (len > 0) n /= len;
+  }
+  // Faces with a repeated vertex (degenerate polygons in the file) are dropped, not fatal.
+  std::erase_if(m.triangles, [](const std::array<int, 3>& t) {
+    return t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
+  });
+  if (const std::string e = validate(m); !e.empty()) out.error = path + ": " + e;
+  if (!out.ok()) return out;
+  // Missing or zero normals: the area-weighted face normals.
+  const std::vector<Vec3<double>> fw = face_weighted_normals(m);
+  if (m.normals.empty()) m.normals = fw;
+  for (std::size_t v = 0; v < m.normals.size(); ++v)
+    if (!(m.normals[v].norm() > 0.5)) m.normals[v] = fw[v];
+  return out;
+}
+
+}  // namespace dgtex

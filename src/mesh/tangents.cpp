@@ -1,0 +1,88 @@
+#include "dgtex/mesh/tangents.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "dgtex/math/orthonormal_frame.hpp"
+#include "dgtex/math/small_matrix.hpp"
+
+namespace dgtex {
+
+FaceTangents face_tangents(const Vec3<double> p[3], const Vec2<double> uv[3]) {
+  FaceTangents f;
+  Mat2<double> du;  // rows (u0 − u2, v0 − v2), (u1 − u2, v1 − v2)
+  du << uv[0] - uv[2], uv[1] - uv[2];
+  Mat23<double> dp;
+  dp << p[0] - p[2], p[1] - p[2];
+  const auto inv = inverse(du);  // §2: [x_u; x_v] = ΔU⁻¹ ΔP
+  if (!inv || !dp.allFinite()) {
+    f.status = Status::singular;  // zero-area (collinear) UVs
+    return f;
+  }
+  f.dpduv = *inv * dp;
+  if (!f.dpduv.allFinite()) f.dpduv.setZero(), f.status = Status::non_finite_result;
+  return f;
+}
+
+namespace {
+
+/// The seed's correction t′ = |t|²/|n×t|² (n×t)×n: ⊥ n with t′·t = |t|².
+bool correct(Vec3<double>& t, const Vec3<double>& n) {
+  const Vec3<double> nt = n.cross(t);
+  const double denom = nt.squaredNorm();
+  if (!(denom > 1e-24 * t.squaredNorm()) || !(t.squaredNorm() > 0)) return false;  // t ∥ n
+  t = t.squaredNorm() / denom * nt.cross(n);
+  return true;
+}
+
+double corner_angle(const Vec3<double>& a, const Vec3<double>& b, const Vec3<double>& c) {
+  const Vec3<double> e1 = b - a, e2 = c - a;
+  return std::atan2(e1.cross(e2).norm(), e1.dot(e2));  // robust for thin triangles
+}
+
+}  // namespace
+
+std::vector<VertexTangent> vertex_tangents(const Mesh& m) {
+  const std::vector<Vec3<double>> normals =
+      m.normals.size() == m.positions.size() ? m.normals : face_weighted_normals(m);
+  std::vector<Mat23<double>> acc(m.positions.size(), Mat23<double>::Zero());
+  std::vector<double> weight(m.positions.size(), 0);
+  if (m.uvs.size() == m.positions.size()) {
+    for (const auto& t : m.triangles) {
+      const Vec3<double> p[3] = {m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]};
+      const Vec2<double> uv[3] = {m.uvs[t[0]], m.uvs[t[1]], m.uvs[t[2]]};
+      if (!((p[1] - p[0]).cross(p[2] - p[0]).squaredNorm() > 0)) continue;  // zero area
+      const FaceTangents f = face_tangents(p, uv);
+      if (f.status != Status::ok) continue;
+      for (int k = 0; k < 3; ++k) {
+        const double w = corner_angle(p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
+        acc[t[k]] += w * f.dpduv;
+        weight[t[k]] += w;
+      }
+    }
+  }
+  std::vector<VertexTangent> out(m.positions.size());
+  for (std::size_t v = 0; v < out.size(); ++v) {
+    VertexTangent& t = out[v];
+    const Vec3<double>& n = normals[v];
+    bool ok = weight[v] > 0;
+    if (ok) {
+      t.dpdu = acc[v].row(0) / weight[v];
+      t.dpdv = acc[v].row(1) / weight[v];
+      ok = correct(t.dpdu, n) && correct(t.dpdv, n);
+      t.sign = n.cross(t.dpdu).dot(t.dpdv) < 0 ? -1 : 1;
+    }
+    if (!ok || !t.dpdu.allFinite() || !t.dpdv.allFinite()) {
+      t.fallback = true, t.sign = 1;
+      orthonormal_frame(n, t.dpdu, t.dpdv);
+    }
+  }
+  return out;
+}
+
+Vec4<double> mikktspace_layout(const VertexTangent& t) {
+  const Vec3<double> u = t.dpdu.normalized();
+  return Vec4<double>(u(0), u(1), u(2), t.sign);
+}
+
+}  // namespace dgtex
