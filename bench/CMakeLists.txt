@@ -8,3 +8,5 @@ target_link_libraries(dgtex_texture_quality PRIVATE dgtex_bench_scenes PkgConfig
 add_executable(dgtex_texture_bench texture_bench.cpp)
 target_link_libraries(dgtex_texture_bench PRIVATE dgtex_bench_scenes PkgConfig::OIIO
                       benchmark::benchmark_main dgtex_warnings)
+add_executable(dgtex_mesh_bench mesh_bench.cpp)
+target_link_libraries(dgtex_mesh_bench PRIVATE dgtex::dgtex benchmark::benchmark_main dgtex_warnings)

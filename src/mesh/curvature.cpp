@@ -1,8 +1,7 @@
 #include "dgtex/mesh/curvature.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Geometry>
-#include <map>
+#include <unordered_map>
 
 #include "dgtex/math/orthonormal_frame.hpp"
 #include "dgtex/math/symmetric_eigen2.hpp"
@@ -38,7 +37,16 @@ std::vector<VertexCurvature> vertex_curvatures(const Mesh& m) {
   const std::vector<Vec3<double>> normals =
       m.normals.size() == m.positions.size() ? m.normals : face_weighted_normals(m);
   // Weld by position: vertices split for UV seams share one curvature.
-  std::map<std::array<double, 3>, int> slot_of;
+  struct KeyHash {
+    std::size_t operator()(const std::array<double, 3>& k) const {
+      std::size_t h = 0;
+      for (double x : k)
+        h = h * 1000003u ^ std::hash<double>{}(x);
+      return h;
+    }
+  };
+  std::unordered_map<std::array<double, 3>, int, KeyHash> slot_of;
+  slot_of.reserve(m.positions.size());
   std::vector<int> slot(m.positions.size());
   for (std::size_t v = 0; v < m.positions.size(); ++v) {
     const auto& p = m.positions[v];
@@ -90,10 +98,13 @@ std::vector<VertexCurvature> vertex_curvatures(const Mesh& m) {
       Vec3<double> rt = ft, rb = fb;
       const Vec3<double> axis = fn.cross(nv);
       const double sin_a = axis.norm(), cos_a = fn.dot(nv);
-      if (sin_a > 1e-12) {
-        const Eigen::AngleAxisd rot(std::atan2(sin_a, cos_a), (axis / sin_a).transpose());
-        rt = (rot * ft.transpose()).transpose();
-        rb = (rot * fb.transpose()).transpose();
+      if (sin_a > 1e-12) {  // Rodrigues: x cos + (k × x) sin + k (k·x)(1 − cos), k = axis/sin
+        const Vec3<double> k = axis / sin_a;
+        auto rotate = [&](const Vec3<double>& x) {
+          return Vec3<double>(x * cos_a + k.cross(x) * sin_a + k * (k.dot(x) * (1 - cos_a)));
+        };
+        rt = rotate(ft);
+        rb = rotate(fb);
       }
       Mat2<double> pr;  // rows: e1, e2 in the rotated face frame
       pr << e1[s].dot(rt), e1[s].dot(rb), e2[s].dot(rt), e2[s].dot(rb);

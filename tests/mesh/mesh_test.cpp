@@ -13,47 +13,26 @@
 #include "dgtex/geometry/parametric_surfaces.hpp"
 #include "dgtex/mesh/curvature.hpp"
 #include "dgtex/mesh/tangents.hpp"
+#include "dgtex/mesh/tessellate.hpp"
 #include "support/finite_differences.hpp"
 
 namespace dgtex {
 namespace {
 
-/// An nu × nv grid over (u, v) ∈ [0,1]² (vertices on the u = 1 and v = 1 lines duplicated, as a
-/// UV seam does), interior vertices jittered by up to `jitter` of the spacing.
+/// The library's tessellate with positional options, for brevity.
 template <class Surface>
-Mesh tessellate(const Surface& s, int nu, int nv, double jitter = 0, unsigned seed = 1,
-                double v_lo = 0, double v_hi = 1, bool periodic_u = true, bool periodic_v = false) {
-  auto g = test::rng(seed);
-  Mesh m;
-  for (int j = 0; j <= nv; ++j)
-    for (int i = 0; i <= nu; ++i) {
-      double u = double(i) / nu, v = v_lo + (v_hi - v_lo) * j / nv;
-      if (jitter > 0 && i > 0 && i < nu && j > 0 && j < nv) {
-        u += jitter * test::uniform(g, -0.5, 0.5) / nu;
-        v += jitter * (v_hi - v_lo) * test::uniform(g, -0.5, 0.5) / nv;
-      }
-      // Seam vertices must coincide exactly to be welded: evaluate them at u = 0 (and, for a
-      // torus, v = 0) — cos(2π) ≠ 1 in floating point.
-      const bool seam_u = periodic_u && i == nu;
-      const bool seam_v = periodic_v && j == nv;
-      const Neighborhood<double> at = neighborhood(s, seam_u ? 0.0 : u, seam_v ? v_lo : v);
-      m.positions.push_back(at.position);
-      m.normals.push_back(at.normal);
-      m.uvs.emplace_back(u, v);
-    }
-  auto id = [&](int i, int j) { return j * (nu + 1) + i; };
-  for (int j = 0; j < nv; ++j)
-    for (int i = 0; i < nu; ++i) {
-      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  return m;
+Mesh grid(const Surface& s, int nu, int nv, double jitter = 0, unsigned seed = 1, double v_lo = 0,
+          double v_hi = 1, bool periodic_u = true, bool periodic_v = false) {
+  TessellateOptions o;
+  o.jitter = jitter, o.seed = seed, o.v_lo = v_lo, o.v_hi = v_hi;
+  o.periodic_u = periodic_u, o.periodic_v = periodic_v;
+  return tessellate(s, nu, nv, o);
 }
 
 TEST(MeshTangents, ExactOnAnAffinePlane) {
   const Plane<double> plane{Vec3<double>(1, 2, 3), Vec3<double>(2, 0.5, -1),
                             Vec3<double>(-0.3, 1.5, 0.4)};
-  const Mesh m = tessellate(plane, 7, 5, 0.6, 1, 0, 1, /*periodic_u=*/false);
+  const Mesh m = grid(plane, 7, 5, 0.6, 1, 0, 1, /*periodic_u=*/false);
   const auto t = vertex_tangents(m);
   for (std::size_t v = 0; v < t.size(); ++v) {
     ASSERT_FALSE(t[v].fallback);
@@ -78,7 +57,7 @@ TEST(MeshTangents, CorrectionKeepsLengthAlongTheTangent) {
   const Torus<double> torus;
   double previous = 1;
   for (int res : {24, 48, 96}) {
-    const Mesh m = tessellate(torus, res * 3, res);
+    const Mesh m = grid(torus, res * 3, res);
     const auto t = vertex_tangents(m);
     double worst_angle = 0, worst_len = 0;
     for (std::size_t v = 0; v < t.size(); ++v) {
@@ -142,8 +121,7 @@ TEST(MeshCurvature, TorusConvergesAtSecondOrder) {
   const Torus<double> torus{3, 1};
   std::vector<CurvatureErrors> errs;
   for (int res : {16, 32, 64})
-    errs.push_back(
-        curvature_errors(torus, tessellate(torus, 3 * res, res, 0, 1, 0, 1, true, true)));
+    errs.push_back(curvature_errors(torus, grid(torus, 3 * res, res, 0, 1, 0, 1, true, true)));
   for (const auto& e : errs)
     std::printf("torus κ1 RMS %.2e  κ2 %.2e  H %.2e  K %.2e\n", e.k1_rms, e.k2_rms, e.h_rms,
                 e.k_rms);
@@ -158,15 +136,15 @@ TEST(MeshCurvature, TorusConvergesAtSecondOrder) {
 
 TEST(MeshCurvature, SphereCylinderAndBezierPatch) {
   const auto sphere =
-      curvature_errors(Sphere<double>{2}, tessellate(Sphere<double>{2}, 64, 32, 0, 1, 0.1, 0.9));
+      curvature_errors(Sphere<double>{2}, grid(Sphere<double>{2}, 64, 32, 0, 1, 0.1, 0.9));
   EXPECT_LT(sphere.k1_rms, 2e-3);  // κ = −1/2 everywhere
-  const auto cyl = curvature_errors(Cylinder<double>{1, 2},
-                                    tessellate(Cylinder<double>{1, 2}, 64, 8, 0, 1, 0.2, 0.8));
+  const auto cyl =
+      curvature_errors(Cylinder<double>{1, 2}, grid(Cylinder<double>{1, 2}, 64, 8, 0, 1, 0.2, 0.8));
   EXPECT_LT(cyl.k2_rms, 2e-3);
   // Jittered vertices: still convergent, at first order.
   const Torus<double> torus{3, 1};
-  const auto coarse = curvature_errors(torus, tessellate(torus, 96, 32, 0.5, 7, 0, 1, true, true));
-  const auto fine = curvature_errors(torus, tessellate(torus, 192, 64, 0.5, 7, 0, 1, true, true));
+  const auto coarse = curvature_errors(torus, grid(torus, 96, 32, 0.5, 7, 0, 1, true, true));
+  const auto fine = curvature_errors(torus, grid(torus, 192, 64, 0.5, 7, 0, 1, true, true));
   EXPECT_GT(coarse.k1_rms / fine.k1_rms, 1.6);
   EXPECT_LT(fine.k1_rms, 0.05);
 }
