@@ -22,6 +22,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET GLOBAL OpenImageIO)
 find_package(tinyobjloader REQUIRED)
+find_package(TinyGLTF REQUIRED)
 
 # Warnings for dgtex's own targets only; dependencies come in as SYSTEM includes.
 add_library(dgtex_warnings INTERFACE)

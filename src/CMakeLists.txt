@@ -9,6 +9,7 @@ add_library(dgtex
   footprint/footprint.cpp
   math/norms.cpp
   mesh/curvature.cpp
+  mesh/gltf.cpp
   mesh/mesh.cpp
   mesh/tangents.cpp
   texture/image.cpp
@@ -26,6 +27,7 @@ target_include_directories(dgtex PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(dgtex PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:dgtex_warnings>
-                      PkgConfig::OIIO tinyobjloader::tinyobjloader)
+                      PkgConfig::OIIO tinyobjloader::tinyobjloader
+                      TinyGLTF::TinyGLTF)
 target_compile_features(dgtex PUBLIC cxx_std_20)
 set_target_properties(dgtex PROPERTIES POSITION_INDEPENDENT_CODE ON)

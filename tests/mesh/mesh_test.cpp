@@ -195,5 +195,46 @@ TEST(MeshLoading, MalformedFilesNameTheFile) {
   EXPECT_NE(validate(bad).find("repeated"), std::string::npos);
 }
 
+TEST(MeshLoading, GltfRoundTripKeepsTheTangents) {
+  const Torus<double> torus;
+  const Mesh m = grid(torus, 24, 8);
+  const auto t = vertex_tangents(m);
+  std::vector<Vec4<double>> layout;
+  for (const auto& v : t)
+    layout.push_back(gltf_tangent(v));
+  for (const std::string ext : {".gltf", ".glb"}) {
+    const std::string path = ::testing::TempDir() + "/torus" + ext;
+    ASSERT_EQ(save_gltf(m, layout, path), "");
+    const MeshLoad l = load_mesh(path);
+    ASSERT_TRUE(l.ok()) << l.error;
+    ASSERT_EQ(l.mesh.vertex_count(), m.vertex_count());
+    ASSERT_EQ(l.mesh.triangles, m.triangles);
+    ASSERT_EQ(l.mesh.file_tangents.size(), m.vertex_count());
+    for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+      ASSERT_LT((l.mesh.positions[v] - m.positions[v]).norm(), 1e-6);
+      ASSERT_LT((l.mesh.uvs[v] - m.uvs[v]).norm(), 1e-6);  // t = 1 − v both ways
+      ASSERT_LT((l.mesh.file_tangents[v] - layout[v]).norm(), 1e-6);
+    }
+    // Our tangents of the reloaded mesh match what was written (same UVs, same normals).
+    const auto again = vertex_tangents(l.mesh);
+    ASSERT_LT((gltf_tangent(again[5]) - layout[5]).norm(), 1e-5);
+  }
+  EXPECT_NE(load_mesh(::testing::TempDir() + "/none.gltf").error.find("none.gltf"),
+            std::string::npos);
+  EXPECT_NE(load_mesh("mesh.stl").error.find("unsupported"), std::string::npos);
+}
+
+TEST(MeshLoading, RealGltfFilesLoad) {
+  const std::string cube =
+      "/usr/share/assimp/models/glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/"
+      "AnimatedMorphCube.gltf";
+  if (!std::ifstream(cube)) GTEST_SKIP() << "assimp-testmodels is not installed";
+  const MeshLoad l = load_mesh(cube);
+  ASSERT_TRUE(l.ok()) << l.error;
+  EXPECT_FALSE(l.mesh.file_tangents.empty());
+  for (const auto& t : vertex_tangents(l.mesh))
+    ASSERT_TRUE(t.dpdu.allFinite());
+}
+
 }  // namespace
 }  // namespace dgtex

@@ -23,3 +23,18 @@ set_tests_properties(cli_footprint_figures PROPERTIES
 add_test(NAME cli_footprint_unwritable_is_bad_input
   COMMAND dgtex_cli footprint -o /nonexistent-dir/footprint)
 set_tests_properties(cli_footprint_unwritable_is_bad_input PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli_tangents_spider_gltf
+  COMMAND dgtex_cli tangents /usr/share/assimp/models/OBJ/spider.obj
+          -o ${CMAKE_CURRENT_BINARY_DIR}/spider.gltf)
+set_tests_properties(cli_tangents_spider_gltf PROPERTIES PASS_REGULAR_EXPRESSION "\"triangles\": 1368")
+# The only assimp-testmodels file with TANGENT has no UVs: every vertex falls back, and the
+# comparison reports that nothing could be compared.
+add_test(NAME cli_tangents_gltf_without_uvs_falls_back
+  COMMAND dgtex_cli tangents
+          /usr/share/assimp/models/glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf
+          -o ${CMAKE_CURRENT_BINARY_DIR}/cube.glb)
+set_tests_properties(cli_tangents_gltf_without_uvs_falls_back PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"fallback_tangents\": 24,.*\"compared\": 0")
+add_test(NAME cli_tangents_missing_file_is_bad_input
+  COMMAND dgtex_cli tangents ${CMAKE_CURRENT_BINARY_DIR}/no-such.obj)
+set_tests_properties(cli_tangents_missing_file_is_bad_input PROPERTIES WILL_FAIL TRUE)

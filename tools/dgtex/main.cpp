@@ -7,6 +7,7 @@
 
 #include "footprint_command.hpp"
 #include "neighborhood_command.hpp"
+#include "tangents_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"dgtex: the differential geometry of texture mapping and shading"};
@@ -15,6 +16,8 @@ int main(int argc, char** argv) {
   CLI::App* neighborhood_cmd = dgtex::cli::add_neighborhood_command(app, neighborhood);
   dgtex::cli::FootprintOptions footprint;
   CLI::App* footprint_cmd = dgtex::cli::add_footprint_command(app, footprint);
+  dgtex::cli::TangentsOptions tangents;
+  CLI::App* tangents_cmd = dgtex::cli::add_tangents_command(app, tangents);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -22,6 +25,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   if (*footprint_cmd) return dgtex::cli::run_footprint(footprint);
+  if (*tangents_cmd) return dgtex::cli::run_tangents(tangents);
   if (*neighborhood_cmd || app.get_subcommands().empty())
     return dgtex::cli::run_neighborhood(neighborhood);
   return 0;

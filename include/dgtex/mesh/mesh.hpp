@@ -17,6 +17,9 @@ struct Mesh {
   std::vector<Vec3<double>> normals;  ///< per vertex; empty if the source had none
   std::vector<Vec2<double>> uvs;      ///< per vertex; empty if the source had none
   std::vector<std::array<int, 3>> triangles;
+  /// Tangents stored in the source file (glTF TANGENT: unit xyz and the bitangent sign w in
+  /// glTF's t-down UV convention), for comparison; empty otherwise.
+  std::vector<Vec4<double>> file_tangents;
 
   std::size_t vertex_count() const { return positions.size(); }
 };
@@ -30,6 +33,20 @@ struct MeshLoad {
 /// Reads an OBJ file. Errors (missing file, malformed lines, out-of-range indices, NaN
 /// coordinates, no faces) name the file and, where tinyobjloader reports it, the line.
 MeshLoad load_obj(const std::string& path);
+
+/// Reads a glTF 2.0 file (.gltf or .glb, tinygltf): every triangle primitive of every mesh,
+/// concatenated, in mesh-local coordinates (node transforms are not applied). FLOAT
+/// attributes; uint8/16/32 indices. glTF's texture t runs down, so v = 1 − t.
+MeshLoad load_gltf(const std::string& path);
+
+/// Writes `mesh` as glTF 2.0 (.gltf with embedded buffers, or .glb) with POSITION, NORMAL,
+/// TEXCOORD_0 (t = 1 − v) and, if given (one per vertex), TANGENT. Returns an error message
+/// naming the file, or an empty string.
+std::string save_gltf(const Mesh& mesh, const std::vector<Vec4<double>>& tangents,
+                      const std::string& path);
+
+/// Reads OBJ or glTF by the file extension.
+MeshLoad load_mesh(const std::string& path);
 
 /// Validates a mesh: every index in range, every coordinate finite, no triangle with a
 /// repeated vertex index. Returns an error naming the element, or an empty string.

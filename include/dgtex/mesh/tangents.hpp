@@ -38,7 +38,10 @@ struct VertexTangent {
 std::vector<VertexTangent> vertex_tangents(const Mesh& mesh);
 
 /// MikkTSpace's per-vertex layout: unit tangent xyz and the bitangent sign w
-/// (bitangent = w · n × t).
+/// (bitangent = w · n × t), in this library's v-up UV convention.
 Vec4<double> mikktspace_layout(const VertexTangent& t);
+
+/// The same for a glTF TANGENT attribute, whose UV t runs down (t = 1 − v): w flips.
+Vec4<double> gltf_tangent(const VertexTangent& t);
 
 }  // namespace dgtex
