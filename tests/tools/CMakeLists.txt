@@ -38,3 +38,10 @@ set_tests_properties(cli_tangents_gltf_without_uvs_falls_back PROPERTIES
 add_test(NAME cli_tangents_missing_file_is_bad_input
   COMMAND dgtex_cli tangents ${CMAKE_CURRENT_BINARY_DIR}/no-such.obj)
 set_tests_properties(cli_tangents_missing_file_is_bad_input PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli_curvature_spider_ply
+  COMMAND dgtex_cli curvature /usr/share/assimp/models/OBJ/spider.obj
+          -o ${CMAKE_CURRENT_BINARY_DIR}/spider.ply --png ${CMAKE_CURRENT_BINARY_DIR}/spider.png)
+set_tests_properties(cli_curvature_spider_ply PROPERTIES PASS_REGULAR_EXPRESSION "\"invalid_vertices\": 0")
+add_test(NAME cli_curvature_unwritable_is_bad_input
+  COMMAND dgtex_cli curvature /usr/share/assimp/models/OBJ/spider.obj -o /nonexistent-dir/x.ply)
+set_tests_properties(cli_curvature_unwritable_is_bad_input PROPERTIES WILL_FAIL TRUE)

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "curvature_command.hpp"
 #include "footprint_command.hpp"
 #include "neighborhood_command.hpp"
 #include "tangents_command.hpp"
@@ -18,6 +19,8 @@ int main(int argc, char** argv) {
   CLI::App* footprint_cmd = dgtex::cli::add_footprint_command(app, footprint);
   dgtex::cli::TangentsOptions tangents;
   CLI::App* tangents_cmd = dgtex::cli::add_tangents_command(app, tangents);
+  dgtex::cli::CurvatureOptions curvature;
+  CLI::App* curvature_cmd = dgtex::cli::add_curvature_command(app, curvature);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -26,6 +29,7 @@ int main(int argc, char** argv) {
   }
   if (*footprint_cmd) return dgtex::cli::run_footprint(footprint);
   if (*tangents_cmd) return dgtex::cli::run_tangents(tangents);
+  if (*curvature_cmd) return dgtex::cli::run_curvature(curvature);
   if (*neighborhood_cmd || app.get_subcommands().empty())
     return dgtex::cli::run_neighborhood(neighborhood);
   return 0;
