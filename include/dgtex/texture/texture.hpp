@@ -44,8 +44,9 @@ struct FilterOptions {
   float max_anisotropy = 16;
   /// Added to every LOD (log2 units): > 0 blurs, < 0 sharpens (and aliases).
   float lod_bias = 0;
-  /// ewa: standard deviation of the Gaussian pixel filter, in pixels. 0.5 makes the Gaussian's
-  /// ±1σ span the unit pixel, a common match to the box pixel.
+  /// ewa: standard deviation of the Gaussian pixel filter, in pixels. 1/√12 ≈ 0.2887 is the
+  /// box pixel's own standard deviation (measured: 1.7–8 dB better against the box-pixel ground
+  /// truth than σ = 0.5, which makes ±1σ span the pixel and over-blurs).
   float ewa_sigma = 0.2887f;
 };
 
