@@ -8,20 +8,16 @@
 
 #include "dgtex/geometry/neighborhood.hpp"
 #include "dgtex/geometry/parametric_surfaces.hpp"
+#include "geometry/all_surfaces.hpp"
 #include "geometry/surface_checks.hpp"
 
 namespace dgtex {
 namespace {
 
-/// A graph surface z = h(x, y) = 0.3 sin(3x) cos(2y) + 0.2 x y over a sheared (u,v).
+/// The graph surface z = h(x, y) = 0.3 sin(3x) cos(2y) + 0.2 x y over the sheared (u, v)
+/// x = u + 0.3 v, y = v (shared with the other geometry tests).
 auto wavy() {
-  return make_surface([](auto u, auto v) {
-    using T = decltype(u);
-    using std::cos, std::sin;
-    const T x = u + T(0.3) * v;
-    const T y = v;
-    return Vec3<T>(x, y, T(0.3) * sin(T(3) * x) * cos(T(2) * y) + T(0.2) * x * y);
-  });
+  return test::wavy_graph();
 }
 
 /// Enneper's minimal surface (H = 0 everywhere), scaled to the unit square.
