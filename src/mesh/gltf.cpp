@@ -1,6 +1,7 @@
 #include <tiny_gltf.h>
 
 #include <cstring>
+#include <stdexcept>
 
 #include "dgtex/mesh/mesh.hpp"
 
@@ -21,7 +22,9 @@ std::string read_floats(const tinygltf::Model& model, int index,
   if (a.bufferView < 0 || a.bufferView >= int(model.bufferViews.size()))
     return "accessor " + std::to_string(index) + ": no buffer view (sparse accessors unsupported)";
   const tinygltf::BufferView& v = model.bufferViews[std::size_t(a.bufferView)];
-  const tinygltf::Buffer& b = model.buffers.at(std::size_t(v.buffer));
+  if (v.buffer < 0 || v.buffer >= int(model.buffers.size()))
+    return "accessor " + std::to_string(index) + ": buffer view names a missing buffer";
+  const tinygltf::Buffer& b = model.buffers[std::size_t(v.buffer)];
   const std::size_t stride = v.byteStride ? v.byteStride : N * sizeof(float);
   const std::size_t start = v.byteOffset + a.byteOffset;
   if (a.count > 0 && start + stride * (a.count - 1) + N * sizeof(float) > b.data.size())
@@ -37,9 +40,14 @@ std::string read_floats(const tinygltf::Model& model, int index,
 }
 
 std::string read_indices(const tinygltf::Model& model, int index, std::vector<int>& out) {
-  const tinygltf::Accessor& a = model.accessors.at(std::size_t(index));
-  const tinygltf::BufferView& v = model.bufferViews.at(std::size_t(a.bufferView));
-  const tinygltf::Buffer& b = model.buffers.at(std::size_t(v.buffer));
+  if (index < 0 || index >= int(model.accessors.size())) return "index accessor out of range";
+  const tinygltf::Accessor& a = model.accessors[std::size_t(index)];
+  if (a.bufferView < 0 || a.bufferView >= int(model.bufferViews.size()))
+    return "index accessor without a buffer view";
+  const tinygltf::BufferView& v = model.bufferViews[std::size_t(a.bufferView)];
+  if (v.buffer < 0 || v.buffer >= int(model.buffers.size()))
+    return "index buffer view names a missing buffer";
+  const tinygltf::Buffer& b = model.buffers[std::size_t(v.buffer)];
   const int size = a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
                    : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
                    : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT   ? 4
@@ -60,7 +68,7 @@ std::string read_indices(const tinygltf::Model& model, int index, std::vector<in
 
 }  // namespace
 
-MeshLoad load_gltf(const std::string& path) {
+static MeshLoad load_gltf_unchecked(const std::string& path) {
   MeshLoad out;
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
@@ -244,6 +252,17 @@ std::string save_gltf(const Mesh& m, const std::vector<Vec4<double>>& tangents,
   if (!writer.WriteGltfSceneToFile(&model, path, true, true, true, binary))
     return path + ": cannot write";
   return {};
+}
+
+MeshLoad load_gltf(const std::string& path) {
+  // A malformed file must give an error, whatever throws underneath (found by the fuzzer).
+  try {
+    return load_gltf_unchecked(path);
+  } catch (const std::exception& e) {
+    MeshLoad out;
+    out.error = path + ": malformed glTF (" + e.what() + ")";
+    return out;
+  }
 }
 
 MeshLoad load_mesh(const std::string& path) {
