@@ -14,13 +14,6 @@ namespace dgtex {
 
 namespace {
 
-template <class S>
-TextureJacobian<S> failed(Status why) {
-  TextureJacobian<S> j;
-  j.status = why;
-  return j;
-}
-
 /// J = p3·scale·(T M)⁻¹, shared by §7.1 and §7.1.1. Edge-on when T M is singular relative to
 /// |T|·|M| (the ray grazes the surface).
 template <class S>
@@ -30,7 +23,7 @@ TextureJacobian<S> invert_screen_tangents(const Mat23<S>& t, const Mat32<S>& m, 
   const S det = tm.determinant();
   const S size = t.row(0).norm() * t.row(1).norm() * m.col(0).norm() * m.col(1).norm();
   if (!(std::abs(det) > S(64) * std::numeric_limits<S>::epsilon() * size))
-    return failed<S>(Status::edge_on);
+    return failed<TextureJacobian<S>>(Status::edge_on);
   TextureJacobian<S> j;
   j.duv_dij = p3 * scale * adjugate(tm) / det;
   j.status = all_finite<S>(j.duv_dij) ? Status::ok : Status::non_finite_result;
@@ -54,30 +47,30 @@ std::optional<Status> screen_matrix(const Mat4<S>& a, const Vec3<S>& x, S& p3, M
 
 template <class S>
 TextureJacobian<S> jacobian_by_tangents(const Mat4<S>& a, const Vec3<S>& x, const Mat23<S>& t) {
-  if (!all_finite<S>(a, x, t)) return failed<S>(Status::non_finite_input);
+  if (!all_finite<S>(a, x, t)) return failed<TextureJacobian<S>>(Status::non_finite_input);
   S p3;
   Mat32<S> m;
-  if (const auto why = screen_matrix(a, x, p3, m)) return failed<S>(*why);
+  if (const auto why = screen_matrix(a, x, p3, m)) return failed<TextureJacobian<S>>(*why);
   return invert_screen_tangents(t, m, p3, Mat2<S>(Mat2<S>::Identity()));  // §7.1
 }
 
 template <class S>
 TextureJacobian<S> jacobian_by_tangents_separated(const Mat4<S>& a_prime, const Mat4<S>& d,
                                                   const Vec3<S>& x, const Mat23<S>& t) {
-  if (!all_finite<S>(a_prime, d, x, t)) return failed<S>(Status::non_finite_input);
-  if (!(d(0, 0) != S(0) && d(1, 1) != S(0))) return failed<S>(Status::singular);
+  if (!all_finite<S>(a_prime, d, x, t)) return failed<TextureJacobian<S>>(Status::non_finite_input);
+  if (!(d(0, 0) != S(0) && d(1, 1) != S(0))) return failed<TextureJacobian<S>>(Status::singular);
   S p3;  // p3 = [x 1]·A′_{:,3}, unchanged by D
   Mat32<S> m;
-  if (const auto why = screen_matrix(a_prime, x, p3, m)) return failed<S>(*why);
+  if (const auto why = screen_matrix(a_prime, x, p3, m)) return failed<TextureJacobian<S>>(*why);
   const Mat2<S> scale = Eigen::Matrix<S, 2, 1>(1 / d(0, 0), 1 / d(1, 1)).asDiagonal();
   return invert_screen_tangents(t, m, p3, scale);  // §7.1.1: the ⁻¹ covers (T M_kl) only
 }
 
 template <class S>
 TextureJacobian<S> jacobian_from_projective_map(const Mat3<S>& m, Vec2<S> ij) {
-  if (!all_finite<S>(m, ij)) return failed<S>(Status::non_finite_input);
+  if (!all_finite<S>(m, ij)) return failed<TextureJacobian<S>>(Status::non_finite_input);
   const auto p = apply_projective<2, 2>(m, ij);  // §7.2 is §10.4 with n = m = 2
-  if (!p.valid()) return failed<S>(p.status);
+  if (!p.valid()) return failed<TextureJacobian<S>>(p.status);
   TextureJacobian<S> j;
   j.duv_dij = p.jacobian;
   j.status = Status::ok;
@@ -86,9 +79,9 @@ TextureJacobian<S> jacobian_from_projective_map(const Mat3<S>& m, Vec2<S> ij) {
 
 template <class S>
 TextureJacobian<S> jacobian_mild_perspective_approximation(const Mat3<S>& m, Vec2<S> ij) {
-  if (!all_finite<S>(m, ij)) return failed<S>(Status::non_finite_input);
+  if (!all_finite<S>(m, ij)) return failed<TextureJacobian<S>>(Status::non_finite_input);
   const S w = Vec3<S>(ij(0), ij(1), S(1)).dot(m.col(2));
-  if (!(std::abs(w) > S(0))) return failed<S>(Status::at_infinity);
+  if (!(std::abs(w) > S(0))) return failed<TextureJacobian<S>>(Status::at_infinity);
   TextureJacobian<S> j;
   j.duv_dij = m.template block<2, 2>(0, 0) / w;
   j.status = Status::ok;
@@ -142,11 +135,12 @@ std::vector<TextureJacobian<S>> jacobians_from_correspondences(
       if (sine >= 0.1) break;
     }
     if (second == pts.size()) {
-      out[k] = failed<S>(Status::singular);
+      out[k] = failed<TextureJacobian<S>>(Status::singular);
       continue;
     }
     const auto m = projective_map_from_correspondences<S>({pts[k], pts[first], pts[second]});
-    out[k] = m ? jacobian_from_projective_map(*m, pts[k].ij) : failed<S>(Status::singular);
+    out[k] = m ? jacobian_from_projective_map(*m, pts[k].ij)
+               : failed<TextureJacobian<S>>(Status::singular);
   }
   return out;
 }
@@ -176,12 +170,12 @@ Mat23<S> slide_onto_surface(const Mat23<S>& x, const Vec3<S>& d, const Vec3<S>& 
 
 template <class S>
 TextureJacobian<S> jacobian_from_surface_differentials(const Mat23<S>& xh, const Mat23<S>& t) {
-  if (!all_finite<S>(xh, t)) return failed<S>(Status::non_finite_input);
+  if (!all_finite<S>(xh, t)) return failed<TextureJacobian<S>>(Status::non_finite_input);
   const Vec3<S> cross = t.row(0).cross(t.row(1));
   const S det_g = cross.squaredNorm();  // Lagrange
   if (!(det_g > S(64) * std::numeric_limits<S>::epsilon() * t.row(0).squaredNorm() *
                     t.row(1).squaredNorm()))
-    return failed<S>(Status::degenerate_tangents);
+    return failed<TextureJacobian<S>>(Status::degenerate_tangents);
   const Mat2<S> g = t * t.transpose();
   TextureJacobian<S> j;
   j.duv_dij = xh * t.transpose() * adjugate(g) / det_g;  // §8: J = X_h Tᵀ G⁻¹
@@ -193,14 +187,14 @@ TextureJacobian<S> jacobian_from_surface_differentials(const Mat23<S>& xh, const
 template <class S>
 TextureJacobian<S> jacobian_by_slide(const Camera<S>& camera, const Vec3<S>& x, const Vec3<S>& n,
                                      const Mat23<S>& t) {
-  if (!all_finite<S>(x, n, t)) return failed<S>(Status::non_finite_input);
+  if (!all_finite<S>(x, n, t)) return failed<TextureJacobian<S>>(Status::non_finite_input);
   const S l = x.homogeneous().dot(camera.screen_from_world.col(3));
-  if (!(std::abs(l) > S(0))) return failed<S>(Status::at_infinity);
-  if (l < S(0)) return failed<S>(Status::behind_eye);
+  if (!(std::abs(l) > S(0))) return failed<TextureJacobian<S>>(Status::at_infinity);
+  if (l < S(0)) return failed<TextureJacobian<S>>(Status::behind_eye);
   const ScreenTangents<S> st = screen_tangents(camera, x);
   bool ok = false;
   const Mat23<S> xh = slide_onto_surface(st.tij, st.tk, n, &ok);  // t_i′ = t_i + α t_k
-  if (!ok) return failed<S>(Status::edge_on);
+  if (!ok) return failed<TextureJacobian<S>>(Status::edge_on);
   return jacobian_from_surface_differentials(xh, t);
 }
 

@@ -9,13 +9,6 @@ namespace dgtex {
 
 namespace {
 
-template <class S>
-MapSample<S> failed(Status why) {
-  MapSample<S> m;
-  m.status = why;
-  return m;
-}
-
 /// u = ½ + atan2(y, x)/(2π) and its gradient (0 along z). Requires ρ² > 0.
 template <class S>
 void longitude(const Vec3<S>& x, S rho2, MapSample<S>& m) {
@@ -36,7 +29,7 @@ bool on_axis(const Vec3<S>& x, S rho2) {
 
 template <class S>
 MapSample<S> planar_map(const Vec3<S>& x) {
-  if (!x.allFinite()) return failed<S>(Status::non_finite_input);
+  if (!x.allFinite()) return failed<MapSample<S>>(Status::non_finite_input);
   MapSample<S> m;
   m.uv = Vec2<S>(x(0) / 2 + S(0.5), x(1) / 2 + S(0.5));  // §11.5
   m.duv_dxyz(0, 0) = S(0.5);
@@ -46,9 +39,9 @@ MapSample<S> planar_map(const Vec3<S>& x) {
 
 template <class S>
 MapSample<S> cylindrical_map(const Vec3<S>& x) {
-  if (!x.allFinite()) return failed<S>(Status::non_finite_input);
+  if (!x.allFinite()) return failed<MapSample<S>>(Status::non_finite_input);
   const S rho2 = x(0) * x(0) + x(1) * x(1);
-  if (on_axis(x, rho2)) return failed<S>(Status::pole);
+  if (on_axis(x, rho2)) return failed<MapSample<S>>(Status::pole);
   MapSample<S> m;  // §11.2
   longitude(x, rho2, m);
   m.uv(1) = x(2) / 2 + S(0.5);
@@ -58,9 +51,9 @@ MapSample<S> cylindrical_map(const Vec3<S>& x) {
 
 template <class S>
 MapSample<S> spherical_map(const Vec3<S>& x) {
-  if (!x.allFinite()) return failed<S>(Status::non_finite_input);
+  if (!x.allFinite()) return failed<MapSample<S>>(Status::non_finite_input);
   const S rho2 = x(0) * x(0) + x(1) * x(1);
-  if (on_axis(x, rho2)) return failed<S>(Status::pole);
+  if (on_axis(x, rho2)) return failed<MapSample<S>>(Status::pole);
   MapSample<S> m;  // §11.3, with the corrected +atan2 for the latitude
   longitude(x, rho2, m);
   const S rho = std::sqrt(rho2), r2 = rho2 + x(2) * x(2), pi = std::numbers::pi_v<S>;
@@ -73,12 +66,12 @@ MapSample<S> spherical_map(const Vec3<S>& x) {
 
 template <class S>
 MapSample<S> cube_map(const Vec3<S>& x) {
-  if (!x.allFinite()) return failed<S>(Status::non_finite_input);
+  if (!x.allFinite()) return failed<MapSample<S>>(Status::non_finite_input);
   int axis = 0;
   for (int k = 1; k < 3; ++k)
     if (std::abs(x(k)) > std::abs(x(axis))) axis = k;
   const S ma = std::abs(x(axis));
-  if (!(ma > S(0))) return failed<S>(Status::pole);
+  if (!(ma > S(0))) return failed<MapSample<S>>(Status::pole);
   const bool positive = x(axis) > S(0);
   // OpenGL's table: (sc, tc) = (s_sign·x[s_axis], t_sign·x[t_axis]) per face.
   struct Face {

@@ -7,13 +7,6 @@ namespace dgtex {
 
 namespace {
 
-template <class S>
-RayDifferentials<S> failed(Status why) {
-  RayDifferentials<S> r;
-  r.status = why;
-  return r;
-}
-
 /// The slid X_h, Dn = X_h W and ∂(d·n) shared by reflection and refraction.
 template <class S>
 struct AtSurface {
@@ -35,7 +28,7 @@ AtSurface<S> at_surface(const RayDifferentials<S>& r, const Interface<S>& s) {
 template <class S>
 RayDifferentials<S> finish(RayDifferentials<S> out) {
   if (!all_finite<S>(out.origin, out.direction, out.dorigin_dij, out.ddirection_dij))
-    return failed<S>(Status::non_finite_result);
+    return failed<RayDifferentials<S>>(Status::non_finite_result);
   out.status = Status::ok;
   return out;
 }
@@ -52,10 +45,10 @@ RayDifferentials<S> advance(const RayDifferentials<S>& r, S t) {
 
 template <class S>
 RayDifferentials<S> reflect(const RayDifferentials<S>& r, const Interface<S>& s) {
-  if (!r.valid()) return failed<S>(r.status);
-  if (!s.valid()) return failed<S>(s.status);
+  if (!r.valid()) return failed<RayDifferentials<S>>(r.status);
+  if (!s.valid()) return failed<RayDifferentials<S>>(s.status);
   const AtSurface<S> a = at_surface(r, s);
-  if (!a.ok) return failed<S>(Status::edge_on);
+  if (!a.ok) return failed<RayDifferentials<S>>(Status::edge_on);
   const S dn = r.direction.dot(s.normal);
   RayDifferentials<S> out;
   out.origin = s.position;
@@ -67,12 +60,12 @@ RayDifferentials<S> reflect(const RayDifferentials<S>& r, const Interface<S>& s)
 
 template <class S>
 RayDifferentials<S> refract(const RayDifferentials<S>& r, const Interface<S>& s, S eta_i, S eta_t) {
-  if (!r.valid()) return failed<S>(r.status);
-  if (!s.valid()) return failed<S>(s.status);
+  if (!r.valid()) return failed<RayDifferentials<S>>(r.status);
+  if (!s.valid()) return failed<RayDifferentials<S>>(s.status);
   const Refraction<S> t = refract_direction(r.direction, s.normal, eta_i, eta_t);
-  if (!t.valid) return failed<S>(Status::total_internal_reflection);
+  if (!t.valid) return failed<RayDifferentials<S>>(Status::total_internal_reflection);
   const AtSurface<S> a = at_surface(r, s);
-  if (!a.ok || !(t.cos_t > S(0))) return failed<S>(Status::edge_on);
+  if (!a.ok || !(t.cos_t > S(0))) return failed<RayDifferentials<S>>(Status::edge_on);
   const S dn = r.direction.dot(s.normal);
   const Eigen::Matrix<S, 2, 1> dgamma = -(t.mu + t.mu * t.mu * dn / t.cos_t) * a.d_dot_n;
   RayDifferentials<S> out;

@@ -12,13 +12,6 @@ namespace dgtex {
 namespace {
 
 template <class S>
-Wavefront<S> failed(Status why) {
-  Wavefront<S> w;
-  w.status = why;
-  return w;
-}
-
-template <class S>
 Mat2<S> symmetric(const Mat2<S>& m) {
   return (m + m.transpose()) / 2;
 }
@@ -51,7 +44,7 @@ CommonFrame<S> common_frame(const Wavefront<S>& w, const Interface<S>& s) {
 template <class S>
 Wavefront<S> finish(Wavefront<S> w) {
   if (!all_finite<S>(w.position, w.direction, w.e1, w.e2, w.q))
-    return failed<S>(Status::non_finite_result);
+    return failed<Wavefront<S>>(Status::non_finite_result);
   w.status = Status::ok;
   return w;
 }
@@ -61,7 +54,7 @@ Wavefront<S> finish(Wavefront<S> w) {
 template <class S>
 Wavefront<S> wavefront_from_differentials(const RayDifferentials<S>& r) {
   const WavefrontCurvature<S> c = wavefront_curvature(r);
-  if (!c.valid()) return failed<S>(c.status);
+  if (!c.valid()) return failed<Wavefront<S>>(c.status);
   Wavefront<S> w;
   w.position = r.origin;
   w.direction = r.direction;
@@ -73,13 +66,13 @@ Wavefront<S> wavefront_from_differentials(const RayDifferentials<S>& r) {
 
 template <class S>
 Wavefront<S> transfer(const Wavefront<S>& w, S distance) {
-  if (!w.valid()) return failed<S>(w.status);
+  if (!w.valid()) return failed<Wavefront<S>>(w.status);
   const Mat2<S> m = Mat2<S>::Identity() - distance * w.q;
   // A focus: I − dQ singular (to rounding, relative to its terms).
   const S det = m.determinant();
   const S scale = std::max(S(1), std::abs(distance) * w.q.norm());
   if (!(std::abs(det) > S(64) * std::numeric_limits<S>::epsilon() * scale * scale))
-    return failed<S>(Status::focus);
+    return failed<Wavefront<S>>(Status::focus);
   Wavefront<S> out = w;
   out.position = w.position + distance * w.direction;
   out.q = symmetric<S>(Mat2<S>(w.q * adjugate(m) / det));  // Q (I − dQ)⁻¹
@@ -88,10 +81,11 @@ Wavefront<S> transfer(const Wavefront<S>& w, S distance) {
 
 template <class S>
 Wavefront<S> reflect(const Wavefront<S>& w, const Interface<S>& s) {
-  if (!w.valid()) return failed<S>(w.status);
-  if (!s.valid()) return failed<S>(s.status);
+  if (!w.valid()) return failed<Wavefront<S>>(w.status);
+  if (!s.valid()) return failed<Wavefront<S>>(s.status);
   const S cos_i = -w.direction.dot(s.normal);
-  if (!(cos_i > S(64) * std::numeric_limits<S>::epsilon())) return failed<S>(Status::edge_on);
+  if (!(cos_i > S(64) * std::numeric_limits<S>::epsilon()))
+    return failed<Wavefront<S>>(Status::edge_on);
   const CommonFrame<S> f = common_frame(w, s);
   const Mat2<S> ci = Eigen::Matrix<S, 2, 1>(S(1), cos_i).asDiagonal();
   const Mat2<S> cr_inv = Eigen::Matrix<S, 2, 1>(S(1), S(-1) / cos_i).asDiagonal();
@@ -106,12 +100,12 @@ Wavefront<S> reflect(const Wavefront<S>& w, const Interface<S>& s) {
 
 template <class S>
 Wavefront<S> refract(const Wavefront<S>& w, const Interface<S>& s, S eta_i, S eta_t) {
-  if (!w.valid()) return failed<S>(w.status);
-  if (!s.valid()) return failed<S>(s.status);
+  if (!w.valid()) return failed<Wavefront<S>>(w.status);
+  if (!s.valid()) return failed<Wavefront<S>>(s.status);
   const Refraction<S> t = refract_direction(w.direction, s.normal, eta_i, eta_t);
-  if (!t.valid) return failed<S>(Status::total_internal_reflection);
+  if (!t.valid) return failed<Wavefront<S>>(Status::total_internal_reflection);
   if (!(t.cos_i > S(64) * std::numeric_limits<S>::epsilon() && t.cos_t > S(0)))
-    return failed<S>(Status::edge_on);
+    return failed<Wavefront<S>>(Status::edge_on);
   const CommonFrame<S> f = common_frame(w, s);
   const Mat2<S> ci = Eigen::Matrix<S, 2, 1>(S(1), t.cos_i).asDiagonal();
   const Mat2<S> ct_inv = Eigen::Matrix<S, 2, 1>(S(1), S(1) / t.cos_t).asDiagonal();

@@ -26,4 +26,12 @@ enum class Status {
 /// A short English phrase for messages and JSON ("degenerate tangents", ...).
 std::string_view to_string(Status s);
 
+/// A default (zero) result that carries `why`: how every kernel reports a failure.
+template <class Result>
+Result failed(Status why) {
+  Result r;
+  r.status = why;
+  return r;
+}
+
 }  // namespace dgtex
