@@ -50,7 +50,7 @@ endif()
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/dgtex DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS dgtex EXPORT dgtexTargets
+install(TARGETS dgtex dgtex_render EXPORT dgtexTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

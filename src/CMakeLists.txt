@@ -31,3 +31,21 @@ target_link_libraries(dgtex PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:dgtex
                       TinyGLTF::TinyGLTF)
 target_compile_features(dgtex PUBLIC cxx_std_20)
 set_target_properties(dgtex PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The renderer: Embree 3 for meshes, oneTBB for tiles, nlohmann-json for scene files. A
+# separate library so that users who only want the differential geometry do not need them.
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+add_library(dgtex_render
+  render/default_scene.cpp
+  render/json_positions.cpp
+  render/renderer.cpp
+  render/scene_json.cpp
+  render/world.cpp
+)
+add_library(dgtex::render ALIAS dgtex_render)
+target_link_libraries(dgtex_render PUBLIC dgtex TBB::tbb
+                      PRIVATE $<BUILD_INTERFACE:dgtex_warnings> embree
+                      nlohmann_json::nlohmann_json)
+set_target_properties(dgtex_render PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME render)

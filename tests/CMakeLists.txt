@@ -56,3 +56,7 @@ dgtex_test(texture_test
   texture/solid_texture_test.cpp)
 dgtex_test(mesh_test
   mesh/mesh_test.cpp)
+dgtex_test(render_test
+  render/scene_json_test.cpp)
+target_link_libraries(render_test PRIVATE dgtex::render)
+target_compile_definitions(render_test PRIVATE DGTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -2,8 +2,10 @@
 
 #include <tiny_obj_loader.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <tuple>
@@ -17,6 +19,9 @@ std::string validate(const Mesh& m) {
            " vertices";
   if (!m.uvs.empty() && m.uvs.size() != m.positions.size())
     return "uvs: " + std::to_string(m.uvs.size()) + " for " + std::to_string(n) + " vertices";
+  if (!m.face_materials.empty() && m.face_materials.size() != m.triangles.size())
+    return "face materials: " + std::to_string(m.face_materials.size()) + " for " +
+           std::to_string(m.triangles.size()) + " faces";
   for (int v = 0; v < n; ++v) {
     if (!m.positions[v].allFinite()) return "vertex " + std::to_string(v) + ": non-finite position";
     if (!m.normals.empty() && !m.normals[v].allFinite())
@@ -104,10 +109,23 @@ MeshLoad load_obj(const std::string& path) {
   Mesh& m = out.mesh;
   std::map<std::tuple<int, int, int>, int> unique;  // (v, vn, vt) → vertex
   bool has_normals = true, has_uvs = true;
+  const std::vector<tinyobj::material_t>& materials = reader.GetMaterials();
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  for (const tinyobj::material_t& mt : materials) {
+    std::string tex = mt.diffuse_texname;
+    std::replace(tex.begin(), tex.end(), '\\', '/');  // MilkShape and others write .\x.jpg
+    m.materials.push_back(
+        {mt.name, tex.empty() ? std::string() : (dir / tex).lexically_normal().string()});
+  }
   int face = 0;
   for (const tinyobj::shape_t& shape : reader.GetShapes()) {
     const auto& idx = shape.mesh.indices;
     for (std::size_t k = 0; k + 2 < idx.size(); k += 3, ++face) {
+      if (!materials.empty()) {
+        const std::size_t f = k / 3;
+        const int id = f < shape.mesh.material_ids.size() ? shape.mesh.material_ids[f] : -1;
+        m.face_materials.push_back(id >= 0 && id < int(materials.size()) ? id : -1);
+      }
       std::array<int, 3> tri;
       for (int c = 0; c < 3; ++c) {
         const tinyobj::index_t& i = idx[k + c];
@@ -149,9 +167,18 @@ MeshLoad load_obj(const std::string& path) {
     if (len > 0) n /= len;
   }
   // Faces with a repeated vertex (degenerate polygons in the file) are dropped, not fatal.
-  std::erase_if(m.triangles, [](const std::array<int, 3>& t) {
-    return t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
-  });
+  {
+    std::size_t kept = 0;
+    for (std::size_t f = 0; f < m.triangles.size(); ++f) {
+      const auto& t = m.triangles[f];
+      if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+      m.triangles[kept] = t;
+      if (!m.face_materials.empty()) m.face_materials[kept] = m.face_materials[f];
+      ++kept;
+    }
+    m.triangles.resize(kept);
+    if (!m.face_materials.empty()) m.face_materials.resize(kept);
+  }
   if (const std::string e = validate(m); !e.empty()) out.error = path + ": " + e;
   if (!out.ok()) return out;
   // Missing or zero normals: the area-weighted face normals.

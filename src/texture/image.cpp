@@ -74,6 +74,11 @@ std::string save_image(const Image& im, const std::string& path) {
   const bool encode = !(path.ends_with(".exr") || path.ends_with(".hdr"));
   OIIO::ImageSpec spec(im.width, im.height, im.channels,
                        encode ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+  if (!im.channel_names.empty()) {
+    if (int(im.channel_names.size()) != im.channels) return path + ": channel names do not match";
+    spec.channelnames = im.channel_names;
+    spec.alpha_channel = -1;
+  }
   std::vector<float> data = im.texels;
   if (encode) {
     const int colour = im.channels == 2 || im.channels == 4 ? im.channels - 1 : im.channels;

@@ -1,13 +1,14 @@
 // dgtex — the command line. Exit codes: 0 ok, 1 bad input, 2 usage.
 //
-// With no subcommand it runs its main job; until the renderer exists, that is
-// `dgtex neighborhood` of the built-in torus.
+// With no subcommand it runs its main job: `dgtex render` of the built-in scene, written to
+// dgtex-render.png (the path is printed).
 #include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "curvature_command.hpp"
 #include "footprint_command.hpp"
 #include "neighborhood_command.hpp"
+#include "render_command.hpp"
 #include "tangents_command.hpp"
 
 int main(int argc, char** argv) {
@@ -21,6 +22,8 @@ int main(int argc, char** argv) {
   CLI::App* tangents_cmd = dgtex::cli::add_tangents_command(app, tangents);
   dgtex::cli::CurvatureOptions curvature;
   CLI::App* curvature_cmd = dgtex::cli::add_curvature_command(app, curvature);
+  dgtex::cli::RenderOptions render;
+  dgtex::cli::add_render_command(app, render);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -30,7 +33,6 @@ int main(int argc, char** argv) {
   if (*footprint_cmd) return dgtex::cli::run_footprint(footprint);
   if (*tangents_cmd) return dgtex::cli::run_tangents(tangents);
   if (*curvature_cmd) return dgtex::cli::run_curvature(curvature);
-  if (*neighborhood_cmd || app.get_subcommands().empty())
-    return dgtex::cli::run_neighborhood(neighborhood);
-  return 0;
+  if (*neighborhood_cmd) return dgtex::cli::run_neighborhood(neighborhood);
+  return dgtex::cli::run_render(render);  // `dgtex render`, and the default job
 }

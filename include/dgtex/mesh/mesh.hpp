@@ -20,6 +20,15 @@ struct Mesh {
   /// Tangents stored in the source file (glTF TANGENT: unit xyz and the bitangent sign w in
   /// glTF's t-down UV convention), for comparison; empty otherwise.
   std::vector<Vec4<double>> file_tangents;
+  /// Materials named by the file (OBJ: its MTL library), with the diffuse texture's path
+  /// resolved against the file's directory (empty if none); and per triangle the index into
+  /// `materials`, or −1. Both empty when the file names no materials.
+  struct Material {
+    std::string name;
+    std::string diffuse_texture;
+  };
+  std::vector<Material> materials;
+  std::vector<int> face_materials;
 
   std::size_t vertex_count() const { return positions.size(); }
 };

@@ -15,6 +15,8 @@ struct Image {
   int height = 0;
   int channels = 0;
   std::vector<float> texels;  ///< row-major, row 0 at the top, channels interleaved
+  /// Names written by save_image (e.g. EXR layers "uv.u"); empty: the format's defaults.
+  std::vector<std::string> channel_names;
 
   float& at(int x, int y, int c) { return texels[(std::size_t(y) * width + x) * channels + c]; }
   float at(int x, int y, int c) const {

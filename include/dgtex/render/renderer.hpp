@@ -1,0 +1,58 @@
+// The renderer: a multithreaded (oneTBB, 16×16 tiles) ray tracer over a World, whose every
+// texture lookup is filtered over the pixel's true footprint (seed §7–§8, §12).
+//
+// Per pixel sample: the camera's ray differentials (§6) are followed through mirror
+// reflections and glass refractions (§12, Igehy's ray differentials with the surface's W);
+// at the first diffuse surface they are slid onto its tangent plane and J = ∂(u,v)/∂(i,j)
+// (§8) drives the texture filter. With --spp N the sample grid is ⌈√N⌉² stratified points
+// (jittered when N > 1, the pixel centre when N = 1) and each sample's differentials are
+// scaled to its sub-pixel, so that a supersampled render is a box-filtered reference of the
+// same scene.
+//
+// Shading: diffuse = albedo·(ambient + Σ lights E·max(0, n·l)·visibility) with hard shadows
+// (every object, glass included, casts them); a light's intensity is the radiance of a white
+// surface facing it. Mirror: tint × the reflected radiance. Glass: exact dielectric Fresnel
+// between the reflected and refracted rays (outside index 1), total internal reflection
+// inside. Bump maps (the filtered height's derivative, Blinn 1978) and tangent-space normal
+// maps perturb the shading normal through the hit's tangent frame (meshes: §2 tangents).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "dgtex/render/world.hpp"
+#include "dgtex/texture/image.hpp"
+
+namespace dgtex::render {
+
+/// Arbitrary output variables, written as named EXR channels. Each is taken at the pixel
+/// centre; uv, jacobian, sigma and lod at the first diffuse surface along the specular path
+/// (through mirrors and the refracted branch of glass) — the values its texture filter used,
+/// in that texture's coordinates; normal, depth and curvature at the first hit.
+enum class Aov { uv, jacobian, sigma, lod, normal, depth, curvature };
+
+/// Parses "uv", "jacobian", "sigma", "lod", "normal", "depth", "curvature".
+std::optional<Aov> parse_aov(std::string_view name);
+/// The EXR channel names of one AOV (e.g. jacobian: jacobian.dudi, .dvdi, .dudj, .dvdj).
+std::vector<std::string> aov_channels(Aov aov);
+
+struct RenderSettings {
+  int threads = 0;        ///< 0: all cores
+  bool progress = false;  ///< a progress bar on stderr once a render passes a second
+  std::vector<Aov> aovs;
+};
+
+struct Frame {
+  Image color;  ///< linear RGB
+  Image aovs;   ///< the requested AOVs' channels (named), same size; empty if none
+  double seconds = 0;
+};
+
+/// Renders the world's scene (its camera, render settings and filter).
+Frame render(const World& world, const RenderSettings& settings = {});
+
+/// Writes colour (and AOVs, as extra named channels) to `path`: .exr keeps linear floats and
+/// every channel; other formats get 8-bit sRGB colour only. Returns an error, or empty.
+std::string save_frame(const Frame& frame, const std::string& path);
+
+}  // namespace dgtex::render

@@ -1,0 +1,85 @@
+#include "json_positions.hpp"
+
+#include <vector>
+
+namespace dgtex::render::detail {
+
+TextPosition JsonPositions::at(std::string_view text, std::size_t offset) {
+  TextPosition p;
+  offset = std::min(offset, text.size());
+  for (std::size_t k = 0; k < offset; ++k) {
+    if (text[k] == '\n') {
+      ++p.line;
+      p.column = 1;
+    } else {
+      ++p.column;
+    }
+  }
+  return p;
+}
+
+TextPosition JsonPositions::find(std::string path, std::string_view text) const {
+  while (true) {
+    if (auto it = offsets_.find(path); it != offsets_.end()) return at(text, it->second);
+    const std::size_t cut = path.find_last_of(".[");
+    if (cut == std::string::npos || cut == 0) return {};
+    path.resize(cut);
+  }
+}
+
+nlohmann::json parse_with_positions(std::string_view text, JsonPositions& positions) {
+  struct Frame {
+    bool array = false;
+    int index = 0;    // arrays: the next element
+    std::string key;  // objects: the current member
+    std::string path;
+  };
+  std::vector<Frame> stack;
+  std::size_t consumed = 0;
+  const auto child_path = [&]() {
+    const Frame& f = stack.back();
+    if (f.array) return f.path + "[" + std::to_string(f.index) + "]";
+    return f.path.empty() ? f.key : f.path + "." + f.key;
+  };
+  using Event = nlohmann::json::parse_event_t;
+  const nlohmann::json::parser_callback_t callback = [&](int, Event event, nlohmann::json& parsed) {
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start: {
+        std::string path;
+        if (!stack.empty()) {
+          path = child_path();
+          if (stack.back().array) positions.record(path, consumed - 1);  // at the bracket
+        }
+        stack.push_back(Frame{event == Event::array_start, 0, {}, path});
+        break;
+      }
+      case Event::object_end:
+      case Event::array_end:
+        stack.pop_back();
+        if (!stack.empty() && stack.back().array) ++stack.back().index;
+        break;
+      case Event::key: {
+        Frame& f = stack.back();
+        f.key = parsed.get<std::string>();
+        // The key's closing quote was just read: step back over the key to its opening quote
+        // (exact unless the key has escapes).
+        const std::size_t length = f.key.size() + 2;
+        positions.record(child_path(), consumed >= length ? consumed - length : 0);
+        break;
+      }
+      case Event::value:
+        if (!stack.empty() && stack.back().array) {
+          positions.record(child_path(), consumed);
+          ++stack.back().index;
+        }
+        break;
+    }
+    return true;
+  };
+  const CountingIterator first(text.data(), text.data(), &consumed);
+  const CountingIterator last(text.data() + text.size(), text.data(), &consumed);
+  return nlohmann::json::parse(first, last, callback);
+}
+
+}  // namespace dgtex::render::detail

@@ -1,0 +1,69 @@
+// Private: nlohmann-json parsing that also records where each key and array element is in the
+// text, so that scene errors found *after* parsing (a wrong type, an unknown key) can still say
+// file:line:column. nlohmann-json 3.11 keeps no positions, so the text is fed through an
+// iterator that counts the characters the parser has consumed, and the parser's callback
+// reads that count at each key and element. The parsing itself is entirely nlohmann's.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <iterator>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+
+namespace dgtex::render::detail {
+
+struct TextPosition {
+  int line = 1;
+  int column = 1;
+};
+
+/// Paths are written as in error messages: `objects[2].material`, `camera.eye[1]`.
+class JsonPositions {
+ public:
+  void record(const std::string& path, std::size_t offset) { offsets_.emplace(path, offset); }
+  /// The position of `path`, or of its nearest recorded ancestor (the root: 1:1).
+  TextPosition find(std::string path, std::string_view text) const;
+  static TextPosition at(std::string_view text, std::size_t offset);
+
+ private:
+  std::unordered_map<std::string, std::size_t> offsets_;
+};
+
+/// A char iterator that publishes how far the parser has read.
+class CountingIterator {
+ public:
+  using iterator_category = std::forward_iterator_tag;
+  using value_type = char;
+  using difference_type = std::ptrdiff_t;
+  using pointer = const char*;
+  using reference = const char&;
+
+  CountingIterator() = default;
+  CountingIterator(const char* p, const char* base, std::size_t* consumed)
+      : p_(p), base_(base), consumed_(consumed) {}
+  reference operator*() const { return *p_; }
+  CountingIterator& operator++() {
+    ++p_;
+    *consumed_ = std::size_t(p_ - base_);
+    return *this;
+  }
+  CountingIterator operator++(int) {
+    CountingIterator old = *this;
+    ++*this;
+    return old;
+  }
+  bool operator==(const CountingIterator& o) const { return p_ == o.p_; }
+
+ private:
+  const char* p_ = nullptr;
+  const char* base_ = nullptr;
+  std::size_t* consumed_ = nullptr;
+};
+
+/// Parses `text` (throws nlohmann::json::parse_error) and fills `positions`.
+nlohmann::json parse_with_positions(std::string_view text, JsonPositions& positions);
+
+}  // namespace dgtex::render::detail

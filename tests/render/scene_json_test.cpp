@@ -1,0 +1,164 @@
+// Scene files: every error names file:line:column and the element; unknown keys are errors.
+#include "dgtex/render/scene_json.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace dgtex::render {
+namespace {
+
+/// "source:line:column: " of the first occurrence of `needle` in `text`.
+std::string position_of(const std::string& text, const std::string& needle,
+                        const std::string& source = "t.json") {
+  const std::size_t at = text.find(needle);
+  EXPECT_NE(at, std::string::npos) << needle;
+  int line = 1, column = 1;
+  for (std::size_t k = 0; k < at; ++k)
+    text[k] == '\n' ? (++line, column = 1) : ++column;
+  return source + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
+}
+
+const std::string minimal = R"({
+  "materials": {"m": {"type": "diffuse"}},
+  "objects": [{"type": "sphere", "material": "m"}]
+})";
+
+TEST(SceneJson, MinimalSceneParsesWithDefaults) {
+  const SceneParse p = parse_scene(minimal, "t.json");
+  ASSERT_TRUE(p.ok()) << p.error;
+  ASSERT_EQ(p.scene.objects.size(), 1u);
+  EXPECT_EQ(p.scene.objects[0].kind, ObjectDesc::Kind::sphere);
+  EXPECT_EQ(p.scene.objects[0].material, 0);
+  EXPECT_EQ(p.scene.camera.width, 640);
+  EXPECT_EQ(p.scene.render.filter.filter, Filter::ewa);
+  EXPECT_TRUE(p.scene.lights.empty());
+}
+
+TEST(SceneJson, DefaultSceneParses) {
+  const SceneParse p = default_scene();
+  ASSERT_TRUE(p.ok()) << p.error;
+  EXPECT_EQ(p.scene.objects.size(), 6u);
+  EXPECT_EQ(p.scene.textures.size(), 3u);
+  EXPECT_EQ(p.scene.camera.width, 1280);
+  EXPECT_EQ(p.scene.camera.height, 720);
+}
+
+TEST(SceneJson, SyntaxErrorsGiveLineAndColumn) {
+  const std::string text =
+      "{\n  \"objects\": [\n    {\"type\": \"sphere\" \"material\": \"m\"}\n  ]\n}";
+  const SceneParse p = parse_scene(text, "t.json");
+  ASSERT_FALSE(p.ok());
+  // The parser stops on the second string, where a ',' or '}' was expected: line 3, a column
+  // within that token (nlohmann reports the token's last character).
+  const std::string start = position_of(text, "\"material\"");  // "t.json:3:23: "
+  EXPECT_EQ(p.error.rfind("t.json:3:", 0), 0u) << p.error;
+  const int column = std::stoi(p.error.substr(9)), first = std::stoi(start.substr(9));
+  EXPECT_GE(column, first) << p.error;
+  EXPECT_LE(column, first + 10) << p.error;
+  EXPECT_NE(p.error.find("syntax error"), std::string::npos) << p.error;
+}
+
+TEST(SceneJson, UnknownKeysAreErrorsAtTheirPosition) {
+  const std::string text = R"({
+  "camera": {"eye": [0, 0, 5],
+             "eyes": [0, 0, 4]},
+  "materials": {"m": {"type": "diffuse"}},
+  "objects": [{"type": "sphere", "material": "m"}]
+})";
+  const SceneParse p = parse_scene(text, "t.json");
+  ASSERT_FALSE(p.ok());
+  EXPECT_EQ(p.error.rfind(position_of(text, "\"eyes\"") + "camera.eyes: unknown key", 0), 0u)
+      << p.error;
+  EXPECT_NE(p.error.find("expected one of"), std::string::npos) << p.error;
+}
+
+TEST(SceneJson, WrongValuesNameTheElementAndWhatWasExpected) {
+  struct Case {
+    std::string text, needle, message;
+  };
+  const std::string m = R"("materials": {"m": {"type": "diffuse"}}, )";
+  const std::vector<Case> cases = {
+      {"{" + m + "\"objects\": [{\"type\": \"sphere\", \"material\": \"m\",\n \"radius\": -1}]}",
+       "\"radius\"", "objects[0].radius: expected a number in (0, inf], got -1"},
+      {"{" + m + "\"objects\": [], \"camera\": {\"width\": \"wide\"}}", "\"width\"",
+       "camera.width: expected an integer in [1, 16384], got \"wide\""},
+      {"{" + m + "\"objects\": [{\"type\": \"torus\", \"material\": \"m\"}]}",
+       "\"type\": \"torus\"",
+       "objects[0].type: expected one of plane, sphere, cylinder, mesh; got \"torus\""},
+      {"{" + m + "\"objects\": [{\"type\": \"sphere\", \"material\": \"glass\"}]}",
+       "\"material\": \"glass\"", "objects[0].material: no material named \"glass\""},
+      {"{\"materials\": {\"m\": {\"texture\": \"wood\"}}, \"objects\": []}", "\"texture\"",
+       "materials.m.texture: no texture named \"wood\""},
+      {"{" + m +
+           "\"objects\": [{\"type\": \"sphere\", \"material\": \"m\", "
+           "\"transform\": {\"scale\": [1, 0, 1]}}]}",
+       "\"scale\"", "objects[0].transform.scale: scale factors must be non-zero"},
+      {"{" + m + "\"objects\": [], \"camera\": {\"eye\": [0, 0, 1, 2]}}", "\"eye\"",
+       "camera.eye: expected an array of 3 numbers, got [0,0,1,2]"},
+      {"{" + m + "\"objects\": [{\"type\": \"mesh\", \"material\": \"m\"}]}", "{\"type\": \"mesh\"",
+       "objects[0]: a mesh needs a \"path\""},
+      {"{\"materials\": {}}", "{", "missing required key \"objects\""},
+      {"{" + m + "\"objects\": [], \"render\": {\"filter\": \"gaussian\"}}", "\"filter\"",
+       "render.filter: expected one of nearest, bilinear, trilinear, aniso, sat, ewa; got "
+       "\"gaussian\""},
+  };
+  for (const Case& c : cases) {
+    const SceneParse p = parse_scene(c.text, "t.json");
+    ASSERT_FALSE(p.ok()) << c.text;
+    EXPECT_EQ(p.error, position_of(c.text, c.needle) + c.message) << c.text;
+  }
+}
+
+TEST(SceneJson, CameraLookingAlongUpIsAnError) {
+  const std::string text = R"({"camera": {"eye": [0, 5, 0], "target": [0, 0, 0], "up": [0, 1, 0]},
+    "materials": {"m": {}}, "objects": []})";
+  const SceneParse p = parse_scene(text, "t.json");
+  EXPECT_FALSE(p.ok());
+  EXPECT_NE(p.error.find("camera.up: is parallel to the view direction"), std::string::npos)
+      << p.error;
+}
+
+TEST(SceneJson, MalformedInputNeverThrows) {
+  for (const std::string& text :
+       {std::string(), std::string("{"), std::string("[]"), std::string("{\"objects\": 1e999}"),
+        std::string("{\"objects\": [\"\xff\xfe\"]}"), std::string("{\"objects\": [null]}"),
+        std::string("{\"materials\": [], \"objects\": []}"), std::string(1000, '['),
+        std::string("{\"objects\": []} trailing")}) {
+    SceneParse p;
+    EXPECT_NO_THROW(p = parse_scene(text, "t.json")) << text;
+    EXPECT_FALSE(p.ok()) << text;
+    EXPECT_EQ(p.error.rfind("t.json:", 0), 0u) << p.error;
+  }
+}
+
+TEST(SceneJson, TransformsComposeScaleRotateTranslate) {
+  const std::string text = R"({"materials": {"m": {}}, "objects": [{"type": "sphere",
+    "material": "m", "transform": {"scale": 2, "rotate": [0, 0, 1, 90], "translate": [1, 2, 3]}}]})";
+  const SceneParse p = parse_scene(text, "t.json");
+  ASSERT_TRUE(p.ok()) << p.error;
+  const ObjectDesc& o = p.scene.objects[0];
+  // (1,0,0) scaled to (2,0,0), rotated +90° about z to (0,2,0), moved to (1,4,3).
+  const Vec3<double> x = Vec3<double>(1, 0, 0) * o.linear + o.translation;
+  EXPECT_NEAR((x - Vec3<double>(1, 4, 3)).norm(), 0, 1e-12);
+}
+
+TEST(SceneJson, RelativePathsResolveAgainstTheSceneDirectory) {
+  const std::string text = R"({"textures": {"t": {"type": "image", "path": "img/a.png"}},
+    "materials": {"m": {"texture": "t"}},
+    "objects": [{"type": "mesh", "material": "m", "path": "../meshes/b.obj"},
+                {"type": "mesh", "material": "m", "path": "/abs/c.obj"}]})";
+  const SceneParse p = parse_scene(text, "scenes/x.json", "/data/scenes");
+  ASSERT_TRUE(p.ok()) << p.error;
+  EXPECT_EQ(p.scene.textures[0].path, "/data/scenes/img/a.png");
+  EXPECT_EQ(p.scene.objects[0].path, "/data/meshes/b.obj");
+  EXPECT_EQ(p.scene.objects[1].path, "/abs/c.obj");
+}
+
+TEST(SceneJson, MissingFileIsAnError) {
+  const SceneParse p = load_scene("/nonexistent/scene.json");
+  EXPECT_EQ(p.error, "/nonexistent/scene.json: cannot open");
+}
+
+}  // namespace
+}  // namespace dgtex::render

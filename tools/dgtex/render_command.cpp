@@ -1,0 +1,106 @@
+#include "render_command.hpp"
+
+#include <iostream>
+
+#include "dgtex/math/norms.hpp"
+#include "dgtex/render/renderer.hpp"
+#include "dgtex/render/scene_json.hpp"
+
+namespace dgtex::cli {
+
+namespace {
+
+const std::map<std::string, Filter> filters = {{"nearest", Filter::nearest},
+                                               {"bilinear", Filter::bilinear},
+                                               {"trilinear", Filter::trilinear},
+                                               {"aniso", Filter::anisotropic},
+                                               {"sat", Filter::sat},
+                                               {"ewa", Filter::ewa}};
+
+}  // namespace
+
+CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
+  CLI::App* cmd = app.add_subcommand(
+      "render", "Render a scene (default: the built-in scene) with footprint-filtered textures");
+  cmd->add_option("scene", o.scene, "Scene file (JSON, docs/scene-format.md)");
+  cmd->add_option("-o,--output", o.output,
+                  "Output image: .png, .jpg, .tif or .exr (AOVs need .exr)")
+      ->capture_default_str();
+  cmd->add_option("--filter", o.filter, "Texture filter for every material")
+      ->check(CLI::IsMember({"nearest", "bilinear", "trilinear", "aniso", "sat", "ewa"}));
+  cmd->add_option("--norm", o.norm, "Norm that sizes the trilinear LOD (formulas.md §13)")
+      ->check(CLI::IsMember({"L1", "Linf", "heckbert", "sigma1", "area"}));
+  cmd->add_option("--max-aniso", o.max_aniso, "Largest anisotropy honoured (aniso, ewa)")
+      ->check(CLI::Range(1.0f, 1024.0f));
+  cmd->add_option("--lod-bias", o.lod_bias, "Added to every LOD (log2)")
+      ->check(CLI::Range(-16.0f, 16.0f));
+  cmd->add_option("--spp", o.spp, "Samples per pixel (stratified)")->check(CLI::Range(1, 65536));
+  cmd->add_option("--width", o.width, "Image width (overrides the scene's)")
+      ->check(CLI::Range(1, 16384));
+  cmd->add_option("--height", o.height, "Image height (overrides the scene's)")
+      ->check(CLI::Range(1, 16384));
+  cmd->add_option("--threads", o.threads, "Worker threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--aov", o.aovs,
+                  "AOVs as EXR channels: uv,jacobian,sigma,lod,normal,depth,curvature")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"uv", "jacobian", "sigma", "lod", "normal", "depth", "curvature"}));
+  cmd->add_flag("-q,--quiet", o.quiet, "No progress bar");
+  cmd->add_flag("--print-scene", o.print_scene, "Print the built-in scene's JSON and exit");
+  return cmd;
+}
+
+int run_render(const RenderOptions& o) {
+  using namespace dgtex::render;
+  if (o.print_scene) {
+    std::cout << default_scene_json() << '\n';
+    return 0;
+  }
+  if (!o.aovs.empty() && !o.output.ends_with(".exr")) {
+    std::cerr << "dgtex render: --aov needs an .exr output (got " << o.output << ")\n";
+    return 2;
+  }
+  SceneParse parsed = o.scene.empty() ? default_scene() : load_scene(o.scene);
+  if (!parsed.ok()) {
+    std::cerr << "dgtex render: " << parsed.error << '\n';
+    return 1;
+  }
+  Scene& scene = parsed.scene;
+  if (o.width) scene.camera.width = *o.width;
+  if (o.height) scene.camera.height = *o.height;
+  if (o.spp) scene.render.spp = *o.spp;
+  // Command-line filter settings apply to every material, including those with their own.
+  const auto apply = [&](FilterOptions& f) {
+    if (o.filter) f.filter = filters.at(*o.filter);
+    if (o.norm) f.norm = *parse_norm(*o.norm);
+    if (o.max_aniso) f.max_anisotropy = *o.max_aniso;
+    if (o.lod_bias) f.lod_bias = *o.lod_bias;
+  };
+  apply(scene.render.filter);
+  for (MaterialDesc& m : scene.materials)
+    if (m.filter) apply(*m.filter);
+  WorldLoad loaded = World::load(scene);
+  if (!loaded.ok()) {
+    std::cerr << "dgtex render: " << loaded.error << '\n';
+    return 1;
+  }
+  for (const std::string& w : loaded.world->warnings())
+    std::cerr << "dgtex render: warning: " << w << '\n';
+  RenderSettings settings;
+  settings.threads = o.threads;
+  settings.progress = !o.quiet;
+  for (const std::string& a : o.aovs)
+    settings.aovs.push_back(*parse_aov(a));
+  const Frame frame = dgtex::render::render(*loaded.world, settings);
+  if (const std::string e = save_frame(frame, o.output); !e.empty()) {
+    std::cerr << "dgtex render: " << e << '\n';
+    return 1;
+  }
+  std::cout << "dgtex render: wrote " << o.output << " (" << scene.camera.width << "x"
+            << scene.camera.height << ", " << scene.render.spp << " spp, "
+            << (o.filter ? *o.filter : std::string("scene filters")) << ", " << frame.seconds
+            << " s)\n";
+  return 0;
+}
+
+}  // namespace dgtex::cli

@@ -1,0 +1,27 @@
+// `dgtex render [scene.json] -o image.{png,exr}`: renders a scene file, or the built-in default
+// scene, with the texture filter and norm chosen on the command line or in the scene.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dgtex::cli {
+
+struct RenderOptions {
+  std::string scene;  ///< empty: the built-in scene
+  std::string output = "dgtex-render.png";
+  std::optional<std::string> filter, norm;
+  std::optional<float> max_aniso, lod_bias;
+  std::optional<int> spp, width, height;
+  int threads = 0;
+  std::vector<std::string> aovs;
+  bool quiet = false;
+  bool print_scene = false;
+};
+
+CLI::App* add_render_command(CLI::App& app, RenderOptions& options);
+int run_render(const RenderOptions& options);
+
+}  // namespace dgtex::cli
