@@ -57,6 +57,8 @@ dgtex_test(texture_test
 dgtex_test(mesh_test
   mesh/mesh_test.cpp)
 dgtex_test(render_test
-  render/scene_json_test.cpp)
-target_link_libraries(render_test PRIVATE dgtex::render)
+  render/scene_json_test.cpp
+  render/world_test.cpp
+  render/renderer_test.cpp)
+target_link_libraries(render_test PRIVATE dgtex::render PkgConfig::OIIO)
 target_compile_definitions(render_test PRIVATE DGTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -415,8 +415,9 @@ Frame render(const World& world, const RenderSettings& settings) {
     for (const std::string& c : aov_channels(a))
       channels.push_back(c);
   if (!channels.empty()) {
-    frame.aovs = make_image(w, h, int(channels.size()));
-    frame.aovs.channel_names = channels;
+    // Any number of channels (make_image is for textures, 1–4).
+    frame.aovs = Image{w, h, int(channels.size()),
+                       std::vector<float>(std::size_t(w) * h * channels.size()), channels};
   }
   const int tiles_x = (w + tile - 1) / tile, tiles_y = (h + tile - 1) / tile;
   std::atomic<int> done{0};
@@ -484,8 +485,12 @@ std::string save_frame(const Frame& frame, const std::string& path) {
     if (exr) color.channel_names = {"R", "G", "B"};
     return save_image(color, path);
   }
-  Image all = make_image(frame.color.width, frame.color.height, 3 + frame.aovs.channels);
-  all.channel_names = {"R", "G", "B"};
+  const int channels = 3 + frame.aovs.channels;
+  Image all{frame.color.width,
+            frame.color.height,
+            channels,
+            std::vector<float>(std::size_t(frame.color.width) * frame.color.height * channels),
+            {"R", "G", "B"}};
   all.channel_names.insert(all.channel_names.end(), frame.aovs.channel_names.begin(),
                            frame.aovs.channel_names.end());
   const std::size_t pixels = std::size_t(all.width) * all.height;

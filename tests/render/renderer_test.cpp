@@ -1,0 +1,267 @@
+// The renderer end to end: its Jacobian AOV against finite differences of its uv AOV (direct,
+// through a mirror and through glass), EWA against a supersampled reference, determinism,
+// AOV files, and a golden image of the built-in scene.
+#include "dgtex/render/renderer.hpp"
+
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include "dgtex/render/scene_json.hpp"
+
+namespace dgtex::render {
+namespace {
+
+struct Rendered {
+  Frame frame;
+  std::vector<std::string> warnings;
+};
+
+Rendered render_json(const std::string& json, std::vector<Aov> aovs = {},
+                     const std::function<void(Scene&)>& edit = {}) {
+  SceneParse p = parse_scene(json, "test.json");
+  EXPECT_TRUE(p.ok()) << p.error;
+  if (edit) edit(p.scene);
+  WorldLoad w = World::load(p.scene);
+  EXPECT_TRUE(w.ok()) << w.error;
+  RenderSettings s;
+  s.aovs = std::move(aovs);
+  return {render(*w.world, s), w.world->warnings()};
+}
+
+/// The checkerboard plane to the horizon, the classic aliasing test.
+const std::string plane_scene = R"({
+  "camera": {"eye": [0, 1, 0], "target": [0, 0.75, -4], "up": [0, 1, 0], "fov_y": 50,
+             "width": 128, "height": 96},
+  "render": {"background": [0.5, 0.5, 0.5], "ambient": [1, 1, 1]},
+  "textures": {"checker": {"type": "checker", "squares": 8, "colors": [[1, 1, 1], [0, 0, 0]]}},
+  "materials": {"floor": {"texture": "checker", "color": [1, 1, 1], "uv_scale": [0.25, 0.25]}},
+  "objects": [{"type": "plane", "material": "floor", "transform": {"rotate": [1, 0, 0, -90]}}]
+})";
+
+/// Textured surfaces seen directly, through a mirror sphere and through a glass sphere; the
+/// textured wall stands behind the camera so that only the specular paths see it.
+std::string specular_scene(const std::string& ball) {
+  return R"({
+  "camera": {"eye": [0, 0, 4], "target": [0, 0, 0], "up": [0, 1, 0], "fov_y": 28,
+             "width": 160, "height": 120},
+  "textures": {"grid": {"type": "checker", "squares": 16}},
+  "materials": {"ball": {"type": ")" +
+         ball + R"("},
+                "wall": {"texture": "grid", "uv_scale": [0.1, 0.1]},
+                "globe": {"texture": "grid", "mapping": "spherical"}},
+  "objects": [
+    {"type": "sphere", "material": "ball", "radius": 1},
+    {"type": "plane", "material": "wall", "transform": {"translate": [0, 0, 8]}},
+    {"type": "plane", "material": "wall", "transform": {"translate": [0, 0, -6]}}
+  ]
+})";
+}
+
+const std::string direct_scene = R"({
+  "camera": {"eye": [0, 1.5, 5], "target": [0, 0.5, 0], "up": [0, 1, 0], "fov_y": 40,
+             "width": 160, "height": 120},
+  "textures": {"grid": {"type": "checker", "squares": 16}},
+  "materials": {"floor": {"texture": "grid", "uv_scale": [0.2, 0.2]},
+                "globe": {"texture": "grid", "mapping": "spherical"},
+                "column": {"texture": "grid", "mapping": "cylindrical", "uv_scale": [2, 1]}},
+  "objects": [
+    {"type": "plane", "material": "floor", "transform": {"rotate": [1, 0, 0, -90]}},
+    {"type": "sphere", "material": "globe", "radius": 0.8,
+     "transform": {"rotate": [1, 0, 0, -70], "translate": [-1, 0.8, 0]}},
+    {"type": "cylinder", "material": "column", "radius": 0.5,
+     "transform": {"rotate": [1, 0, 0, -90], "translate": [1.2, 1, 0]}}
+  ]
+})";
+
+struct FdStats {
+  int pixels = 0;
+  double median = 0, p95 = 0;
+};
+
+/// Compares J (the jacobian AOV) with central differences of the uv AOV wherever the 3×3
+/// neighbourhood is textured and smooth (forward and backward differences agree).
+FdStats jacobian_vs_finite_differences(const Frame& f) {
+  const Image& a = f.aovs;  // uv.u uv.v jacobian.dudi dvdi dudj dvdj
+  const auto uv = [&](int x, int y) { return Vec2<double>(a.at(x, y, 0), a.at(x, y, 1)); };
+  std::vector<double> errors;
+  for (int y = 1; y + 1 < a.height; ++y)
+    for (int x = 1; x + 1 < a.width; ++x) {
+      bool ok = std::isfinite(a.at(x, y, 2));
+      for (int dy = -1; dy <= 1 && ok; ++dy)
+        for (int dx = -1; dx <= 1 && ok; ++dx)
+          ok = uv(x + dx, y + dy).allFinite();
+      if (!ok) continue;
+      Mat2<double> fd, j;
+      double worst = 0;
+      for (int r = 0; r < 2; ++r) {
+        const int dx = r == 0, dy = r == 1;
+        const Vec2<double> fwd = uv(x + dx, y + dy) - uv(x, y), bwd = uv(x, y) - uv(x - dx, y - dy);
+        fd.row(r) = (fwd + bwd) / 2;
+        worst = std::max(worst, (fwd - bwd).norm() / std::max(fd.row(r).norm(), 1e-12));
+        if (fwd.cwiseAbs().maxCoeff() > 0.25) worst = 1e9;  // a repeat's wrap
+      }
+      if (worst > 0.05) continue;  // an edge, seam or silhouette: not smooth
+      j << a.at(x, y, 2), a.at(x, y, 3), a.at(x, y, 4), a.at(x, y, 5);
+      errors.push_back((fd - j).norm() / j.norm());
+    }
+  FdStats s;
+  s.pixels = int(errors.size());
+  if (errors.empty()) return s;
+  std::sort(errors.begin(), errors.end());
+  s.median = errors[errors.size() / 2];
+  s.p95 = errors[errors.size() * 95 / 100];
+  return s;
+}
+
+TEST(Renderer, JacobianAovMatchesFiniteDifferencesOfUvAov) {
+  const std::vector<std::pair<std::string, std::string>> scenes = {
+      {"direct", direct_scene},
+      {"mirror", specular_scene("mirror")},
+      {"glass", specular_scene("glass")}};
+  for (const auto& [name, json] : scenes) {
+    const Rendered r = render_json(json, {Aov::uv, Aov::jacobian});
+    const FdStats s = jacobian_vs_finite_differences(r.frame);
+    std::printf("%-7s %5d smooth pixels: |FD − J|/|J| median %.2e, 95th percentile %.2e\n",
+                name.c_str(), s.pixels, s.median, s.p95);
+    EXPECT_GT(s.pixels, 2000) << name;
+    EXPECT_LT(s.median, 1e-3) << name;  // measured: ≤ 2.4e-4
+    EXPECT_LT(s.p95, 5e-3) << name;     // measured: ≤ 9.2e-4
+  }
+}
+
+double psnr(const Image& a, const Image& b) {
+  double se = 0;
+  for (std::size_t k = 0; k < a.texels.size(); ++k)
+    se += (double(a.texels[k]) - b.texels[k]) * (double(a.texels[k]) - b.texels[k]);
+  return 10 * std::log10(1 / (se / double(a.texels.size())));
+}
+
+TEST(Renderer, OneSampleEwaIsCloserToTheSupersampledReferenceThanBilinear) {
+  const auto with = [](Filter f, int spp) {
+    return [=](Scene& s) {
+      s.render.filter.filter = f;
+      s.render.spp = spp;
+    };
+  };
+  const Image reference = render_json(plane_scene, {}, with(Filter::bilinear, 256)).frame.color;
+  const double ewa =
+      psnr(render_json(plane_scene, {}, with(Filter::ewa, 1)).frame.color, reference);
+  const double tri =
+      psnr(render_json(plane_scene, {}, with(Filter::trilinear, 1)).frame.color, reference);
+  const double bil =
+      psnr(render_json(plane_scene, {}, with(Filter::bilinear, 1)).frame.color, reference);
+  std::printf("PSNR vs 256-spp box reference: ewa %.2f dB, trilinear %.2f dB, bilinear %.2f dB\n",
+              ewa, tri, bil);
+  EXPECT_GT(ewa, bil + 10);  // the stated margin (measured: +18 dB)
+  EXPECT_GT(ewa, tri);
+}
+
+TEST(Renderer, ImagesDoNotDependOnTheThreadCount) {
+  SceneParse p = parse_scene(specular_scene("glass"), "t.json");
+  ASSERT_TRUE(p.ok());
+  p.scene.render.spp = 4;
+  const WorldLoad w = World::load(p.scene);
+  RenderSettings one, two;
+  one.threads = 1;
+  two.threads = 2;
+  EXPECT_EQ(render(*w.world, one).color.texels, render(*w.world, two).color.texels);
+}
+
+TEST(Renderer, EveryPixelIsFiniteThroughGlassBumpsAndSolidTextures) {
+  const std::string json = R"({
+    "camera": {"eye": [0, 1, 4], "target": [0, 0.5, 0], "width": 96, "height": 64},
+    "textures": {"c": {"type": "checker", "squares": 32},
+                 "g": {"type": "grid", "squares": 8, "transfer": "linear"}},
+    "materials": {"glass": {"type": "glass", "ior": 2.4},
+                  "bumpy": {"texture": "c", "bump": "g", "bump_scale": 0.02},
+                  "mapped": {"texture": "c", "normal_map": "g", "mapping": "cube"},
+                  "solid": {"mapping": "solid", "solid_scale": 6}},
+    "objects": [
+      {"type": "plane", "material": "bumpy", "transform": {"rotate": [1, 0, 0, -90]}},
+      {"type": "sphere", "material": "glass", "radius": 0.6, "transform": {"translate": [0, 0.6, 0]}},
+      {"type": "sphere", "material": "mapped", "radius": 0.4, "transform": {"translate": [1, 0.4, 0]}},
+      {"type": "cylinder", "material": "solid", "radius": 0.3, "transform": {"translate": [-1, 0.5, 0]}}
+    ],
+    "lights": [{"type": "point", "position": [0, 3, 2], "intensity": 8},
+               {"type": "directional", "direction": [0, -1, -1]}]
+  })";
+  const Rendered r = render_json(json, {Aov::uv, Aov::jacobian, Aov::sigma, Aov::lod, Aov::normal,
+                                        Aov::depth, Aov::curvature});
+  for (const float v : r.frame.color.texels)
+    ASSERT_TRUE(std::isfinite(v) && v >= 0);
+}
+
+TEST(Renderer, SupersamplingAConstantImageIsExact) {
+  const std::string json = R"({"camera": {"width": 24, "height": 16},
+    "render": {"spp": 9, "ambient": [0.25, 0.5, 1], "background": [0.25, 0.5, 1]},
+    "materials": {"m": {"color": [1, 1, 1]}},
+    "objects": [{"type": "plane", "material": "m", "transform": {"rotate": [1, 0, 0, -90]}}]})";
+  const Frame f = render_json(json).frame;
+  for (int y = 0; y < f.color.height; ++y)
+    for (int x = 0; x < f.color.width; ++x)
+      ASSERT_NEAR(f.color.at(x, y, 1), 0.5f, 1e-6f);
+}
+
+TEST(Renderer, AovsAreNamedExrChannels) {
+  const Rendered r = render_json(direct_scene, {Aov::jacobian, Aov::depth});
+  const std::string path = (std::filesystem::temp_directory_path() / "dgtex-aovs.exr").string();
+  ASSERT_EQ(save_frame(r.frame, path), "");
+  auto in = OIIO::ImageInput::open(path);
+  ASSERT_TRUE(in);
+  const std::vector<std::string> expected = {
+      "R", "G", "B", "jacobian.dudi", "jacobian.dvdi", "jacobian.dudj", "jacobian.dvdj", "Z"};
+  std::vector<std::string> names = in->spec().channelnames;
+  // EXR stores channels sorted by name; compare as sets.
+  std::sort(names.begin(), names.end());
+  std::vector<std::string> sorted = expected;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(names, sorted);
+  EXPECT_EQ(save_frame(r.frame, "x.png"), "x.png: AOVs need an .exr output");
+}
+
+/// 8-bit sRGB comparison: RMSE ≤ 2 levels and ≤ 1% of pixels off by more than 16 levels (a
+/// different compiler or CPU may move a few silhouette or shadow-edge pixels; nothing more).
+TEST(Renderer, BuiltInSceneMatchesTheGoldenImage) {
+  SceneParse p = default_scene();
+  ASSERT_TRUE(p.ok());
+  p.scene.camera.width = 128;
+  p.scene.camera.height = 72;
+  const WorldLoad w = World::load(p.scene);
+  ASSERT_TRUE(w.ok()) << w.error;
+  ASSERT_TRUE(w.world->warnings().empty()) << "assimp-testmodels is needed for the golden image";
+  const Frame f = render(*w.world);
+  const std::string golden =
+      std::string(DGTEX_SOURCE_DIR) + "/tests/render/golden/default-128x72.png";
+  if (std::getenv("DGTEX_UPDATE_GOLDEN")) {
+    ASSERT_EQ(save_frame(f, golden), "");
+    GTEST_SKIP() << "rewrote " << golden;
+  }
+  const ImageLoad g = load_image(golden, Transfer::linear);  // compare the stored 8-bit values
+  ASSERT_TRUE(g.ok()) << g.error;
+  ASSERT_EQ(g.image.width, 128);
+  ASSERT_EQ(g.image.channels, 3);
+  double se = 0;
+  int far = 0;
+  for (std::size_t k = 0; k < f.color.texels.size(); k += 3) {
+    double worst = 0;
+    for (int c = 0; c < 3; ++c) {
+      const double ours =
+          std::round(255 * linear_to_srgb(std::clamp(f.color.texels[k + c], 0.0f, 1.0f)));
+      const double d = ours - std::round(255 * g.image.texels[k + c]);
+      se += d * d;
+      worst = std::max(worst, std::abs(d));
+    }
+    far += worst > 16;
+  }
+  const double rmse = std::sqrt(se / double(f.color.texels.size()));
+  EXPECT_LE(rmse, 2.0);
+  EXPECT_LE(far, 128 * 72 / 100);
+}
+
+}  // namespace
+}  // namespace dgtex::render

@@ -1,0 +1,223 @@
+// The World: exact intersection of the analytic shapes (checked against their parametric
+// surfaces), Embree meshes (checked against the analytic sphere they tessellate), and loading
+// errors that name the file and the scene element.
+#include "dgtex/render/world.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+
+#include "dgtex/geometry/parametric_surfaces.hpp"
+#include "dgtex/mesh/tessellate.hpp"
+#include "dgtex/render/scene_json.hpp"
+
+namespace dgtex::render {
+namespace {
+
+Scene one_object(ObjectDesc o) {
+  Scene s;
+  s.source = "test";
+  s.materials.push_back(MaterialDesc{});
+  o.material = 0;
+  s.objects.push_back(o);
+  return s;
+}
+
+/// A transform with rotation, non-uniform scale and translation.
+void transform(ObjectDesc& o) {
+  const Mat3<double> r = Eigen::AngleAxisd(0.7, Vec3<double>(1, 2, 3).normalized().transpose())
+                             .toRotationMatrix()
+                             .transpose();
+  o.linear = Vec3<double>(1.5, 0.8, 1.1).asDiagonal() * r;
+  o.translation = Vec3<double>(0.3, -0.2, 0.5);
+}
+
+/// The parametric surface point of a hit, through the object's transform.
+Vec3<double> surface_point(const ObjectDesc& o, const Vec2<double>& uv) {
+  Vec3<double> x;
+  switch (o.kind) {
+    case ObjectDesc::Kind::plane:
+      x = Plane<double>{}.position(uv(0), uv(1));
+      break;
+    case ObjectDesc::Kind::sphere:
+      x = Sphere<double>{o.radius}.position(uv(0), uv(1));
+      break;
+    default:
+      x = Cylinder<double>{o.radius, o.height}.position(uv(0), uv(1));
+      x(2) -= o.height / 2;
+  }
+  return x * o.linear + o.translation;
+}
+
+TEST(World, AnalyticHitsLieOnTheParametricSurface) {
+  std::mt19937_64 g(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (const ObjectDesc::Kind kind :
+       {ObjectDesc::Kind::plane, ObjectDesc::Kind::sphere, ObjectDesc::Kind::cylinder}) {
+    ObjectDesc o;
+    o.kind = kind;
+    o.radius = 0.9;
+    o.height = 1.6;
+    transform(o);
+    const WorldLoad w = World::load(one_object(o));
+    ASSERT_TRUE(w.ok()) << w.error;
+    int hits = 0;
+    for (int k = 0; k < 2000; ++k) {
+      const Vec3<double> origin = 4 * Vec3<double>(u(g), u(g), u(g)).normalized();
+      const Vec3<double> aim = 0.8 * Vec3<double>(u(g), u(g), u(g)) + o.translation;
+      const Vec3<double> d = (aim - origin).normalized();
+      SurfaceHit h;
+      if (!w.world->intersect(origin, d, 0, 1e9, h)) continue;
+      ++hits;
+      EXPECT_NEAR((h.position - (origin + h.t * d)).norm(), 0, 1e-9);
+      EXPECT_NEAR((surface_point(o, h.uv) - h.position).norm(), 0, 1e-9) << int(kind);
+      if (!h.has_tangents) continue;
+      EXPECT_NEAR(h.geometric_normal.norm(), 1, 1e-12);
+      EXPECT_NEAR(h.geometric_normal.dot(h.tangents.row(0)), 0, 1e-9);
+      EXPECT_NEAR(h.geometric_normal.dot(h.tangents.row(1)), 0, 1e-9);
+      // Nothing closer: the segment up to just before the hit is free.
+      EXPECT_FALSE(w.world->occluded(origin, d, 0, h.t * (1 - 1e-9)));
+    }
+    EXPECT_GT(hits, 300) << int(kind);
+  }
+}
+
+TEST(World, SphereFromOutsideAndInsideAndItsPole) {
+  ObjectDesc o;
+  o.kind = ObjectDesc::Kind::sphere;
+  const WorldLoad w = World::load(one_object(o));
+  ASSERT_TRUE(w.ok());
+  SurfaceHit h;
+  ASSERT_TRUE(w.world->intersect(Vec3<double>(5, 0, 0), Vec3<double>(-1, 0, 0), 0, 1e9, h));
+  EXPECT_DOUBLE_EQ(h.t, 4);
+  EXPECT_NEAR((h.geometric_normal - Vec3<double>(1, 0, 0)).norm(), 0, 1e-12);
+  EXPECT_NEAR(h.mean_curvature, -1, 1e-12);  // outward normal: κ = −1/R
+  EXPECT_NEAR(h.gaussian_curvature, 1, 1e-12);
+  ASSERT_TRUE(w.world->intersect(Vec3<double>(0, 0, 0), Vec3<double>(0, 1, 0), 0, 1e9, h));
+  EXPECT_DOUBLE_EQ(h.t, 1);
+  // The north pole: (u,v) has no derivatives (documented fallback), the normal is still right.
+  ASSERT_TRUE(w.world->intersect(Vec3<double>(0, 0, 5), Vec3<double>(0, 0, -1), 0, 1e9, h));
+  EXPECT_FALSE(h.has_tangents);
+  EXPECT_NEAR((h.shading_normal - Vec3<double>(0, 0, 1)).norm(), 0, 1e-12);
+  EXPECT_NEAR(h.mean_curvature, -1, 1e-12);
+  EXPECT_TRUE(h.dndx.allFinite());
+}
+
+TEST(World, OpenCylinderAndBoundedPlane) {
+  ObjectDesc c;
+  c.kind = ObjectDesc::Kind::cylinder;
+  const WorldLoad wc = World::load(one_object(c));
+  SurfaceHit h;
+  EXPECT_FALSE(wc.world->intersect(Vec3<double>(0, 0, 5), Vec3<double>(0, 0, -1), 0, 1e9, h));
+  ASSERT_TRUE(wc.world->intersect(Vec3<double>(0, 0, 0.5), Vec3<double>(1, 0, 0), 0, 1e9, h));
+  EXPECT_DOUBLE_EQ(h.t, 1);
+  EXPECT_NEAR(h.uv(1), 0.75, 1e-12);  // z = 0.5 of [−1, 1]
+  ObjectDesc p;
+  p.kind = ObjectDesc::Kind::plane;
+  p.size = Vec2<double>(2, 1);
+  const WorldLoad wp = World::load(one_object(p));
+  EXPECT_TRUE(wp.world->intersect(Vec3<double>(0.9, 0.4, 1), Vec3<double>(0, 0, -1), 0, 1e9, h));
+  EXPECT_FALSE(wp.world->intersect(Vec3<double>(0.9, 0.6, 1), Vec3<double>(0, 0, -1), 0, 1e9, h));
+  // Parallel to the plane, degenerate and non-finite rays: no hit, no NaN.
+  EXPECT_FALSE(wp.world->intersect(Vec3<double>(0, 0, 1), Vec3<double>(1, 0, 0), 0, 1e9, h));
+  EXPECT_FALSE(wp.world->intersect(Vec3<double>(0, 0, 1), Vec3<double>(0, 0, 0), 0, 1e9, h));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(wp.world->intersect(Vec3<double>(0, 0, 1), Vec3<double>(nan, 0, -1), 0, 1e9, h));
+}
+
+class MeshWorld : public ::testing::Test {
+ protected:
+  static std::string sphere_file() {
+    const std::string path =
+        (std::filesystem::temp_directory_path() / "dgtex-world-sphere.gltf").string();
+    const Mesh m = tessellate(Sphere<double>{1}, 96, 48, TessellateOptions{0.01, 0.99});
+    EXPECT_EQ(save_gltf(m, {}, path), "");
+    return path;
+  }
+};
+
+TEST_F(MeshWorld, EmbreeHitsMatchTheSphereTheyTessellate) {
+  ObjectDesc o;
+  o.kind = ObjectDesc::Kind::mesh;
+  o.path = sphere_file();
+  o.translation = Vec3<double>(1, 2, 3);
+  const WorldLoad w = World::load(one_object(o));
+  ASSERT_TRUE(w.ok()) << w.error;
+  std::mt19937_64 g(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int k = 0; k < 500; ++k) {
+    Vec3<double> dir =
+        Vec3<double>(u(g), u(g), 0.8 * u(g)).normalized();  // away from the cut poles
+    const Vec3<double> origin = o.translation + 4 * dir;
+    SurfaceHit h;
+    ASSERT_TRUE(w.world->intersect(origin, -dir, 0, 1e9, h));
+    // Chord sagitta R(1 − cos(π/48)) ≈ 2.1e-3 bounds the tessellation error.
+    EXPECT_NEAR(h.t, 3, 2.2e-3);
+    EXPECT_GT(h.shading_normal.dot(dir), 1 - 1e-4);
+    EXPECT_NEAR(h.mean_curvature, -1, 0.03);  // from the interpolated normals' derivative
+    EXPECT_NEAR(h.gaussian_curvature, 1, 0.06);
+    ASSERT_TRUE(h.has_tangents);
+    // The mesh's (u,v) are the sphere's: the hit is where the parametric sphere puts them.
+    const Vec3<double> p = Sphere<double>{1}.position(h.uv(0), h.uv(1)) + o.translation;
+    EXPECT_NEAR((p - h.position).norm(), 0, 5e-3);
+  }
+}
+
+TEST(World, LoadErrorsNameTheElementAndFile) {
+  ObjectDesc o;
+  o.kind = ObjectDesc::Kind::mesh;
+  o.name = "teapot";
+  o.path = "/nonexistent/teapot.obj";
+  const WorldLoad w = World::load(one_object(o));
+  EXPECT_EQ(w.error, "test: objects[0] (teapot): /nonexistent/teapot.obj: cannot open");
+  o.optional = true;
+  const WorldLoad w2 = World::load(one_object(o));
+  ASSERT_TRUE(w2.ok()) << w2.error;
+  ASSERT_EQ(w2.world->warnings().size(), 1u);
+  SurfaceHit h;
+  EXPECT_FALSE(w2.world->intersect(Vec3<double>(0, 0, 5), Vec3<double>(0, 0, -1), 0, 1e9, h));
+
+  Scene s = one_object(ObjectDesc{});
+  TextureDesc t;
+  t.name = "photo";
+  t.kind = TextureDesc::Kind::image;
+  t.path = "/nonexistent/photo.png";
+  s.textures.push_back(t);
+  const WorldLoad w3 = World::load(s);
+  EXPECT_EQ(w3.error.rfind("test: textures.photo: /nonexistent/photo.png", 0), 0u) << w3.error;
+  s.textures[0].fallback = TextureDesc::Kind::grid;
+  const WorldLoad w4 = World::load(s);
+  ASSERT_TRUE(w4.ok()) << w4.error;
+  EXPECT_NE(w4.world->warnings().at(0).find("procedural grid"), std::string::npos);
+}
+
+TEST(World, ObjMaterialsBecomeTexturedMaterials) {
+  ObjectDesc o;
+  o.kind = ObjectDesc::Kind::mesh;
+  o.path = "/usr/share/assimp/models/OBJ/spider.obj";
+  o.file_materials = true;
+  const WorldLoad w = World::load(one_object(o));
+  ASSERT_TRUE(w.ok()) << w.error;
+  // spider.mtl: five materials, each with a map_Kd written as .\name.jpg.
+  ASSERT_EQ(w.world->materials().size(), 6u);
+  for (std::size_t k = 1; k < 6; ++k)
+    EXPECT_GE(w.world->materials()[k].texture, 0);
+  EXPECT_EQ(w.world->materials()[3].name, "mesh/HLeibTex");
+}
+
+TEST(World, RasterizedCheckerIsExact) {
+  TextureDesc t;
+  t.squares = 4;
+  t.resolution = 64;
+  const Image im = rasterize(t);
+  ASSERT_EQ(im.width, 64);
+  // Texel (0, 63) is at (u,v) near (0,0): square (0,0) has colour a; its right neighbour b.
+  EXPECT_FLOAT_EQ(im.at(0, 63, 0), float(t.color_a(0)));
+  EXPECT_FLOAT_EQ(im.at(16, 63, 0), float(t.color_b(0)));
+  EXPECT_FLOAT_EQ(im.at(15, 63, 0), float(t.color_a(0)));
+  EXPECT_FLOAT_EQ(im.at(16, 47, 0), float(t.color_a(0)));
+}
+
+}  // namespace
+}  // namespace dgtex::render
