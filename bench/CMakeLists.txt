@@ -10,3 +10,7 @@ target_link_libraries(dgtex_texture_bench PRIVATE dgtex_bench_scenes PkgConfig::
                       benchmark::benchmark_main dgtex_warnings)
 add_executable(dgtex_mesh_bench mesh_bench.cpp)
 target_link_libraries(dgtex_mesh_bench PRIVATE dgtex::dgtex benchmark::benchmark_main dgtex_warnings)
+add_executable(dgtex_render_bench render_bench.cpp)
+target_link_libraries(dgtex_render_bench PRIVATE dgtex::render benchmark::benchmark_main dgtex_warnings)
+add_executable(dgtex_render_figures render_figures.cpp)
+target_link_libraries(dgtex_render_figures PRIVATE dgtex::render dgtex_warnings)

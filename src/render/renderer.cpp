@@ -315,7 +315,7 @@ class Tracer {
       } else {
         dir = l.position - hit.position;
         distance = dir.norm();
-        if (!(distance > 0)) continue;
+        if (!(distance > 1e-9)) continue;  // a light on the surface lights nothing
         dir /= distance;
         falloff = 1 / (distance * distance);
       }
@@ -401,7 +401,7 @@ std::vector<std::string> aov_channels(Aov aov) {
   return {};
 }
 
-Frame render(const World& world, const RenderSettings& settings) {
+Frame render_frame(const World& world, const RenderSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
   const Scene& scene = world.scene();
   const int w = scene.camera.width, h = scene.camera.height;
@@ -419,14 +419,15 @@ Frame render(const World& world, const RenderSettings& settings) {
     frame.aovs = Image{w, h, int(channels.size()),
                        std::vector<float>(std::size_t(w) * h * channels.size()), channels};
   }
+  const std::array<int, 4> window = settings.window.value_or(std::array<int, 4>{0, 0, w, h});
   const int tiles_x = (w + tile - 1) / tile, tiles_y = (h + tile - 1) / tile;
-  std::atomic<int> done{0};
+  std::atomic<int> done{0}, shown{-1};
   std::mutex report;
   bool reported = false;
   const auto render_tile = [&](int index) {
     const int x0 = (index % tiles_x) * tile, y0 = (index / tiles_x) * tile;
-    for (int y = y0; y < std::min(y0 + tile, h); ++y)
-      for (int x = x0; x < std::min(x0 + tile, w); ++x) {
+    for (int y = std::max(y0, window[1]); y < std::min({y0 + tile, h, window[3]}); ++y)
+      for (int x = std::max(x0, window[0]); x < std::min({x0 + tile, w, window[2]}); ++x) {
         Color sum = Color::Zero();
         PathAov aov;
         PathAov* want = channels.empty() ? nullptr : &aov;
@@ -459,9 +460,13 @@ Frame render(const World& world, const RenderSettings& settings) {
     if (!settings.progress) return;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (elapsed < 1 || !report.try_lock()) return;
-    std::fprintf(stderr, "\rdgtex render: %3d%%", 100 * finished / (tiles_x * tiles_y));
-    reported = true;
+    const int percent = 100 * finished / (tiles_x * tiles_y);
+    if (elapsed < 1 || percent <= shown.load() || !report.try_lock()) return;
+    if (percent > shown.load()) {  // once per percent
+      shown = percent;
+      std::fprintf(stderr, "\rdgtex render: %3d%%", percent);
+      reported = true;
+    }
     report.unlock();
   };
   tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);

@@ -17,6 +17,11 @@ namespace {
 
 using nlohmann::json;
 
+/// Every number in a scene is bounded in magnitude (documented in docs/scene-format.md): so that
+/// no product of scene values (an intensity over a squared distance, a scale cubed) overflows
+/// into ∞ or ∞·0 = NaN.
+constexpr double max_magnitude = 1e9;
+
 struct SceneError {
   std::string path;  ///< where in the document
   std::string what;
@@ -59,8 +64,8 @@ class Fields {
     return *v;
   }
 
-  double number(std::string_view key, double fallback, double lo = -HUGE_VAL, double hi = HUGE_VAL,
-                bool open_lo = false) {
+  double number(std::string_view key, double fallback, double lo = -max_magnitude,
+                double hi = max_magnitude, bool open_lo = false) {
     const json* v = get(key);
     if (!v) return fallback;
     return number_of(*v, join(path_, key), lo, hi, open_lo);
@@ -135,7 +140,8 @@ class Fields {
           path, "expected an array of " + std::to_string(N) + " numbers, got " + describe(v)};
     Eigen::Matrix<double, 1, N> out;
     for (int k = 0; k < N; ++k)
-      out(k) = number_of(v[std::size_t(k)], index(path, std::size_t(k)), -HUGE_VAL, HUGE_VAL);
+      out(k) =
+          number_of(v[std::size_t(k)], index(path, std::size_t(k)), -max_magnitude, max_magnitude);
     return out;
   }
   template <class E>
@@ -236,7 +242,7 @@ class SceneReader {
     c.target = f.vector<3>("target", c.target);
     c.up = direction(f, "up", c.up);
     c.fov_y_degrees = f.number("fov_y", c.fov_y_degrees, 0, 179, true);
-    c.ortho_height = f.number("ortho_height", c.ortho_height, 0, HUGE_VAL, true);
+    c.ortho_height = f.number("ortho_height", c.ortho_height, 0, max_magnitude, true);
     c.width = f.integer("width", c.width, 1, 16384);
     c.height = f.integer("height", c.height, 1, 16384);
     f.finish();
@@ -324,7 +330,7 @@ class SceneReader {
                                         {"solid", Mapping::solid}});
     m.uv_scale = f.vector<2>("uv_scale", m.uv_scale);
     m.uv_offset = f.vector<2>("uv_offset", m.uv_offset);
-    m.solid_scale = f.number("solid_scale", m.solid_scale, 0, HUGE_VAL, true);
+    m.solid_scale = f.number("solid_scale", m.solid_scale, 0, max_magnitude, true);
     m.ior = f.number("ior", m.ior, 0, 10, true);
     m.bump = texture_ref(f, "bump", scene);
     m.bump_scale = f.number("bump_scale", m.bump_scale);
@@ -348,7 +354,7 @@ class SceneReader {
     Mat3<double> scale = Mat3<double>::Identity();
     if (const json* s = f.get("scale")) {
       if (s->is_number()) {
-        scale *= Fields::number_of(*s, join(path, "scale"), 0, HUGE_VAL, true);
+        scale *= Fields::number_of(*s, join(path, "scale"), 0, max_magnitude, true);
       } else {
         const Vec3<double> v = Fields::vector_of<3>(*s, join(path, "scale"));
         if (!(v.array().abs() > 0).all())
@@ -397,8 +403,8 @@ class SceneReader {
       throw SceneError{join(path, "material"), "no material named " + describe(mat)};
     using K = ObjectDesc::Kind;
     if (o.kind == K::sphere || o.kind == K::cylinder)
-      o.radius = f.number("radius", o.radius, 0, HUGE_VAL, true);
-    if (o.kind == K::cylinder) o.height = f.number("height", o.height, 0, HUGE_VAL, true);
+      o.radius = f.number("radius", o.radius, 0, max_magnitude, true);
+    if (o.kind == K::cylinder) o.height = f.number("height", o.height, 0, max_magnitude, true);
     if (o.kind == K::plane) {
       o.size = f.vector<2>("size", o.size);
       if ((o.size.array() < 0).any()) throw SceneError{join(path, "size"), "expected sizes ≥ 0"};
@@ -426,7 +432,7 @@ class SceneReader {
       l.direction = direction(f, "direction", l.direction);
     if (l.kind == LightDesc::Kind::point) l.position = f.vector<3>("position", l.position);
     l.color = color(f, "color", l.color);
-    l.intensity = f.number("intensity", l.intensity, 0, HUGE_VAL);
+    l.intensity = f.number("intensity", l.intensity, 0, max_magnitude);
     f.finish();
     return l;
   }

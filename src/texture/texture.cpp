@@ -82,19 +82,27 @@ Texture::Texture(Image base, Wrap wrap) : wrap_(wrap) {
     Image x = prev.width == w ? prev : downsample_axis(prev, 0, w, wrap);
     levels_.push_back(x.height == h ? x : downsample_axis(x, 1, h, wrap));
   }
-  const Image& b = levels_[0];
-  const int c = b.channels;
-  sat_.assign(std::size_t(b.width + 1) * (b.height + 1) * c, 0.0);
-  for (int y = 0; y < b.height; ++y)
-    for (int x = 0; x < b.width; ++x)
-      for (int ch = 0; ch < c; ++ch)
-        sat_[(std::size_t(y + 1) * (b.width + 1) + x + 1) * c + ch] =
-            b.at(x, y, ch) + sat_at(x, y + 1, ch) + sat_at(x + 1, y, ch) - sat_at(x, y, ch);
 }
 
-double Texture::sat_at(int x, int y, int c) const {
+const double* Texture::sat() const {
+  std::call_once(sat_->built, [this] {
+    const Image& b = levels_[0];
+    const int c = b.channels;
+    std::vector<double>& t = sat_->sums;
+    t.assign(std::size_t(b.width + 1) * (b.height + 1) * c, 0.0);
+    for (int y = 0; y < b.height; ++y)
+      for (int x = 0; x < b.width; ++x)
+        for (int ch = 0; ch < c; ++ch)
+          t[(std::size_t(y + 1) * (b.width + 1) + x + 1) * c + ch] =
+              b.at(x, y, ch) + sat_at(t.data(), x, y + 1, ch) + sat_at(t.data(), x + 1, y, ch) -
+              sat_at(t.data(), x, y, ch);
+  });
+  return sat_->sums.data();
+}
+
+double Texture::sat_at(const double* sat, int x, int y, int c) const {
   const int w = levels_[0].width + 1, ch = levels_[0].channels;
-  return sat_[(std::size_t(y) * w + x) * ch + c];
+  return sat[(std::size_t(y) * w + x) * ch + c];
 }
 
 Eigen::Array4f Texture::texel(int l, int x, int y) const {
@@ -117,7 +125,7 @@ Eigen::Array4f Texture::bilinear(int l, float u, float v) const {
               lerp(texel(l, x0, y0 + 1), texel(l, x0 + 1, y0 + 1), tx), ty);
 }
 
-double Texture::integral(double x, double y, int c) const {
+double Texture::integral(const double* sat, double x, double y, int c) const {
   const Image& b = levels_[0];
   const int w = b.width, h = b.height;
   // S(x, y) for x ∈ [0, W], y ∈ [0, H]: the bilinear interpolation of the table is the exact
@@ -125,8 +133,8 @@ double Texture::integral(double x, double y, int c) const {
   auto s = [&](double xx, double yy) {
     const int xi = std::min(int(xx), w - 1), yi = std::min(int(yy), h - 1);
     const double fx = xx - xi, fy = yy - yi;
-    const double s00 = sat_at(xi, yi, c), s10 = sat_at(xi + 1, yi, c);
-    const double s01 = sat_at(xi, yi + 1, c), s11 = sat_at(xi + 1, yi + 1, c);
+    const double s00 = sat_at(sat, xi, yi, c), s10 = sat_at(sat, xi + 1, yi, c);
+    const double s01 = sat_at(sat, xi, yi + 1, c), s11 = sat_at(sat, xi + 1, yi + 1, c);
     return s00 + fx * (s10 - s00) + fy * (s01 - s00) + fx * fy * (s11 - s10 - s01 + s00);
   };
   if (wrap_ == Wrap::repeat) {  // the periodic extension, tile by tile
@@ -156,10 +164,11 @@ Eigen::Array4f Texture::box_average(double x0, double y0, double x1, double y1) 
   }
   const double area = (x1 - x0) * (y1 - y0);
   if (!(area > 0)) return texel(0, int(std::floor(x0)), int(std::floor(y0)));
+  const double* t = sat();
   for (int c = 0; c < channels(); ++c)
-    v(c) = float(
-        (integral(x1, y1, c) - integral(x0, y1, c) - integral(x1, y0, c) + integral(x0, y0, c)) /
-        area);
+    v(c) = float((integral(t, x1, y1, c) - integral(t, x0, y1, c) - integral(t, x1, y0, c) +
+                  integral(t, x0, y0, c)) /
+                 area);
   return v;
 }
 

@@ -30,7 +30,7 @@ Rendered render_json(const std::string& json, std::vector<Aov> aovs = {},
   EXPECT_TRUE(w.ok()) << w.error;
   RenderSettings s;
   s.aovs = std::move(aovs);
-  return {render(*w.world, s), w.world->warnings()};
+  return {render_frame(*w.world, s), w.world->warnings()};
 }
 
 /// The checkerboard plane to the horizon, the classic aliasing test.
@@ -169,7 +169,7 @@ TEST(Renderer, ImagesDoNotDependOnTheThreadCount) {
   RenderSettings one, two;
   one.threads = 1;
   two.threads = 2;
-  EXPECT_EQ(render(*w.world, one).color.texels, render(*w.world, two).color.texels);
+  EXPECT_EQ(render_frame(*w.world, one).color.texels, render_frame(*w.world, two).color.texels);
 }
 
 TEST(Renderer, EveryPixelIsFiniteThroughGlassBumpsAndSolidTextures) {
@@ -234,7 +234,7 @@ TEST(Renderer, BuiltInSceneMatchesTheGoldenImage) {
   const WorldLoad w = World::load(p.scene);
   ASSERT_TRUE(w.ok()) << w.error;
   ASSERT_TRUE(w.world->warnings().empty()) << "assimp-testmodels is needed for the golden image";
-  const Frame f = render(*w.world);
+  const Frame f = render_frame(*w.world);
   const std::string golden =
       std::string(DGTEX_SOURCE_DIR) + "/tests/render/golden/default-128x72.png";
   if (std::getenv("DGTEX_UPDATE_GOLDEN")) {

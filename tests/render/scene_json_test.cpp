@@ -80,7 +80,7 @@ TEST(SceneJson, WrongValuesNameTheElementAndWhatWasExpected) {
   const std::string m = R"("materials": {"m": {"type": "diffuse"}}, )";
   const std::vector<Case> cases = {
       {"{" + m + "\"objects\": [{\"type\": \"sphere\", \"material\": \"m\",\n \"radius\": -1}]}",
-       "\"radius\"", "objects[0].radius: expected a number in (0, inf], got -1"},
+       "\"radius\"", "objects[0].radius: expected a number in (0, 1e+09], got -1"},
       {"{" + m + "\"objects\": [], \"camera\": {\"width\": \"wide\"}}", "\"width\"",
        "camera.width: expected an integer in [1, 16384], got \"wide\""},
       {"{" + m + "\"objects\": [{\"type\": \"torus\", \"material\": \"m\"}]}",

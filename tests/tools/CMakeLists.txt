@@ -1,7 +1,10 @@
-# The dgtex CLI: the default job prints a valid neighbourhood as JSON; usage errors exit 2;
-# an invalid neighbourhood exits 1 and says why.
+# The dgtex CLI. The default job renders the built-in scene and prints the image's path; usage
+# errors exit 2; bad input exits 1 and says why (file:line:column for scenes).
 add_test(NAME cli_default_job COMMAND dgtex_cli)
 set_tests_properties(cli_default_job PROPERTIES
+  PASS_REGULAR_EXPRESSION "dgtex render: wrote /.*/dgtex-render\\.png \\(1280x720")
+add_test(NAME cli_neighborhood_torus COMMAND dgtex_cli neighborhood)
+set_tests_properties(cli_neighborhood_torus PROPERTIES
   PASS_REGULAR_EXPRESSION "\"gaussian_curvature\": 0\\.0933863424")
 add_test(NAME cli_sphere_pole_is_bad_input
   COMMAND dgtex_cli neighborhood --surface sphere -u 0.2 -v 0)
@@ -45,3 +48,39 @@ set_tests_properties(cli_curvature_spider_ply PROPERTIES PASS_REGULAR_EXPRESSION
 add_test(NAME cli_curvature_unwritable_is_bad_input
   COMMAND dgtex_cli curvature /usr/share/assimp/models/OBJ/spider.obj -o /nonexistent-dir/x.ply)
 set_tests_properties(cli_curvature_unwritable_is_bad_input PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli_render_print_scene COMMAND dgtex_cli render --print-scene)
+set_tests_properties(cli_render_print_scene PROPERTIES PASS_REGULAR_EXPRESSION "earthSpherical\\.jpg")
+add_test(NAME cli_render_bad_scene_says_where
+  COMMAND dgtex_cli render ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-unknown-key.json -o bad.png)
+set_tests_properties(cli_render_bad_scene_says_where PROPERTIES
+  PASS_REGULAR_EXPRESSION "bad-unknown-key\\.json:3:5: camera\\.eyes: unknown key \"eyes\"")
+add_test(NAME cli_render_bad_scene_is_bad_input
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
+          "-DARGS=render ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-unknown-key.json -o bad.png"
+          -DEXPECTED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+add_test(NAME cli_render_missing_scene_is_bad_input
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli> "-DARGS=render /nonexistent.json"
+          -DEXPECTED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+add_test(NAME cli_render_unknown_filter_is_usage_error
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli> "-DARGS=render --filter gaussian"
+          -DEXPECTED=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+add_test(NAME cli_render_aov_needs_exr_is_usage_error
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli> "-DARGS=render --aov uv -o x.png"
+          -DEXPECTED=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+add_test(NAME cli_render_unwritable_is_bad_input
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
+          "-DARGS=render --width 8 --height 8 -o /nonexistent-dir/x.png"
+          -DEXPECTED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+add_test(NAME cli_render_aovs_exr
+  COMMAND dgtex_cli render --width 64 --height 36 --aov uv,jacobian,sigma,lod,normal,depth,curvature
+          --filter trilinear --norm heckbert --spp 4 --threads 2 -o aovs.exr)
+set_tests_properties(cli_render_aovs_exr PROPERTIES
+  PASS_REGULAR_EXPRESSION "wrote /.*/aovs\\.exr \\(64x36, 4 spp, trilinear")
+# Every example scene renders (small).
+file(GLOB example_scenes ${PROJECT_SOURCE_DIR}/scenes/*.json)
+foreach(scene ${example_scenes})
+  get_filename_component(name ${scene} NAME_WE)
+  add_test(NAME cli_render_scene_${name}
+    COMMAND dgtex_cli render ${scene} --width 64 --height 40 -q -o scene-${name}.png)
+  set_tests_properties(cli_render_scene_${name} PROPERTIES PASS_REGULAR_EXPRESSION "wrote /.*/scene-${name}\\.png")
+endforeach()

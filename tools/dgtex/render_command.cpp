@@ -1,5 +1,6 @@
 #include "render_command.hpp"
 
+#include <filesystem>
 #include <iostream>
 
 #include "dgtex/math/norms.hpp"
@@ -91,15 +92,15 @@ int run_render(const RenderOptions& o) {
   settings.progress = !o.quiet;
   for (const std::string& a : o.aovs)
     settings.aovs.push_back(*parse_aov(a));
-  const Frame frame = dgtex::render::render(*loaded.world, settings);
+  const Frame frame = render_frame(*loaded.world, settings);
   if (const std::string e = save_frame(frame, o.output); !e.empty()) {
     std::cerr << "dgtex render: " << e << '\n';
     return 1;
   }
-  std::cout << "dgtex render: wrote " << o.output << " (" << scene.camera.width << "x"
-            << scene.camera.height << ", " << scene.render.spp << " spp, "
-            << (o.filter ? *o.filter : std::string("scene filters")) << ", " << frame.seconds
-            << " s)\n";
+  std::cout << "dgtex render: wrote " << std::filesystem::absolute(o.output).string() << " ("
+            << scene.camera.width << "x" << scene.camera.height << ", " << scene.render.spp
+            << " spp, " << (o.filter ? *o.filter : std::string("scene filters")) << ", "
+            << frame.seconds << " s)\n";
   return 0;
 }
 

@@ -17,6 +17,8 @@
 // maps perturb the shading normal through the hit's tangent frame (meshes: §2 tangents).
 #pragma once
 
+#include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,6 +42,9 @@ struct RenderSettings {
   int threads = 0;        ///< 0: all cores
   bool progress = false;  ///< a progress bar on stderr once a render passes a second
   std::vector<Aov> aovs;
+  /// Render only pixels x ∈ [x0, x1), y ∈ [y0, y1) (the rest stays black), e.g. a crop for a
+  /// supersampled reference; empty: the whole image.
+  std::optional<std::array<int, 4>> window;
 };
 
 struct Frame {
@@ -49,7 +54,7 @@ struct Frame {
 };
 
 /// Renders the world's scene (its camera, render settings and filter).
-Frame render(const World& world, const RenderSettings& settings = {});
+Frame render_frame(const World& world, const RenderSettings& settings = {});
 
 /// Writes colour (and AOVs, as extra named channels) to `path`: .exr keeps linear floats and
 /// every channel; other formats get 8-bit sRGB colour only. Returns an error, or empty.

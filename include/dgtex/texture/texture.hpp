@@ -15,6 +15,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include "dgtex/footprint/texture_jacobian.hpp"
@@ -85,11 +87,20 @@ class Texture {
 
  private:
   std::vector<Image> levels_;
-  std::vector<double> sat_;  ///< (W+1)×(H+1)×channels, exclusive prefix sums of level 0
+  /// (W+1)×(H+1)×channels exclusive prefix sums of level 0, built on the first SAT lookup
+  /// (thread-safe): only the sat filter and box_average need it, and it is 2× the image in
+  /// doubles. Shared between copies, which have the same level 0.
+  struct SummedAreaTable {
+    std::vector<double> sums;
+    std::once_flag built;
+  };
+  std::shared_ptr<SummedAreaTable> sat_ = std::make_shared<SummedAreaTable>();
+  const double* sat() const;
   Wrap wrap_ = Wrap::repeat;
 
-  double sat_at(int x, int y, int c) const;
-  double integral(double x, double y, int c) const;  ///< ∫ over [0,x]×[0,y] of the extension
+  double sat_at(const double* sat, int x, int y, int c) const;
+  double integral(const double* sat, double x, double y,
+                  int c) const;  ///< ∫ over [0,x]×[0,y] of the extension
   Eigen::Array4f trilinear(float u, float v, float lod) const;
   Eigen::Array4f ewa(float u, float v, const Mat2<float>& jt, const FilterOptions& o,
                      float& lod) const;
