@@ -393,6 +393,7 @@ class SceneReader {
                       Names<ObjectDesc::Kind>{{"plane", ObjectDesc::Kind::plane},
                                               {"sphere", ObjectDesc::Kind::sphere},
                                               {"cylinder", ObjectDesc::Kind::cylinder},
+                                              {"torus", ObjectDesc::Kind::torus},
                                               {"mesh", ObjectDesc::Kind::mesh}});
     o.name = f.string("name", "");
     const json& mat = f.require("material");
@@ -402,8 +403,14 @@ class SceneReader {
     if (o.material < 0)
       throw SceneError{join(path, "material"), "no material named " + describe(mat)};
     using K = ObjectDesc::Kind;
-    if (o.kind == K::sphere || o.kind == K::cylinder)
+    if (o.kind == K::sphere || o.kind == K::cylinder || o.kind == K::torus)
       o.radius = f.number("radius", o.radius, 0, max_magnitude, true);
+    if (o.kind == K::torus) {
+      o.minor_radius = f.number("minor_radius", o.minor_radius, 0, max_magnitude, true);
+      if (!(o.minor_radius < o.radius))
+        throw SceneError{join(path, "minor_radius"),
+                         "must be smaller than \"radius\" (a ring torus)"};
+    }
     if (o.kind == K::cylinder) o.height = f.number("height", o.height, 0, max_magnitude, true);
     if (o.kind == K::plane) {
       o.size = f.vector<2>("size", o.size);

@@ -2,6 +2,8 @@
 
 #include <embree3/rtcore.h>
 
+#include <unsupported/Eigen/Polynomials>
+
 #include <Eigen/LU>
 #include <cmath>
 #include <filesystem>
@@ -47,6 +49,49 @@ bool quadratic(double a, double b, double c, double& t0, double& t1) {
   t1 = c / q;
   if (t0 > t1) std::swap(t0, t1);
   return true;
+}
+
+/// The ray's hits on the torus |x|² + R² − r²)² = 4R²(x² + y²) (the foundation's ImplicitTorus):
+/// the real roots of the quartic f(o + t·d), found by Eigen's companion-matrix solver on a
+/// ray shifted to its closest approach to the centre (small coefficients), then polished by
+/// Newton steps on f itself. Roots in increasing order.
+std::vector<double> torus_roots(const Vec3<double>& o0, const Vec3<double>& d, double big_r,
+                                double small_r) {
+  const double a = d.squaredNorm();
+  const double t0 = -o0.dot(d) / a;
+  const Vec3<double> o = o0 + t0 * d;
+  // Outside the bounding sphere's reach: no roots (and no work).
+  const double bound = big_r + small_r;
+  if (o.squaredNorm() > bound * bound * (1 + 1e-12)) return {};
+  const double r2 = big_r * big_r, b = o.dot(d), c = o.squaredNorm() + r2 - small_r * small_r;
+  const double pa = d.head<2>().squaredNorm(), pb = o.head<2>().dot(d.head<2>()),
+               pc = o.head<2>().squaredNorm();
+  Eigen::Matrix<double, 5, 1> poly;  // increasing powers of t
+  poly << c * c - 4 * r2 * pc, 4 * b * c - 8 * r2 * pb, 4 * b * b + 2 * a * c - 4 * r2 * pa,
+      4 * a * b, a * a;
+  Eigen::PolynomialSolver<double, 4> solver(poly);
+  std::vector<double> roots;
+  const auto f = [&](double t, double& df) {
+    const Vec3<double> x = o + t * d;
+    const double s = x.squaredNorm() + r2 - small_r * small_r;
+    df = (4 * s * x - 8 * r2 * Vec3<double>(x(0), x(1), 0)).dot(d);
+    return s * s - 4 * r2 * x.head<2>().squaredNorm();
+  };
+  for (const auto& z : solver.roots()) {
+    if (std::abs(z.imag()) > 1e-6 * (1 + std::abs(z.real()))) continue;
+    double t = z.real();
+    for (int k = 0; k < 3; ++k) {
+      double df;
+      const double v = f(t, df);
+      if (!(df != 0)) break;
+      const double step = v / df;
+      if (!std::isfinite(step) || std::abs(step) > 1e-3 * (1 + std::abs(t))) break;
+      t -= step;
+    }
+    roots.push_back(t0 + t);
+  }
+  std::sort(roots.begin(), roots.end());
+  return roots;
 }
 
 /// The shape operator's invariants from W restricted to the plane ⊥ n (κ = −dn·dx/dx·dx).
@@ -144,6 +189,10 @@ bool World::Impl::intersect_analytic(int id, const Vec3<double>& ow, const Vec3<
         if (std::abs(o(2) + c * d(2)) <= obj.height / 2) accept(c);
       break;
     }
+    case ObjectDesc::Kind::torus:
+      for (const double c : torus_roots(o, d, obj.radius, obj.minor_radius))
+        accept(c);
+      break;
     case ObjectDesc::Kind::mesh:
       return false;
   }
@@ -187,6 +236,18 @@ void World::Impl::fill_analytic(int id, const Vec3<double>& dw, SurfaceHit& hit)
       d = Cylinder<double>{obj.radius, obj.height}.derivatives(u, v);
       d.position(2) -= obj.height / 2;  // centred on the origin
       n_object = Vec3<double>(x(0), x(1), 0) / obj.radius;
+      break;
+    }
+    case ObjectDesc::Kind::torus: {
+      // Invert the Torus parametrization: φ = 2πu about z, ψ = 2πv about the tube.
+      const double rho = std::hypot(x(0), x(1));
+      double u = std::atan2(x(1), x(0)) / two_pi, v = std::atan2(x(2), rho - obj.radius) / two_pi;
+      if (u < 0) u += 1;
+      if (v < 0) v += 1;
+      uv = Vec2<double>(u, v);
+      d = Torus<double>{obj.radius, obj.minor_radius}.derivatives(u, v);
+      const Vec3<double> ring(obj.radius * x(0) / rho, obj.radius * x(1) / rho, 0);
+      n_object = (x - ring).normalized();
       break;
     }
     case ObjectDesc::Kind::mesh:

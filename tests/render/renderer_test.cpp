@@ -224,6 +224,25 @@ TEST(Renderer, AovsAreNamedExrChannels) {
   EXPECT_EQ(save_frame(r.frame, "x.png"), "x.png: AOVs need an .exr output");
 }
 
+TEST(Renderer, BuiltInSceneSaysWhatIsMissingWithoutAssimpTestmodels) {
+  SceneParse p = default_scene();
+  ASSERT_TRUE(p.ok());
+  for (TextureDesc& t : p.scene.textures)
+    if (t.kind == TextureDesc::Kind::image) t.path = "/nonexistent/" + t.name + ".jpg";
+  for (ObjectDesc& o : p.scene.objects)
+    if (o.kind == ObjectDesc::Kind::mesh) o.path = "/nonexistent/spider.obj";
+  p.scene.camera.width = 64;
+  p.scene.camera.height = 36;
+  const WorldLoad w = World::load(p.scene);
+  ASSERT_TRUE(w.ok()) << w.error;
+  ASSERT_EQ(w.world->warnings().size(), 3u);  // two textures replaced, the spider left out
+  for (const std::string& warning : w.world->warnings())
+    EXPECT_NE(warning.find("assimp-testmodels"), std::string::npos) << warning;
+  const Frame f = render_frame(*w.world);
+  for (const float v : f.color.texels)
+    ASSERT_TRUE(std::isfinite(v));
+}
+
 /// 8-bit sRGB comparison: RMSE ≤ 2 levels and ≤ 1% of pixels off by more than 16 levels (a
 /// different compiler or CPU may move a few silhouette or shadow-edge pixels; nothing more).
 TEST(Renderer, BuiltInSceneMatchesTheGoldenImage) {

@@ -43,6 +43,9 @@ Vec3<double> surface_point(const ObjectDesc& o, const Vec2<double>& uv) {
     case ObjectDesc::Kind::sphere:
       x = Sphere<double>{o.radius}.position(uv(0), uv(1));
       break;
+    case ObjectDesc::Kind::torus:
+      x = Torus<double>{o.radius, o.minor_radius}.position(uv(0), uv(1));
+      break;
     default:
       x = Cylinder<double>{o.radius, o.height}.position(uv(0), uv(1));
       x(2) -= o.height / 2;
@@ -53,11 +56,12 @@ Vec3<double> surface_point(const ObjectDesc& o, const Vec2<double>& uv) {
 TEST(World, AnalyticHitsLieOnTheParametricSurface) {
   std::mt19937_64 g(7);
   std::uniform_real_distribution<double> u(-1, 1);
-  for (const ObjectDesc::Kind kind :
-       {ObjectDesc::Kind::plane, ObjectDesc::Kind::sphere, ObjectDesc::Kind::cylinder}) {
+  for (const ObjectDesc::Kind kind : {ObjectDesc::Kind::plane, ObjectDesc::Kind::sphere,
+                                      ObjectDesc::Kind::cylinder, ObjectDesc::Kind::torus}) {
     ObjectDesc o;
     o.kind = kind;
     o.radius = 0.9;
+    o.minor_radius = 0.35;
     o.height = 1.6;
     transform(o);
     const WorldLoad w = World::load(one_object(o));
@@ -71,7 +75,8 @@ TEST(World, AnalyticHitsLieOnTheParametricSurface) {
       if (!w.world->intersect(origin, d, 0, 1e9, h)) continue;
       ++hits;
       EXPECT_NEAR((h.position - (origin + h.t * d)).norm(), 0, 1e-9);
-      EXPECT_NEAR((surface_point(o, h.uv) - h.position).norm(), 0, 1e-9) << int(kind);
+      EXPECT_NEAR((surface_point(o, h.uv) - h.position).norm(), 0, 1e-9)
+          << int(kind) << " obj " << h.object_position << " uv " << h.uv;
       if (!h.has_tangents) continue;
       EXPECT_NEAR(h.geometric_normal.norm(), 1, 1e-12);
       EXPECT_NEAR(h.geometric_normal.dot(h.tangents.row(0)), 0, 1e-9);
@@ -102,6 +107,28 @@ TEST(World, SphereFromOutsideAndInsideAndItsPole) {
   EXPECT_NEAR((h.shading_normal - Vec3<double>(0, 0, 1)).norm(), 0, 1e-12);
   EXPECT_NEAR(h.mean_curvature, -1, 1e-12);
   EXPECT_TRUE(h.dndx.allFinite());
+}
+
+TEST(World, TorusHitsAreTheQuarticsSmallestRoot) {
+  ObjectDesc o;
+  o.kind = ObjectDesc::Kind::torus;
+  o.radius = 2;
+  o.minor_radius = 0.5;
+  const WorldLoad w = World::load(one_object(o));
+  SurfaceHit h;
+  // Along the x axis from far away: the outer equator at x = 2.5, then (inside) x = 1.5.
+  ASSERT_TRUE(w.world->intersect(Vec3<double>(1e4, 0, 0), Vec3<double>(-1, 0, 0), 0, 1e9, h));
+  EXPECT_NEAR(h.t, 1e4 - 2.5, 1e-9);
+  EXPECT_NEAR(h.mean_curvature, -(1 / 0.5 + 1 / 2.5) / 2, 1e-9);  // both κ toward the inside
+  ASSERT_TRUE(w.world->intersect(Vec3<double>(2, 0, 0), Vec3<double>(-1, 0, 0), 0, 1e9, h));
+  EXPECT_NEAR(h.t, 0.5, 1e-12);  // from inside the tube
+  // Through the hole, and grazing above the top (z = 0.5 + ε): no hit.
+  EXPECT_FALSE(w.world->intersect(Vec3<double>(0, 0, 5), Vec3<double>(0, 0, -1), 0, 1e9, h));
+  EXPECT_FALSE(w.world->intersect(Vec3<double>(5, 0, 0.5001), Vec3<double>(-1, 0, 0), 0, 1e9, h));
+  // The inner equator's saddle side (K < 0).
+  ASSERT_TRUE(w.world->intersect(Vec3<double>(0, 0, 0), Vec3<double>(1, 0, 0), 0, 1e9, h));
+  EXPECT_NEAR(h.t, 1.5, 1e-12);
+  EXPECT_LT(h.gaussian_curvature, 0);
 }
 
 TEST(World, OpenCylinderAndBoundedPlane) {

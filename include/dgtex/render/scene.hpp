@@ -78,14 +78,15 @@ struct MaterialDesc {
 };
 
 struct ObjectDesc {
-  enum class Kind { plane, sphere, cylinder, mesh };
+  enum class Kind { plane, sphere, cylinder, torus, mesh };
   Kind kind = Kind::sphere;
   std::string name;
   int material = -1;  ///< index into Scene::materials (required)
   /// object → world: x_world = x_object·linear + translation (scale, then rotate)
   Mat3<double> linear = Mat3<double>::Identity();
   Vec3<double> translation = Vec3<double>::Zero();
-  double radius = 1;                       ///< sphere, cylinder
+  double radius = 1;                       ///< sphere, cylinder; torus: the major radius R
+  double minor_radius = 0.25;              ///< torus: the tube radius r < R (about the z axis)
   double height = 2;                       ///< cylinder: z ∈ [−height/2, height/2], open ends
   Vec2<double> size = Vec2<double>(0, 0);  ///< plane z = 0: extent in x, y; 0 = unbounded
   std::string path;             ///< mesh: OBJ or glTF, resolved against the scene's directory
