@@ -1,7 +1,8 @@
 #include "dgtex/mesh/curvature.hpp"
 
-#include <Eigen/Cholesky>
-#include <unordered_map>
+#include <Eigen/LU>
+#include <cstdint>
+#include <cstring>
 
 #include "dgtex/math/orthonormal_frame.hpp"
 #include "dgtex/math/symmetric_eigen2.hpp"
@@ -10,14 +11,14 @@ namespace dgtex {
 
 namespace {
 
-/// Meyer et al.'s mixed Voronoi area of each corner of a triangle.
-std::array<double, 3> mixed_areas(const Vec3<double> p[3]) {
-  const double area = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
+/// Meyer et al.'s mixed Voronoi area of each corner of a triangle; `twice_area` = |e1 × e2| > 0
+/// is the same for every corner, so each cotangent costs a dot product and no square root.
+std::array<double, 3> mixed_areas(const Vec3<double> p[3], double twice_area) {
   std::array<double, 3> cot, out;
-  for (int k = 0; k < 3; ++k) {
-    const Vec3<double> a = p[(k + 1) % 3] - p[k], b = p[(k + 2) % 3] - p[k];
-    cot[k] = a.dot(b) / std::max(a.cross(b).norm(), 1e-300);
-  }
+  const double inv = 1 / twice_area;
+  for (int k = 0; k < 3; ++k)
+    cot[k] = (p[(k + 1) % 3] - p[k]).dot(p[(k + 2) % 3] - p[k]) * inv;
+  const double area = twice_area / 2;
   for (int k = 0; k < 3; ++k) {
     const int i = (k + 1) % 3, j = (k + 2) % 3;
     if (cot[k] < 0) {
@@ -31,28 +32,53 @@ std::array<double, 3> mixed_areas(const Vec3<double> p[3]) {
   return out;
 }
 
+/// The slot of each vertex: vertices at the same position (split UV seams) share one, so that a
+/// seam does not cut the curvature estimate. Open addressing on the coordinates' bit patterns
+/// (−0 folded onto +0); a NaN position never equals anything and gets a slot of its own.
+std::vector<int> weld_by_position(const std::vector<Vec3<double>>& positions, std::size_t& slots) {
+  const std::size_t n = positions.size();
+  std::size_t capacity = 16;
+  while (capacity < 2 * n)
+    capacity <<= 1;
+  std::vector<int> table(capacity, -1);  // a representative vertex of each occupied bucket
+  std::vector<int> slot(n);
+  slots = 0;
+  auto bits = [](double x) {
+    x += 0.0;  // −0 → +0
+    std::uint64_t b;
+    std::memcpy(&b, &x, sizeof b);
+    return b;
+  };
+  for (std::size_t v = 0; v < n; ++v) {
+    const Vec3<double>& p = positions[v];
+    std::uint64_t h = bits(p(0)) * 0x9E3779B97F4A7C15ull;
+    h = (h ^ bits(p(1))) * 0xC2B2AE3D27D4EB4Full;
+    h = (h ^ bits(p(2))) * 0x165667B19E3779F9ull;
+    h ^= h >> 32;
+    for (std::size_t b = h & (capacity - 1);; b = (b + 1) & (capacity - 1)) {
+      if (table[b] < 0) {
+        table[b] = int(v);
+        slot[v] = int(slots++);
+        break;
+      }
+      if (positions[table[b]] == p) {
+        slot[v] = slot[table[b]];
+        break;
+      }
+    }
+  }
+  return slot;
+}
+
 }  // namespace
 
 std::vector<VertexCurvature> vertex_curvatures(const Mesh& m) {
-  const std::vector<Vec3<double>> normals =
-      m.normals.size() == m.positions.size() ? m.normals : face_weighted_normals(m);
-  // Weld by position: vertices split for UV seams share one curvature.
-  struct KeyHash {
-    std::size_t operator()(const std::array<double, 3>& k) const {
-      std::size_t h = 0;
-      for (double x : k)
-        h = h * 1000003u ^ std::hash<double>{}(x);
-      return h;
-    }
-  };
-  std::unordered_map<std::array<double, 3>, int, KeyHash> slot_of;
-  slot_of.reserve(m.positions.size());
-  std::vector<int> slot(m.positions.size());
-  for (std::size_t v = 0; v < m.positions.size(); ++v) {
-    const auto& p = m.positions[v];
-    slot[v] = slot_of.try_emplace({p(0), p(1), p(2)}, int(slot_of.size())).first->second;
-  }
-  const std::size_t slots = slot_of.size();
+  std::vector<Vec3<double>> computed_normals;
+  if (m.normals.size() != m.positions.size()) computed_normals = face_weighted_normals(m);
+  const std::vector<Vec3<double>>& normals =
+      computed_normals.empty() ? m.normals : computed_normals;
+  std::size_t slots = 0;
+  const std::vector<int> slot = weld_by_position(m.positions, slots);
   std::vector<Vec3<double>> slot_normal(slots, Vec3<double>::Zero());
   for (std::size_t v = 0; v < m.positions.size(); ++v)
     slot_normal[slot[v]] += normals[v];
@@ -66,50 +92,48 @@ std::vector<VertexCurvature> vertex_curvatures(const Mesh& m) {
 
   for (const auto& t : m.triangles) {
     const Vec3<double> p[3] = {m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]};
-    const Vec3<double> n[3] = {slot_normal[slot[t[0]]], slot_normal[slot[t[1]]],
-                               slot_normal[slot[t[2]]]};
+    const int s[3] = {slot[t[0]], slot[t[1]], slot[t[2]]};
+    const Vec3<double> n[3] = {slot_normal[s[0]], slot_normal[s[1]], slot_normal[s[2]]};
     const Vec3<double> fn_raw = (p[1] - p[0]).cross(p[2] - p[0]);
-    if (!(fn_raw.norm() > 0)) continue;
-    const Vec3<double> fn = fn_raw.normalized();
+    const double twice_area = fn_raw.norm();
+    if (!(twice_area > 0)) continue;
+    const Vec3<double> fn = fn_raw / twice_area;
     const Vec3<double> ft = (p[1] - p[0]).normalized(), fb = fn.cross(ft);
     // Least squares over the three edges for the face's shape operator W (Δn = Δx W in the
-    // face frame): unknowns (w00, w01, w11), two equations per edge.
-    Eigen::Matrix<double, 6, 3> a = Eigen::Matrix<double, 6, 3>::Zero();
-    Eigen::Matrix<double, 6, 1> r;
+    // face frame): unknowns (w00, w01, w11), two equations per edge (e_t, e_b), accumulated
+    // straight into the 3×3 normal equations.
+    Mat3<double> ata = Mat3<double>::Zero();
+    Vec3<double> atr = Vec3<double>::Zero();
     for (int k = 0; k < 3; ++k) {
       const Vec3<double> e = p[(k + 2) % 3] - p[(k + 1) % 3];
       const Vec3<double> dn = n[(k + 2) % 3] - n[(k + 1) % 3];
-      const double et = e.dot(ft), eb = e.dot(fb);
-      a.row(2 * k) << et, eb, 0;
-      a.row(2 * k + 1) << 0, et, eb;
-      r(2 * k) = dn.dot(ft);
-      r(2 * k + 1) = dn.dot(fb);
+      const double et = e.dot(ft), eb = e.dot(fb), dt = dn.dot(ft), db = dn.dot(fb);
+      ata(0, 0) += et * et;
+      ata(0, 1) += et * eb;
+      ata(2, 2) += eb * eb;
+      atr += Vec3<double>(dt * et, dt * eb + db * et, db * eb);
     }
-    const Eigen::Vector3d w = (a.transpose() * a).ldlt().solve(a.transpose() * r);
-    Mat2<double> wf;
-    wf << w(0), w(1), w(1), w(2);
-    const Mat2<double> d_face = -wf;  // this library's sign: κ = −dn·dx/dx·dx
-    const std::array<double, 3> areas = mixed_areas(p);
+    ata(1, 1) = ata(0, 0) + ata(2, 2);
+    ata(1, 0) = ata(1, 2) = ata(2, 1) = ata(0, 1);
+    const Vec3<double> w = atr * ata.inverse();  // symmetric: row or column form alike
+    Mat2<double> d_face;  // this library's sign: D = −W (κ = −dn·dx/dx·dx)
+    d_face << -w(0), -w(1), -w(1), -w(2);
+    const std::array<double, 3> areas = mixed_areas(p, twice_area);
     for (int k = 0; k < 3; ++k) {
-      const int s = slot[t[k]];
-      // Rotate the face frame onto the vertex's tangent plane (about fn × n_v), then express
-      // the tensor in the vertex frame (e1, e2).
-      const Vec3<double>& nv = slot_normal[s];
-      Vec3<double> rt = ft, rb = fb;
-      const Vec3<double> axis = fn.cross(nv);
-      const double sin_a = axis.norm(), cos_a = fn.dot(nv);
-      if (sin_a > 1e-12) {  // Rodrigues: x cos + (k × x) sin + k (k·x)(1 − cos), k = axis/sin
-        const Vec3<double> k = axis / sin_a;
-        auto rotate = [&](const Vec3<double>& x) {
-          return Vec3<double>(x * cos_a + k.cross(x) * sin_a + k * (k.dot(x) * (1 - cos_a)));
-        };
-        rt = rotate(ft);
-        rb = rotate(fb);
-      }
-      Mat2<double> pr;  // rows: e1, e2 in the rotated face frame
-      pr << e1[s].dot(rt), e1[s].dot(rb), e2[s].dot(rt), e2[s].dot(rb);
-      acc[s] += areas[k] * (pr * d_face * pr.transpose());
-      weight[s] += areas[k];
+      // Rotate the vertex frame (e1, e2) into the face plane by the minimal rotation taking
+      // n_v to fn (trimesh2's rot_coord_sys: no square root), then project the face tensor.
+      const Vec3<double>& nv = n[k];
+      const double ndot = nv.dot(fn);
+      Vec3<double> r1 = e1[s[k]], r2 = e2[s[k]];
+      if (1 + ndot > 1e-12) {
+        const Vec3<double> perp = fn - ndot * nv, dperp = (nv + fn) / (1 + ndot);
+        r1 -= dperp * perp.dot(r1);
+        r2 -= dperp * perp.dot(r2);
+      }  // antiparallel: the rotation by π negates both, which leaves pr·D·prᵀ unchanged
+      Mat2<double> pr;  // rows: the rotated e1, e2 in the face frame
+      pr << r1.dot(ft), r1.dot(fb), r2.dot(ft), r2.dot(fb);
+      acc[s[k]] += areas[k] * (pr * d_face * pr.transpose());
+      weight[s[k]] += areas[k];
     }
   }
 

@@ -115,17 +115,23 @@ CurvatureErrors curvature_errors(const Surface& s, const Mesh& m) {
 
 TEST(MeshCurvature, TorusConvergesAtSecondOrder) {
   // The reference for a correct Rusinkiewicz estimator on a torus R = 3, r = 1:
-  // κ1 RMS ≈ 3e-3 / 8e-4 / 2e-4 at 48×16 / 96×32 / 192×64 vertices. This estimator measures
-  // 8.9e-3 / 2.2e-3 / 5.6e-4: the same second order, ~2.8× the reference's constant (a known
-  // gap, under investigation); the bounds below pin today's accuracy and the order.
+  // "k1" RMS ≈ 3e-3 / 8e-4 / 2e-4 at 48×16 / 96×32 / 192×64 vertices. That "k1" is the tube
+  // curvature |1/r| (the larger in the convex-positive convention); with this library's
+  // outward torus normal and κ > 0 towards n it is κ2 = −1/r, and κ1 is the around-the-axis
+  // curvature −cos ψ/(R + r cos ψ). bench/reference/rusinkiewicz_torus.py, an independent
+  // numpy estimator in trimesh2's structure, measures the same two errors (tube 2.8e-3,
+  // around 9.1e-3 at 48×16).
   const Torus<double> torus{3, 1};
   std::vector<CurvatureErrors> errs;
   for (int res : {16, 32, 64})
     errs.push_back(curvature_errors(torus, grid(torus, 3 * res, res, 0, 1, 0, 1, true, true)));
   for (const auto& e : errs)
-    std::printf("torus κ1 RMS %.2e  κ2 %.2e  H %.2e  K %.2e\n", e.k1_rms, e.k2_rms, e.h_rms,
-                e.k_rms);
-  EXPECT_LT(errs[0].k1_rms, 1e-2);
+    std::printf("torus κ1 (around) RMS %.2e  κ2 (tube) %.2e  H %.2e  K %.2e\n", e.k1_rms, e.k2_rms,
+                e.h_rms, e.k_rms);
+  const double reference_tube[] = {3e-3, 8e-4, 2e-4};
+  for (int k = 0; k < 3; ++k)
+    EXPECT_LE(errs[k].k2_rms, reference_tube[k]) << "resolution " << k;
+  EXPECT_LT(errs[0].k1_rms, 1e-2);  // around the axis: 8.9e-3 / 2.2e-3 / 5.6e-4
   EXPECT_LT(errs[1].k1_rms, 2.5e-3);
   EXPECT_LT(errs[2].k1_rms, 6.5e-4);
   for (int k = 0; k < 2; ++k) {  // order 2: ×4 per doubling (≥ ×3 asserted)
