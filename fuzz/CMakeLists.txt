@@ -1,5 +1,5 @@
 # libFuzzer targets (Clang only): cmake --preset fuzz && cmake --build --preset fuzz; scripts/fuzz.
-foreach(format obj gltf)
+foreach(format obj gltf ply)
   add_executable(${format}_fuzzer mesh_fuzzer.cpp)
   target_compile_definitions(${format}_fuzzer PRIVATE DGTEX_FUZZ_FORMAT=".${format}")
   target_link_libraries(${format}_fuzzer PRIVATE dgtex::dgtex)

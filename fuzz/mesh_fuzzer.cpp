@@ -1,7 +1,7 @@
-// libFuzzer target for the mesh loaders: arbitrary bytes as an OBJ (DGTEX_FUZZ_FORMAT = ".obj") or
-// glTF (".gltf") file. A load must either fail with an error naming the file or give a mesh that
-// validates, and whose tangents and curvatures are finite — never a crash, a sanitizer report
-// or a NaN.
+// libFuzzer target for the mesh loaders: arbitrary bytes as an OBJ (DGTEX_FUZZ_FORMAT = ".obj"),
+// glTF (".gltf") or PLY (".ply") file. A load must either fail with an error naming the file or
+// give a mesh that validates, and whose tangents and curvatures are finite — never a crash, a
+// sanitizer report or a NaN.
 #include <unistd.h>
 
 #include <cstdint>

@@ -11,6 +11,7 @@ add_library(dgtex
   mesh/curvature.cpp
   mesh/gltf.cpp
   mesh/mesh.cpp
+  mesh/ply.cpp
   mesh/tangents.cpp
   texture/image.cpp
   texture/solid_texture.cpp

@@ -56,6 +56,8 @@ dgtex_test(texture_test
   texture/solid_texture_test.cpp)
 dgtex_test(mesh_test
   mesh/mesh_test.cpp)
+dgtex_test(ply_test
+  mesh/ply_test.cpp)
 dgtex_test(render_test
   render/scene_json_test.cpp
   render/world_test.cpp

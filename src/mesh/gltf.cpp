@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "dgtex/mesh/mesh.hpp"
+#include "loaded_mesh.hpp"
 
 namespace dgtex {
 
@@ -142,19 +143,7 @@ static MeshLoad load_gltf_unchecked(const std::string& path) {
   if (!normals) m.normals.clear();
   if (!uvs) m.uvs.clear();
   if (!tangents) m.file_tangents.clear();
-  std::erase_if(m.triangles, [](const std::array<int, 3>& t) {
-    return t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
-  });
-  if (const std::string e = validate(m); !e.empty()) {
-    out.error = path + ": " + e;
-    return out;
-  }
-  const std::vector<Vec3<double>> fw = face_weighted_normals(m);
-  if (m.normals.empty()) m.normals = fw;
-  for (std::size_t v = 0; v < m.normals.size(); ++v) {
-    const double len = m.normals[v].norm();
-    m.normals[v] = len > 0.5 ? Vec3<double>(m.normals[v] / len) : fw[v];
-  }
+  detail::finish_loaded_mesh(out, path);
   return out;
 }
 
@@ -272,8 +261,9 @@ MeshLoad load_mesh(const std::string& path) {
   };
   if (ends(".gltf") || ends(".glb")) return load_gltf(path);
   if (ends(".obj")) return load_obj(path);
+  if (ends(".ply")) return load_ply(path);
   MeshLoad out;
-  out.error = path + ": unsupported mesh format (OBJ, glTF)";
+  out.error = path + ": unsupported mesh format (OBJ, glTF, PLY)";
   return out;
 }
 

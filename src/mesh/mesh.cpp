@@ -1,5 +1,7 @@
 #include "dgtex/mesh/mesh.hpp"
 
+#include "loaded_mesh.hpp"
+
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
@@ -162,31 +164,36 @@ MeshLoad load_obj(const std::string& path) {
   }
   if (!has_normals) m.normals.clear();
   if (!has_uvs) m.uvs.clear();
-  for (auto& n : m.normals) {
-    const double len = n.norm();
-    if (len > 0) n /= len;
+  detail::finish_loaded_mesh(out, path);
+  return out;
+}
+
+void detail::finish_loaded_mesh(MeshLoad& out, const std::string& path) {
+  Mesh& m = out.mesh;
+  std::size_t kept = 0;
+  for (std::size_t f = 0; f < m.triangles.size(); ++f) {
+    const auto& t = m.triangles[f];
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+    m.triangles[kept] = t;
+    if (!m.face_materials.empty()) m.face_materials[kept] = m.face_materials[f];
+    ++kept;
   }
-  // Faces with a repeated vertex (degenerate polygons in the file) are dropped, not fatal.
-  {
-    std::size_t kept = 0;
-    for (std::size_t f = 0; f < m.triangles.size(); ++f) {
-      const auto& t = m.triangles[f];
-      if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
-      m.triangles[kept] = t;
-      if (!m.face_materials.empty()) m.face_materials[kept] = m.face_materials[f];
-      ++kept;
-    }
-    m.triangles.resize(kept);
-    if (!m.face_materials.empty()) m.face_materials.resize(kept);
+  m.triangles.resize(kept);
+  if (!m.face_materials.empty()) m.face_materials.resize(kept);
+  if (m.triangles.empty()) {
+    out.error = path + ": no faces with three distinct vertices";
+    return;
   }
-  if (const std::string e = validate(m); !e.empty()) out.error = path + ": " + e;
-  if (!out.ok()) return out;
-  // Missing or zero normals: the area-weighted face normals.
+  if (const std::string e = validate(m); !e.empty()) {
+    out.error = path + ": " + e;
+    return;
+  }
   const std::vector<Vec3<double>> fw = face_weighted_normals(m);
   if (m.normals.empty()) m.normals = fw;
-  for (std::size_t v = 0; v < m.normals.size(); ++v)
-    if (!(m.normals[v].norm() > 0.5)) m.normals[v] = fw[v];
-  return out;
+  for (std::size_t v = 0; v < m.normals.size(); ++v) {
+    const double len = m.normals[v].norm();
+    m.normals[v] = len > 0 ? Vec3<double>(m.normals[v] / len) : fw[v];
+  }
 }
 
 }  // namespace dgtex

@@ -240,6 +240,19 @@ TEST(MeshLoading, RealGltfFilesLoad) {
   EXPECT_FALSE(l.mesh.file_tangents.empty());
   for (const auto& t : vertex_tangents(l.mesh))
     ASSERT_TRUE(t.dpdu.allFinite());
+  const MeshLoad clearcoat =
+      load_mesh("/usr/share/assimp/models/glTF2/ClearCoat-glTF/ClearCoatTest.gltf");
+  ASSERT_TRUE(clearcoat.ok()) << clearcoat.error;
+  EXPECT_EQ(clearcoat.mesh.triangles.size(), 37116u);
+  for (const auto& t : vertex_tangents(clearcoat.mesh))
+    ASSERT_TRUE(t.dpdu.allFinite() && t.dpdv.allFinite());
+  for (const auto& c : vertex_curvatures(clearcoat.mesh))
+    ASSERT_TRUE(!c.valid || (std::isfinite(c.kappa1) && std::isfinite(c.kappa2)));
+  // glTF 1.0 (CesiumMilkTruck) is not read: a clear error naming the file, no crash.
+  const std::string truck = "/usr/share/assimp/models/glTF/CesiumMilkTruck/CesiumMilkTruck.gltf";
+  const MeshLoad v1 = load_mesh(truck);
+  EXPECT_FALSE(v1.ok());
+  EXPECT_EQ(v1.error.rfind(truck, 0), 0u) << v1.error;
 }
 
 }  // namespace

@@ -70,7 +70,7 @@ std::string render_png(const Mesh& m, const std::vector<Vec3<double>>& colour,
 CLI::App* add_curvature_command(CLI::App& app, CurvatureOptions& o) {
   CLI::App* cmd = app.add_subcommand(
       "curvature", "Per-vertex curvature from the vertex normals (seed §3), written as PLY");
-  cmd->add_option("input", o.input, "Mesh: .obj, .gltf or .glb")->required();
+  cmd->add_option("input", o.input, "Mesh: .obj, .gltf, .glb or .ply")->required();
   cmd->add_option("-o,--output", o.output, "Output .ply (ASCII)")->capture_default_str();
   cmd->add_option("--png", o.png, "Also write a false-colour picture of H to this PNG");
   return cmd;

@@ -1,4 +1,4 @@
-// `dgtex curvature in.{obj,gltf,glb} -o out.ply`: per-vertex principal curvatures and
+// `dgtex curvature in.{obj,gltf,glb,ply} -o out.ply`: per-vertex principal curvatures and
 // directions, mean and Gaussian curvature (seed §3) as an ASCII PLY, with vertex colours mapping
 // the mean curvature (blue < 0 < red, symmetric range at the 98th percentile of |H|); with
 // --png, also a false-colour orthographic picture of the same colours, lit by the normals.

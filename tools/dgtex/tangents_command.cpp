@@ -12,7 +12,7 @@ namespace dgtex::cli {
 CLI::App* add_tangents_command(CLI::App& app, TangentsOptions& o) {
   CLI::App* cmd = app.add_subcommand(
       "tangents", "Compute per-vertex texture tangents (seed §2) and write glTF with TANGENT");
-  cmd->add_option("input", o.input, "Mesh: .obj, .gltf or .glb")->required();
+  cmd->add_option("input", o.input, "Mesh: .obj, .gltf, .glb or .ply")->required();
   cmd->add_option("-o,--output", o.output, "Output .gltf or .glb")->capture_default_str();
   return cmd;
 }

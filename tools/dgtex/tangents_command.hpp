@@ -1,4 +1,4 @@
-// `dgtex tangents in.{obj,gltf,glb} -o out.{gltf,glb}`: the §2 per-vertex tangents written as a
+// `dgtex tangents in.{obj,gltf,glb,ply} -o out.{gltf,glb}`: the §2 per-vertex tangents written as a
 // glTF TANGENT attribute (MikkTSpace layout), with a JSON summary on stdout — and, when the
 // input already carries TANGENT, the angular difference to ours.
 #pragma once

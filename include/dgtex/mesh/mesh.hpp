@@ -1,7 +1,8 @@
 // Triangle meshes (seed §2, §3): one index stream — a vertex is a unique (position, normal, uv)
 // combination, so vertices on UV seams and creases are split as the attributes require —
-// loaded from OBJ (tinyobjloader; polygons are fan-triangulated, so the §2 tangents vary over a
-// polygon as the seed suggests) or generated from a parametric surface for ground truth.
+// loaded from OBJ (tinyobjloader), glTF (tinygltf) or PLY (polygons are fan-triangulated, so the
+// §2 tangents vary over a polygon as the seed suggests) or generated from a parametric surface
+// for ground truth.
 #pragma once
 
 #include <array>
@@ -54,7 +55,14 @@ MeshLoad load_gltf(const std::string& path);
 std::string save_gltf(const Mesh& mesh, const std::vector<Vec4<double>>& tangents,
                       const std::string& path);
 
-/// Reads OBJ or glTF by the file extension.
+/// Reads a PLY file (ASCII or binary): the vertex element's x y z, nx ny nz and texture
+/// coordinates (s t, u v, texture_u texture_v or texture_s texture_t; v up, as in OBJ), and the
+/// face element's vertex_indices, polygons fan-triangulated. Other elements and properties are
+/// skipped. Errors name the file and the header line of the element, and for the data the
+/// line (ASCII) or byte offset (binary).
+MeshLoad load_ply(const std::string& path);
+
+/// Reads OBJ, glTF or PLY by the file extension.
 MeshLoad load_mesh(const std::string& path);
 
 /// Validates a mesh: every index in range, every coordinate finite, no triangle with a
