@@ -25,9 +25,11 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET GLOBAL OpenImageIO)
 find_package(tinyobjloader REQUIRED)
 find_package(TinyGLTF REQUIRED)
 
-# Warnings for dgtex's own targets only; dependencies come in as SYSTEM includes.
-add_library(dgtex_warnings INTERFACE)
-target_compile_options(dgtex_warnings INTERFACE -Wall -Wextra -Wpedantic
+# Options for dgtex's own targets only; dependencies come in as SYSTEM includes. Warnings; and
+# -fno-math-errno: nothing here reads errno, and without it every std::sqrt carries a branch to
+# the library call that would set it (the neighbourhood kernel has four square roots).
+add_library(dgtex_build_options INTERFACE)
+target_compile_options(dgtex_build_options INTERFACE -Wall -Wextra -Wpedantic -fno-math-errno
                        $<$<BOOL:${DGTEX_WERROR}>:-Werror>)
 
 add_subdirectory(src)

@@ -27,7 +27,7 @@ add_library(dgtex::dgtex ALIAS dgtex)
 target_include_directories(dgtex PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(dgtex PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:dgtex_warnings>
+target_link_libraries(dgtex PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:dgtex_build_options>
                       PkgConfig::OIIO tinyobjloader::tinyobjloader
                       TinyGLTF::TinyGLTF)
 target_compile_features(dgtex PUBLIC cxx_std_20)
@@ -47,6 +47,6 @@ add_library(dgtex_render
 )
 add_library(dgtex::render ALIAS dgtex_render)
 target_link_libraries(dgtex_render PUBLIC dgtex TBB::tbb
-                      PRIVATE $<BUILD_INTERFACE:dgtex_warnings> embree
+                      PRIVATE $<BUILD_INTERFACE:dgtex_build_options> embree
                       nlohmann_json::nlohmann_json)
 set_target_properties(dgtex_render PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME render)

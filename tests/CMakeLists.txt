@@ -4,7 +4,7 @@ include(GoogleTest)
 # One executable per module keeps rebuilds small; tests mirror the source tree.
 function(dgtex_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE dgtex::dgtex GTest::gtest_main dgtex_warnings)
+  target_link_libraries(${name} PRIVATE dgtex::dgtex GTest::gtest_main dgtex_build_options)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()

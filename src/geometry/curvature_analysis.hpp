@@ -10,43 +10,47 @@
 
 namespace dgtex::detail {
 
-/// Fills K, H, κ1 ≥ κ2 and the principal directions of `nb` from its normal, tangents and
-/// curvature tensor D. `cross_len` = |x_u × x_v| > 0 (so det G = cross_len²).
+/// K, H, κ1 ≥ κ2 and the principal directions from the tangent x_u, the unit normal n, the
+/// metric's g00 = |x_u|² and g01 = x_u·x_v, det G = |x_u × x_v|² through its reciprocal
+/// `inv_det_g` and its root's reciprocal `inv_cross` = 1/|x_u × x_v|, and D.
+///
+/// In the orthonormal tangent frame e1 = x_u/|x_u|, e2 = n × e1 the tangents are the lower
+/// triangular L = T Eᵀ = [[|x_u|, 0], [g01/|x_u|, |x_u × x_v|/|x_u|]] (G = L Lᵀ), and the shape
+/// operator is the symmetric S = L⁻¹ D L⁻ᵀ = [[a, b], [b, c]], written out below in g00, g01 and
+/// det G so that only the directions wait for a square root of g00: a = D00/g00,
+/// b = (D01 − g01 D00/g00)/|x_u × x_v|, c = (g01² D00/g00 − 2 g01 D01 + g00 D11)/det G.
+/// Always inlined: a call boundary would make the kernel store its fields and reload them here.
 template <class S>
-void analyse_curvature(Neighborhood<S>& nb, S cross_len) {
+[[gnu::always_inline]] inline void analyse_curvature(Neighborhood<S>& nb, const Vec3<S>& xu, S g00,
+                                                     S g01, S inv_det_g, S inv_cross) {
   const Mat2<S>& d = nb.curvature;
-  const S inv_cross = S(1) / cross_len;
+  const S inv_g00 = S(1) / g00;
+  const S alpha = std::sqrt(inv_g00);  // 1/|x_u|
   // §1.8 with Lagrange's det G = |x_u × x_v|² (no cancellation).
-  nb.gaussian_curvature = (d(0, 0) * d(1, 1) - d(0, 1) * d(1, 0)) * (inv_cross * inv_cross);
-
-  // In the orthonormal tangent frame e1 = x_u/|x_u|, e2 = n × e1 the tangents are the lower
-  // triangular L = T Eᵀ = [[|x_u|, 0], [x_v·e1, |x_u × x_v|/|x_u|]] (G = L Lᵀ), and the shape
-  // operator is the symmetric S = L⁻¹ D L⁻ᵀ = [[a, b], [b, c]], written out below.
-  const Vec3<S>& xu = nb.tangents.row(0);
-  const S l00 = xu.norm();
-  const S alpha = S(1) / l00;  // L⁻¹ = [[α, 0], [β, γ]]
-  const Vec3<S> e1 = xu * alpha;
-  const Vec3<S> e2 = nb.normal.cross(e1);
-  const S l10 = nb.tangents.row(1).dot(e1);
-  const S gamma = l00 * inv_cross, beta = -l10 * alpha * gamma;  // γ = 1/l11 = |x_u|/|x_u × x_v|
-  const S a = alpha * alpha * d(0, 0);
-  const S b = alpha * (beta * d(0, 0) + gamma * d(0, 1));
-  const S c = beta * beta * d(0, 0) + 2 * beta * gamma * d(0, 1) + gamma * gamma * d(1, 1);
+  nb.gaussian_curvature = (d(0, 0) * d(1, 1) - d(0, 1) * d(1, 0)) * inv_det_g;
+  const S d00_g = d(0, 0) * inv_g00;
+  const S a = d00_g;
+  const S b = (d(0, 1) - g01 * d00_g) * inv_cross;
+  const S c = (g01 * g01 * d00_g - 2 * g01 * d(0, 1) + g00 * d(1, 1)) * inv_det_g;
   const SymmetricEigen2<S> eig = symmetric_eigen2(a, b, c);
   nb.mean_curvature = (a + c) / 2;
   nb.kappa1 = eig.lambda1;
   nb.kappa2 = eig.lambda2;
+  const Vec3<S> e1 = xu * alpha;
+  const Vec3<S> e2 = nb.normal.cross(e1);
   const Vec2<S>& w = eig.v1;  // at an umbilic, e1
   nb.direction1 = w(0) * e1 + w(1) * e2;
-  nb.direction2 = nb.normal.cross(nb.direction1);
+  nb.direction2 = w(0) * e2 - w(1) * e1;  // n × direction1, as n × e1 = e2 and n × e2 = −e1
 }
 
-/// True when every *computed* field is finite. The copied inputs (position, tangents,
-/// Hessian) were checked on entry and the normal is finite once |x_u × x_v| is finite and > 0.
+/// True when every field that the inputs do not already vouch for is finite: position and uv
+/// are copies, and every other input reaches D or |x_u × x_v|, so a non-finite input shows up
+/// here too (the caller then finds out which, on the slow path).
 template <class S>
 bool computed_fields_finite(const Neighborhood<S>& nb) {
-  return all_finite<S>(nb.metric, nb.curvature, nb.gaussian_curvature, nb.mean_curvature, nb.kappa1,
-                       nb.kappa2, nb.direction1, nb.direction2);
+  return all_finite<S>(nb.position, nb.uv, nb.curvature(0, 0), nb.curvature(0, 1),
+                       nb.curvature(1, 1), nb.gaussian_curvature, nb.mean_curvature, nb.kappa1,
+                       nb.kappa2, nb.direction1);
 }
 
 /// Turns `nb` into an invalid neighbourhood in place (every field zero but position and uv,

@@ -47,7 +47,8 @@ Neighborhood<S> neighborhood_from_implicit(const ImplicitDerivatives<S>& d) {
   nb.hessian[0] = nb.curvature(0, 0) * nb.normal;  // the Monge patch's second derivatives
   nb.hessian[1] = duv * nb.normal;
   nb.hessian[2] = nb.curvature(1, 1) * nb.normal;
-  detail::analyse_curvature(nb, S(1));  // orthonormal frame: |e1 × e2| = 1
+  // The tangent frame is orthonormal: g00 = 1, g01 = 0, det G = |e1 × e2|² = 1.
+  detail::analyse_curvature(nb, e1, S(1), S(0), S(1), S(1));
   if (!detail::computed_fields_finite(nb))
     detail::make_invalid(nb, Status::non_finite_result, d.position, uv);
   return nb;

@@ -7,48 +7,62 @@
 
 namespace dgtex {
 
+namespace {
+
+/// The slow path's diagnosis: why a neighbourhood that failed a check is invalid.
+template <class S>
+Status failure_reason(const SurfaceDerivatives<S>& d, Vec2<S> uv, S cross_len, S scale) {
+  if (!all_finite<S>(uv, d.position, d.dpdu, d.dpdv, d.d2pdu2, d.d2pdudv, d.d2pdv2))
+    return Status::non_finite_input;
+  if (!std::isfinite(cross_len) || !std::isfinite(scale)) return Status::non_finite_result;
+  return Status::degenerate_tangents;
+}
+
+}  // namespace
+
 template <class S>
 Neighborhood<S> neighborhood_from_derivatives(const SurfaceDerivatives<S>& d, Vec2<S> uv) {
-  Neighborhood<S> nb;  // every path returns this one object (NRVO: no 400-byte copies)
+  Neighborhood<S> nb;  // every path returns this one object (NRVO: no 200–400-byte copies)
   nb.normal_source = NormalSource::tangent_cross;
-  if (!all_finite<S>(uv, d.position, d.dpdu, d.dpdv, d.d2pdu2, d.d2pdudv, d.d2pdv2)) {
-    detail::make_invalid(nb, Status::non_finite_input, d.position, uv);
-    return nb;
-  }
-
+  // Nothing is checked up front: a non-finite input reaches |x_u × x_v| or D and fails one of
+  // the two checks below, and only then does the slow path find out which input it was. The
+  // kernel is latency-bound (square roots and divisions in a chain), so the independent
+  // square roots and reciprocals are issued together rather than one after another.
+  const Vec3<S> cross = d.dpdu.cross(d.dpdv);
+  const S det_g = cross.squaredNorm();  // §1.6 with Lagrange: det G = |x_u × x_v|²
+  const S g00 = d.dpdu.squaredNorm(), g11 = d.dpdv.squaredNorm(), g01 = d.dpdu.dot(d.dpdv);
+  const S scale = std::max(g00, g11);
+  const S cross_len = std::sqrt(det_g);
+  const S inv_det_g = S(1) / det_g;  // in parallel with the square root, not after it
+  const S inv_cross = cross_len * inv_det_g;
   // §1.2. Degenerate when |x_u × x_v| is rounding noise against the longer tangent: this
   // catches poles (one tangent → 0) as well as collapsed or parallel tangents.
-  const Vec3<S> cross = d.dpdu.cross(d.dpdv);
-  const S cross_len = cross.norm();
-  const S scale = std::max(d.dpdu.squaredNorm(), d.dpdv.squaredNorm());
-  if (!std::isfinite(cross_len) || !std::isfinite(scale)) {
-    detail::make_invalid(nb, Status::non_finite_result, d.position, uv);
-    return nb;
-  }
-  if (!(cross_len > S(16) * std::numeric_limits<S>::epsilon() * scale)) {
-    detail::make_invalid(nb, Status::degenerate_tangents, d.position, uv);
+  if (!(cross_len > S(16) * std::numeric_limits<S>::epsilon() * scale) ||
+      !(scale < std::numeric_limits<S>::infinity())) {
+    detail::make_invalid(nb, failure_reason(d, uv, cross_len, scale), d.position, uv);
     return nb;
   }
 
   nb.position = d.position;
   nb.uv = uv;
-  // One reciprocal instead of several divisions: sqrt and division latency dominate here.
-  const S inv_cross = S(1) / cross_len;
   nb.normal = cross * inv_cross;
   nb.tangents << d.dpdu, d.dpdv;  // §1.4
   nb.hessian[0] = d.d2pdu2;       // §1.5
   nb.hessian[1] = d.d2pdudv;
   nb.hessian[2] = d.d2pdv2;
-  nb.metric = nb.tangents * nb.tangents.transpose();  // §1.6
+  nb.metric << g00, g01, g01, g11;  // §1.6, G = T Tᵀ
   // §1.7, D = n·H (D_vu = D_uv), from the unnormalized cross product so that it does not wait
   // for the square root.
   const S duv = cross.dot(d.d2pdudv) * inv_cross;
   nb.curvature << cross.dot(d.d2pdu2) * inv_cross, duv, duv, cross.dot(d.d2pdv2) * inv_cross;
+  detail::analyse_curvature(nb, d.dpdu, g00, g01, inv_det_g, inv_cross);
 
-  detail::analyse_curvature(nb, cross_len);
-
-  if (!detail::computed_fields_finite(nb))
-    detail::make_invalid(nb, Status::non_finite_result, d.position, uv);
+  if (!detail::computed_fields_finite(nb)) {
+    const Status why = failure_reason(d, uv, cross_len, scale) == Status::non_finite_input
+                           ? Status::non_finite_input
+                           : Status::non_finite_result;
+    detail::make_invalid(nb, why, d.position, uv);
+  }
   return nb;
 }
 

@@ -5,6 +5,8 @@
 // IEEE semantics: dgtex is never built with -ffast-math.
 #pragma once
 
+#include <array>
+
 #include "dgtex/math/conventions.hpp"
 
 namespace dgtex {
@@ -20,10 +22,16 @@ S zero_if_finite(S x) {
 }
 }  // namespace detail
 
-/// True when every scalar and every matrix entry given is finite.
+/// True when every scalar and every matrix entry given is finite. The partial sums are added
+/// pairwise (a tree of depth log n, not a chain of n dependent additions: this check sits at
+/// the end of latency-bound kernels).
 template <class S, class... Ts>
 bool all_finite(const Ts&... xs) {
-  return (S(0) + ... + detail::zero_if_finite(xs)) == S(0);
+  std::array<S, sizeof...(Ts)> z{detail::zero_if_finite(xs)...};
+  for (std::size_t stride = 1; stride < z.size(); stride *= 2)
+    for (std::size_t i = 0; i + stride < z.size(); i += 2 * stride)
+      z[i] += z[i + stride];
+  return z[0] == S(0);
 }
 
 }  // namespace dgtex
