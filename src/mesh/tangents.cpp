@@ -1,7 +1,10 @@
 #include "dgtex/mesh/tangents.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "dgtex/math/orthonormal_frame.hpp"
 #include "dgtex/math/small_matrix.hpp"
@@ -35,29 +38,35 @@ bool correct(Vec3<double>& t, const Vec3<double>& n) {
   return true;
 }
 
-double corner_angle(const Vec3<double>& a, const Vec3<double>& b, const Vec3<double>& c) {
-  const Vec3<double> e1 = b - a, e2 = c - a;
-  return std::atan2(e1.cross(e2).norm(), e1.dot(e2));  // robust for thin triangles
+/// The corner angles of a triangle, robust for thin ones: θ_k = atan2(|e1 × e2|, e1·e2), where
+/// |e1 × e2| = 2·area is the same at every corner, and θ_2 = π − θ_0 − θ_1.
+std::array<double, 3> corner_angles(const Vec3<double> p[3], double twice_area) {
+  const double a0 = std::atan2(twice_area, (p[1] - p[0]).dot(p[2] - p[0]));
+  const double a1 = std::atan2(twice_area, (p[2] - p[1]).dot(p[0] - p[1]));
+  return {a0, a1, std::max(0.0, std::numbers::pi - a0 - a1)};
 }
 
 }  // namespace
 
 std::vector<VertexTangent> vertex_tangents(const Mesh& m) {
-  const std::vector<Vec3<double>> normals =
-      m.normals.size() == m.positions.size() ? m.normals : face_weighted_normals(m);
+  std::vector<Vec3<double>> computed_normals;
+  if (m.normals.size() != m.positions.size()) computed_normals = face_weighted_normals(m);
+  const std::vector<Vec3<double>>& normals =
+      computed_normals.empty() ? m.normals : computed_normals;
   std::vector<Mat23<double>> acc(m.positions.size(), Mat23<double>::Zero());
   std::vector<double> weight(m.positions.size(), 0);
   if (m.uvs.size() == m.positions.size()) {
     for (const auto& t : m.triangles) {
       const Vec3<double> p[3] = {m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]};
       const Vec2<double> uv[3] = {m.uvs[t[0]], m.uvs[t[1]], m.uvs[t[2]]};
-      if (!((p[1] - p[0]).cross(p[2] - p[0]).squaredNorm() > 0)) continue;  // zero area
+      const double twice_area = (p[1] - p[0]).cross(p[2] - p[0]).norm();
+      if (!(twice_area > 0)) continue;  // zero area
       const FaceTangents f = face_tangents(p, uv);
       if (f.status != Status::ok) continue;
+      const std::array<double, 3> w = corner_angles(p, twice_area);
       for (int k = 0; k < 3; ++k) {
-        const double w = corner_angle(p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
-        acc[t[k]] += w * f.dpduv;
-        weight[t[k]] += w;
+        acc[t[k]] += w[k] * f.dpduv;
+        weight[t[k]] += w[k];
       }
     }
   }

@@ -115,12 +115,66 @@ Eigen::Array4f Texture::texel(int l, int x, int y) const {
   return v;
 }
 
-Eigen::Array4f Texture::bilinear(int l, float u, float v) const {
-  const Image& im = levels_[std::size_t(l)];
+namespace {
+
+/// Bilinear interpolation of C interleaved channels between two rows' adjacent texel pairs:
+/// the same operations, in the same order, as lerp(lerp(t00, t10, tx), lerp(t01, t11, tx), ty).
+template <int C>
+Eigen::Array4f bilinear_texels(const float* row0, const float* row1, float tx, float ty) {
+  Eigen::Array4f out = Eigen::Array4f::Zero();
+  for (int k = 0; k < C; ++k) {
+    const float a = row0[k] + tx * (row0[C + k] - row0[k]);
+    const float b = row1[k] + tx * (row1[C + k] - row1[k]);
+    out(k) = a + ty * (b - a);
+  }
+  return out;
+}
+
+}  // namespace
+
+namespace {
+
+/// The common case of a bilinear lookup: all four texels inside the level, straight from
+/// memory, no wrapping. False (and `out` untouched) near or beyond an edge.
+[[gnu::always_inline]] inline bool bilinear_inside(const Image& im, float u, float v,
+                                                   Eigen::Array4f& out) {
   const float x = u * im.width - 0.5f, y = (1 - v) * im.height - 0.5f;
   const float fx0 = std::floor(x), fy0 = std::floor(y);
-  const int x0 = int(fx0), y0 = int(fy0);
+  if (!(fx0 >= 0 && fy0 >= 0 && fx0 + 1 < float(im.width) && fy0 + 1 < float(im.height)))
+    return false;
   const float tx = x - fx0, ty = y - fy0;
+  const int c = im.channels;
+  const float* row0 = im.texels.data() + (std::size_t(fy0) * im.width + std::size_t(fx0)) * c;
+  const float* row1 = row0 + std::size_t(im.width) * c;
+  switch (c) {
+    case 1:
+      out = bilinear_texels<1>(row0, row1, tx, ty);
+      break;
+    case 2:
+      out = bilinear_texels<2>(row0, row1, tx, ty);
+      break;
+    case 3:
+      out = bilinear_texels<3>(row0, row1, tx, ty);
+      break;
+    default:
+      out = bilinear_texels<4>(row0, row1, tx, ty);
+      break;
+  }
+  return true;
+}
+
+}  // namespace
+
+Eigen::Array4f Texture::bilinear(int l, float u, float v) const {
+  const Image& im = levels_[std::size_t(l)];
+  Eigen::Array4f out;
+  if (bilinear_inside(im, u, v, out)) return out;
+  // Near or beyond an edge: through the wrap mode. Coordinates this far out have no texel
+  // precision left; clamping them keeps the int conversion defined.
+  const float x = u * im.width - 0.5f, y = (1 - v) * im.height - 0.5f;
+  const float fx0 = std::floor(x), fy0 = std::floor(y);
+  const float tx = x - fx0, ty = y - fy0;
+  const int x0 = int(std::clamp(fx0, -1e9f, 1e9f)), y0 = int(std::clamp(fy0, -1e9f, 1e9f));
   return lerp(lerp(texel(l, x0, y0), texel(l, x0 + 1, y0), tx),
               lerp(texel(l, x0, y0 + 1), texel(l, x0 + 1, y0 + 1), tx), ty);
 }
@@ -176,7 +230,10 @@ Eigen::Array4f Texture::trilinear(float u, float v, float lod) const {
   lod = std::clamp(lod, 0.0f, float(levels() - 1));
   const int l0 = int(std::floor(lod));
   const int l1 = std::min(l0 + 1, levels() - 1);
-  return lerp(bilinear(l0, u, v), bilinear(l1, u, v), lod - float(l0));
+  Eigen::Array4f a, b;
+  if (!bilinear_inside(levels_[std::size_t(l0)], u, v, a)) a = bilinear(l0, u, v);
+  if (!bilinear_inside(levels_[std::size_t(l1)], u, v, b)) b = bilinear(l1, u, v);
+  return lerp(a, b, lod - float(l0));
 }
 
 Eigen::Array4f Texture::ewa(float u, float v, const Mat2<float>& jt, const FilterOptions& o,
@@ -232,6 +289,64 @@ const GaussianTable kGaussian;
 
 }  // namespace
 
+namespace {
+
+/// The ellipse's extent and quadratic form at one level, in that level's texel coordinates:
+/// q(d) = a dx² + b dx dy + c dy² about the centre (cx, cy), texel rows y0..y1 and columns
+/// xb0..xb1 (its bounding box).
+struct EwaEllipse {
+  double a, b, c, cx, cy;
+  int y0, y1, xb0, xb1;
+};
+
+/// Σ w·texel and Σ w over the ellipse's texels, with C channels; `Inside`: the bounding box lies
+/// within the level, so texels come straight from memory (otherwise through the wrap mode).
+/// Rows are cut to the ellipse analytically; along a row q advances by forward differences.
+template <int C, bool Inside>
+float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc)[4]) {
+  const Image& im = tex.level(l);
+  float total = 0;
+  for (int y = e.y0; y <= e.y1; ++y) {
+    const double dy = y + 0.5 - e.cy;
+    // This row's extent of the ellipse: a dx² + b dy dx + (c dy² − 9) < 0.
+    const double disc = e.b * e.b * dy * dy - 4 * e.a * (e.c * dy * dy - 9);
+    if (disc <= 0) continue;
+    const double root = std::sqrt(disc), mid = -e.b * dy / (2 * e.a), half = root / (2 * e.a);
+    const int x0 = std::max(e.xb0, int(std::ceil(e.cx + mid - half - 0.5)));
+    const int x1 = std::min(e.xb1, int(std::floor(e.cx + mid + half - 0.5)));
+    // q along the row by forward differences: q(dx + 1) = q(dx) + (2a dx + a + b dy); in
+    // float, whose rounding over a row (≤ a few hundred steps) is far below the table's step.
+    const double dx = x0 + 0.5 - e.cx;
+    float q = float(e.a * dx * dx + e.b * dx * dy + e.c * dy * dy);
+    float dq = float(2 * e.a * dx + e.a + e.b * dy);
+    const float ddq = float(2 * e.a);
+    const float* row = Inside ? &im.texels[std::size_t(y) * im.width * C] : nullptr;
+    for (int x = x0; x <= x1; ++x, q += dq, dq += ddq) {
+      if (q >= 9 || q < 0) continue;
+      const float w = kGaussian.w[int(q * GaussianTable::kScale)];
+      total += w;
+      if constexpr (Inside) {
+        const float* t = row + std::size_t(x) * C;
+        for (int ch = 0; ch < C; ++ch)
+          acc[ch] += w * t[ch];
+      } else {
+        const Eigen::Array4f t = tex.texel(l, x, y);
+        for (int ch = 0; ch < C; ++ch)
+          acc[ch] += w * t(ch);
+      }
+    }
+  }
+  return total;
+}
+
+template <int C>
+float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, bool inside, float (&acc)[4]) {
+  return inside ? ewa_accumulate<C, true>(tex, l, e, acc)
+                : ewa_accumulate<C, false>(tex, l, e, acc);
+}
+
+}  // namespace
+
 Eigen::Array4f Texture::ewa_level(int l, float u, float v, const Mat2<double>& cov) const {
   const Image& im = levels_[std::size_t(l)];
   const double scale = std::ldexp(1.0, -l);
@@ -243,41 +358,28 @@ Eigen::Array4f Texture::ewa_level(int l, float u, float v, const Mat2<double>& c
     return trilinear(u, v, float(levels() - 1));
   // q(d) = d Σ⁻¹ dᵀ = a dx² + b dx dy + c dy²; the Gaussian is cut at q = 9 (3σ).
   const Mat2<double> inv = cl.inverse();
-  const double a = inv(0, 0), b = inv(0, 1) + inv(1, 0), c = inv(1, 1);
-  const double cx = double(u) * im.width, cy = (1 - double(v)) * im.height;
-  const int y0 = int(std::ceil(cy - hy - 0.5)), y1 = int(std::floor(cy + hy - 0.5));
-  const int xb0 = int(std::ceil(cx - hx - 0.5)), xb1 = int(std::floor(cx + hx - 0.5));
-  const bool inside = xb0 >= 0 && xb1 < im.width && y0 >= 0 && y1 < im.height;
+  EwaEllipse e;
+  e.a = inv(0, 0), e.b = inv(0, 1) + inv(1, 0), e.c = inv(1, 1);
+  e.cx = double(u) * im.width, e.cy = (1 - double(v)) * im.height;
+  e.y0 = int(std::ceil(e.cy - hy - 0.5)), e.y1 = int(std::floor(e.cy + hy - 0.5));
+  e.xb0 = int(std::ceil(e.cx - hx - 0.5)), e.xb1 = int(std::floor(e.cx + hx - 0.5));
+  const bool inside = e.xb0 >= 0 && e.xb1 < im.width && e.y0 >= 0 && e.y1 < im.height;
   const int nc = im.channels;
   float acc[4] = {0, 0, 0, 0};
   float total = 0;
-  for (int y = y0; y <= y1; ++y) {
-    const double dy = y + 0.5 - cy;
-    // This row's extent of the ellipse: a dx² + b dy dx + (c dy² − 9) < 0.
-    const double disc = b * b * dy * dy - 4 * a * (c * dy * dy - 9);
-    if (disc <= 0) continue;
-    const double root = std::sqrt(disc), mid = -b * dy / (2 * a), half = root / (2 * a);
-    const int x0 = std::max(xb0, int(std::ceil(cx + mid - half - 0.5)));
-    const int x1 = std::min(xb1, int(std::floor(cx + mid + half - 0.5)));
-    // q along the row by forward differences: q(dx + 1) = q(dx) + (2a dx + a + b dy).
-    double dx = x0 + 0.5 - cx;
-    double q = a * dx * dx + b * dx * dy + c * dy * dy;
-    double dq = 2 * a * dx + a + b * dy;
-    const float* row = inside ? &im.texels[(std::size_t(y) * im.width) * nc] : nullptr;
-    for (int x = x0; x <= x1; ++x, q += dq, dq += 2 * a) {
-      if (q >= 9 || q < 0) continue;
-      const float w = kGaussian.w[int(q * GaussianTable::kScale)];
-      total += w;
-      if (inside) {
-        const float* t = row + std::size_t(x) * nc;
-        for (int ch = 0; ch < nc; ++ch)
-          acc[ch] += w * t[ch];
-      } else {
-        const Eigen::Array4f t = texel(l, x, y);
-        for (int ch = 0; ch < nc; ++ch)
-          acc[ch] += w * t(ch);
-      }
-    }
+  switch (nc) {
+    case 1:
+      total = ewa_accumulate<1>(*this, l, e, inside, acc);
+      break;
+    case 2:
+      total = ewa_accumulate<2>(*this, l, e, inside, acc);
+      break;
+    case 3:
+      total = ewa_accumulate<3>(*this, l, e, inside, acc);
+      break;
+    default:
+      total = ewa_accumulate<4>(*this, l, e, inside, acc);
+      break;
   }
   if (!(total > 0)) return bilinear(l, u, v);
   Eigen::Array4f out = Eigen::Array4f::Zero();
@@ -293,7 +395,20 @@ TextureSample Texture::sample(Vec2<float> uv, const TextureJacobian<float>& j,
     s.status = Status::non_finite_input;
     return s;
   }
-  const float u = uv(0), v = uv(1);
+  // Into one period (repeat: exact, x − ⌊x⌋ has no rounding; mirror: two), or near the texture
+  // (clamp, black: everything farther out reads the edge or black anyway), so that texel
+  // coordinates stay far inside int range whatever (u, v) a renderer passes.
+  auto reduce = [this](float x) {
+    switch (wrap_) {
+      case Wrap::repeat:
+        return x - std::floor(x);
+      case Wrap::mirror:
+        return x - 2 * std::floor(x / 2);
+      default:
+        return std::clamp(x, -2.0f, 3.0f);
+    }
+  };
+  const float u = reduce(uv(0)), v = reduce(uv(1));
   const Image& b = levels_[0];
   if (o.filter == Filter::nearest) {
     s.value = texel(0, int(std::floor(u * b.width)), int(std::floor((1 - v) * b.height)));

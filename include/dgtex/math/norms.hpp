@@ -14,6 +14,7 @@
 #include <cmath>
 #include <optional>
 #include <string_view>
+#include <type_traits>
 
 #include "dgtex/math/conventions.hpp"
 
@@ -45,13 +46,25 @@ struct SingularValues {
   S sigma2;
 };
 
+namespace detail {
+/// √(a² + b²) without overflow or underflow: for float through double, whose range holds the
+/// square of any float (several times faster than hypotf, which a texture lookup calls twice).
+template <class S>
+S hypot(S a, S b) {
+  if constexpr (std::is_same_v<S, float>)
+    return float(std::sqrt(double(a) * double(a) + double(b) * double(b)));
+  else
+    return std::hypot(a, b);
+}
+}  // namespace detail
+
 /// Closed-form singular values of a 2×2 (no squaring of entries, so no overflow or
 /// cancellation in σ₁; σ₂ from |det|/σ₁ when the ellipse is thin).
 template <class S>
 SingularValues<S> singular_values(const Mat2<S>& m) {
   const S e = (m(0, 0) + m(1, 1)) / 2, f = (m(0, 0) - m(1, 1)) / 2;
   const S g = (m(1, 0) + m(0, 1)) / 2, h = (m(1, 0) - m(0, 1)) / 2;
-  const S q = std::hypot(e, h), r = std::hypot(f, g);
+  const S q = detail::hypot(e, h), r = detail::hypot(f, g);
   const S s1 = q + r;
   S s2 = std::abs(q - r);
   if (s1 > S(0)) {
@@ -67,7 +80,7 @@ template <class S>
 SingularValues<S> singular_values(const Mat23<S>& j) {
   const Vec3<S> r0 = j.row(0), r1 = j.row(1);
   const S m00 = r0.squaredNorm(), m11 = r1.squaredNorm(), m01 = r0.dot(r1);
-  const S lambda1 = (m00 + m11) / 2 + std::hypot((m00 - m11) / 2, m01);
+  const S lambda1 = (m00 + m11) / 2 + detail::hypot((m00 - m11) / 2, m01);
   const S s1 = std::sqrt(lambda1);
   const S area = r0.cross(r1).norm();
   return {s1, s1 > S(0) ? area / s1 : S(0)};
