@@ -6,6 +6,9 @@
 // give errors naming the file.
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <iterator>
+
 #include <fstream>
 #include <numbers>
 
@@ -155,6 +158,121 @@ TEST(MeshCurvature, SphereCylinderAndBezierPatch) {
   EXPECT_LT(fine.k1_rms, 0.05);
 }
 
+/// Errors of a mesh's tangents and curvatures against the exact surface, over the interior
+/// vertices (`interior_only`: a non-periodic grid's boundary vertices see half a ring, where
+/// both estimators are one-sided by construction).
+struct MeshErrors {
+  double tangent_rms = 0, tangent_max = 0;  ///< radians, the direction of x_u
+  double k1_rms = 0, k2_rms = 0, h_rms = 0, k_rms = 0;
+  double k1_max = 0, k2_max = 0, h_max = 0, k_max = 0;
+};
+
+double angle(const Vec3<double>& a, const Vec3<double>& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));  // no acos floor at 1e-8
+}
+
+template <class Surface>
+MeshErrors mesh_errors(const Surface& s, const Mesh& m, bool interior_only, int nu, int nv) {
+  const auto t = vertex_tangents(m);
+  const auto c = vertex_curvatures(m);
+  MeshErrors e;
+  int n = 0;
+  for (std::size_t v = 0; v < c.size(); ++v) {
+    const int i = int(v) % (nu + 1), j = int(v) / (nu + 1);
+    if (interior_only && (i == 0 || i == nu || j == 0 || j == nv)) continue;
+    EXPECT_TRUE(c[v].valid && !t[v].fallback);
+    const Neighborhood<double> nb = neighborhood(s, m.uvs[v](0), m.uvs[v](1));
+    const double a = angle(t[v].dpdu, nb.tangents.row(0));
+    e.tangent_rms += a * a, e.tangent_max = std::max(e.tangent_max, a);
+    const double d[4] = {c[v].kappa1 - nb.kappa1, c[v].kappa2 - nb.kappa2,
+                         c[v].mean - nb.mean_curvature, c[v].gaussian - nb.gaussian_curvature};
+    double* rms[4] = {&e.k1_rms, &e.k2_rms, &e.h_rms, &e.k_rms};
+    double* mx[4] = {&e.k1_max, &e.k2_max, &e.h_max, &e.k_max};
+    for (int k = 0; k < 4; ++k)
+      *rms[k] += d[k] * d[k], *mx[k] = std::max(*mx[k], std::abs(d[k]));
+    ++n;
+  }
+  for (double* r : {&e.tangent_rms, &e.k1_rms, &e.k2_rms, &e.h_rms, &e.k_rms})
+    *r = std::sqrt(*r / n);
+  return e;
+}
+
+TEST(MeshAccuracy, FourSurfacesThreeResolutionsRegularAndJittered) {
+  // The convergence table of docs/mesh.md: sphere (away from the poles), cylinder, torus and the
+  // bicubic Bézier patch at 3 resolutions, on regular grids and with interior vertices jittered
+  // by up to ±25% of the spacing, from exact vertex normals. Asserted, from the measured table
+  // with margin: exact where the estimators are exact (the sphere's curvature — every edge has
+  // Δn = Δx/R —, the cylinder's tangents, its curvature on the regular grid); otherwise RMS
+  // errors that fall at second order for curvature on regular grids (×4 per doubling, > ×3
+  // asserted) and at first order elsewhere (×4 over two doublings, > ×2.5 asserted). Maxima on
+  // jittered meshes converge more slowly (the worst of more random triangles) and are bounded.
+  struct Case {
+    const char* name;
+    std::function<Mesh(int, double)> mesh;
+    std::function<MeshErrors(const Mesh&, int)> errors;
+    int base;  // nv at the coarsest resolution; nu = aspect · nv
+    int aspect;
+    bool exact_tangents, exact_curvature, exact_curvature_jittered;
+  };
+  const Sphere<double> sphere{2};
+  const Cylinder<double> cylinder{1, 2};
+  const Torus<double> torus{3, 1};
+  const BezierPatch<double> patch = BezierPatch<double>::example();
+  const Case cases[] = {
+      {"sphere", [&](int r, double j) { return grid(sphere, 2 * r, r, j, 3, 0.1, 0.9); },
+       [&](const Mesh& m, int r) { return mesh_errors(sphere, m, true, 2 * r, r); }, 16, 2, false,
+       true, true},
+      {"cylinder", [&](int r, double j) { return grid(cylinder, 2 * r, r, j, 4, 0, 1); },
+       [&](const Mesh& m, int r) { return mesh_errors(cylinder, m, true, 2 * r, r); }, 8, 2, true,
+       true, false},
+      {"torus", [&](int r, double j) { return grid(torus, 3 * r, r, j, 5, 0, 1, true, true); },
+       [&](const Mesh& m, int r) { return mesh_errors(torus, m, false, 3 * r, r); }, 16, 3, false,
+       false, false},
+      {"bezier", [&](int r, double j) { return grid(patch, r, r, j, 6, 0, 1, false, false); },
+       [&](const Mesh& m, int r) { return mesh_errors(patch, m, true, r, r); }, 16, 1, false, false,
+       false},
+  };
+  std::printf(
+      "| surface | vertices | grid | x_u angle RMS / max | κ1 RMS / max | κ2 RMS / max | "
+      "H RMS / max | K RMS / max |\n|---|---|---|---|---|---|---|---|\n");
+  for (const Case& c : cases)
+    for (const double jitter : {0.0, 0.5}) {
+      std::vector<MeshErrors> e;
+      for (int r : {c.base, 2 * c.base, 4 * c.base})
+        e.push_back(c.errors(c.mesh(r, jitter), r));
+      for (int k = 0; k < 3; ++k)
+        std::printf(
+            "| %s | %s | %d×%d | %.1e / %.1e | %.1e / %.1e | %.1e / %.1e | %.1e / %.1e | "
+            "%.1e / %.1e |\n",
+            c.name, jitter > 0 ? "jittered" : "regular", c.aspect * (c.base << k) + 1,
+            (c.base << k) + 1, e[k].tangent_rms, e[k].tangent_max, e[k].k1_rms, e[k].k1_max,
+            e[k].k2_rms, e[k].k2_max, e[k].h_rms, e[k].h_max, e[k].k_rms, e[k].k_max);
+      SCOPED_TRACE(std::string(c.name) + (jitter > 0 ? " jittered" : " regular"));
+      if (c.exact_tangents) {
+        EXPECT_LT(e[2].tangent_max, 1e-9);
+      } else {
+        EXPECT_GT(e[0].tangent_rms / e[2].tangent_rms, 2.5);
+        EXPECT_LT(e[2].tangent_max, 0.05);
+      }
+      if (jitter > 0 ? c.exact_curvature_jittered : c.exact_curvature) {
+        for (double x : {e[2].k1_max, e[2].k2_max, e[2].h_max, e[2].k_max})
+          EXPECT_LT(x, 1e-9);
+        continue;
+      }
+      if (jitter == 0) {
+        for (int k = 0; k < 2; ++k)
+          for (double ratio : {e[k].k1_rms / e[k + 1].k1_rms, e[k].k2_rms / e[k + 1].k2_rms,
+                               e[k].h_rms / e[k + 1].h_rms, e[k].k_rms / e[k + 1].k_rms})
+            EXPECT_GT(ratio, 3.0);
+      } else {
+        for (double ratio : {e[0].k1_rms / e[2].k1_rms, e[0].k2_rms / e[2].k2_rms,
+                             e[0].h_rms / e[2].h_rms, e[0].k_rms / e[2].k_rms})
+          EXPECT_GT(ratio, 2.5);
+      }
+      EXPECT_LT(e[2].h_max, jitter > 0 ? 0.05 : 0.005);
+    }
+}
+
 TEST(MeshLoading, RealMeshesLoadWithFiniteTangentsAndCurvatures) {
   const std::string spider = "/usr/share/assimp/models/OBJ/spider.obj";
   if (!std::ifstream(spider)) GTEST_SKIP() << "assimp-testmodels is not installed";
@@ -199,6 +317,43 @@ TEST(MeshLoading, MalformedFilesNameTheFile) {
   Mesh bad = good.mesh;
   bad.triangles.push_back({0, 0, 1});
   EXPECT_NE(validate(bad).find("repeated"), std::string::npos);
+}
+
+TEST(MeshLoading, NonManifoldEmptyAndTruncatedInputs) {
+  // Three triangles on one edge (non-manifold) and a lone "bow tie" vertex: finite results.
+  Mesh fin;
+  fin.positions = {Vec3<double>(0, 0, 0), Vec3<double>(1, 0, 0), Vec3<double>(0.5, 1, 0),
+                   Vec3<double>(0.5, -1, 0.2), Vec3<double>(0.5, 0, 1)};
+  fin.uvs = {Vec2<double>(0, 0), Vec2<double>(1, 0), Vec2<double>(0.5, 1), Vec2<double>(0.5, -1),
+             Vec2<double>(0.5, 0.5)};
+  fin.triangles = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};
+  fin.normals = face_weighted_normals(fin);
+  EXPECT_EQ(validate(fin), "");
+  for (const auto& t : vertex_tangents(fin))
+    EXPECT_TRUE(t.dpdu.allFinite() && t.dpdv.allFinite());
+  for (const auto& c : vertex_curvatures(fin))
+    EXPECT_TRUE(!c.valid || (std::isfinite(c.kappa1) && std::isfinite(c.kappa2)));
+  // An empty mesh: nothing to compute, nothing to crash on.
+  EXPECT_TRUE(vertex_tangents(Mesh{}).empty());
+  EXPECT_TRUE(vertex_curvatures(Mesh{}).empty());
+  // Truncated files of each format: an error naming the file.
+  const Mesh m = grid(Torus<double>{}, 12, 4);
+  const std::string dir = ::testing::TempDir();
+  for (const std::string ext : {".gltf", ".glb"}) {
+    const std::string whole = dir + "/whole" + ext, cut = dir + "/truncated" + ext;
+    ASSERT_EQ(save_gltf(m, {}, whole), "");
+    std::ifstream in(whole, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+    const MeshLoad l = load_mesh(cut);
+    EXPECT_FALSE(l.ok()) << ext;
+    EXPECT_EQ(l.error.rfind(cut, 0), 0u) << l.error;
+  }
+  const std::string obj = dir + "/truncated.obj";
+  std::ofstream(obj) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2";
+  const MeshLoad l = load_mesh(obj);
+  EXPECT_FALSE(l.ok());
+  EXPECT_EQ(l.error.rfind(obj, 0), 0u) << l.error;
 }
 
 TEST(MeshLoading, GltfRoundTripKeepsTheTangents) {
