@@ -393,7 +393,10 @@ class SceneReader {
                       Names<ObjectDesc::Kind>{{"plane", ObjectDesc::Kind::plane},
                                               {"sphere", ObjectDesc::Kind::sphere},
                                               {"cylinder", ObjectDesc::Kind::cylinder},
+                                              {"cone", ObjectDesc::Kind::cone},
                                               {"torus", ObjectDesc::Kind::torus},
+                                              {"bilinear", ObjectDesc::Kind::bilinear_patch},
+                                              {"bezier", ObjectDesc::Kind::bezier_patch},
                                               {"mesh", ObjectDesc::Kind::mesh}});
     o.name = f.string("name", "");
     const json& mat = f.require("material");
@@ -403,7 +406,7 @@ class SceneReader {
     if (o.material < 0)
       throw SceneError{join(path, "material"), "no material named " + describe(mat)};
     using K = ObjectDesc::Kind;
-    if (o.kind == K::sphere || o.kind == K::cylinder || o.kind == K::torus)
+    if (o.kind == K::sphere || o.kind == K::cylinder || o.kind == K::cone || o.kind == K::torus)
       o.radius = f.number("radius", o.radius, 0, max_magnitude, true);
     if (o.kind == K::torus) {
       o.minor_radius = f.number("minor_radius", o.minor_radius, 0, max_magnitude, true);
@@ -411,7 +414,19 @@ class SceneReader {
         throw SceneError{join(path, "minor_radius"),
                          "must be smaller than \"radius\" (a ring torus)"};
     }
-    if (o.kind == K::cylinder) o.height = f.number("height", o.height, 0, max_magnitude, true);
+    if (o.kind == K::cylinder || o.kind == K::cone)
+      o.height = f.number("height", o.height, 0, max_magnitude, true);
+    if (o.kind == K::bilinear_patch || o.kind == K::bezier_patch) {
+      const std::size_t n = o.kind == K::bilinear_patch ? 4 : 16;
+      if (const json* c = f.get("control")) {
+        const std::string cp = join(path, "control");
+        if (!c->is_array() || c->size() != n)
+          throw SceneError{cp, "expected an array of " + std::to_string(n) +
+                                   " points [x, y, z], got " + describe(*c)};
+        for (std::size_t k = 0; k < n; ++k)
+          o.control.push_back(Fields::vector_of<3>((*c)[k], index(cp, k)));
+      }
+    }
     if (o.kind == K::plane) {
       o.size = f.vector<2>("size", o.size);
       if ((o.size.array() < 0).any()) throw SceneError{join(path, "size"), "expected sizes ≥ 0"};

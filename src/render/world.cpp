@@ -5,6 +5,7 @@
 #include <unsupported/Eigen/Polynomials>
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -25,6 +26,9 @@ constexpr double two_pi = 2 * std::numbers::pi;
 /// A triangle mesh in world space with what each hit needs precomputed per face.
 struct MeshData {
   int object = -1;
+  /// A tessellated parametric patch: only the initial guess of the exact intersection (p, uv,
+  /// tri are filled; the shading data come from the patch itself).
+  bool patch = false;
   std::vector<Vec3<double>> p, n;
   std::vector<Vec2<double>> uv;
   std::vector<std::array<int, 3>> tri;
@@ -49,6 +53,67 @@ bool quadratic(double a, double b, double c, double& t0, double& t1) {
   t1 = c / q;
   if (t0 > t1) std::swap(t0, t1);
   return true;
+}
+
+/// The real roots of a t² + 2 b t + c = 0 for any sign of a (a cone's quadric), increasing;
+/// a = 0 (the ray parallel to a generator) leaves the one root of 2 b t + c = 0.
+int quadric_roots(double a, double b, double c, double& t0, double& t1) {
+  if (a == 0) {
+    if (b == 0) return 0;
+    t0 = t1 = -c / (2 * b);
+    return 1;
+  }
+  if (a < 0) a = -a, b = -b, c = -c;
+  return quadratic(a, b, c, t0, t1) ? 2 : 0;
+}
+
+BilinearPatch<double> bilinear_of(const ObjectDesc& o) {
+  BilinearPatch<double> b;
+  if (o.control.size() == 4)
+    b.p00 = o.control[0], b.p10 = o.control[1], b.p01 = o.control[2], b.p11 = o.control[3];
+  return b;
+}
+
+BezierPatch<double> bezier_of(const ObjectDesc& o) {
+  BezierPatch<double> b = BezierPatch<double>::example();
+  if (o.control.size() == 16)
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j)
+        b.control[std::size_t(i)][std::size_t(j)] = o.control[std::size_t(4 * i + j)];
+  return b;
+}
+
+/// The patch's derivatives at (u, v), for either patch kind.
+SurfaceDerivatives<double> patch_derivatives(const ObjectDesc& o, double u, double v) {
+  return o.kind == ObjectDesc::Kind::bilinear_patch ? bilinear_of(o).derivatives(u, v)
+                                                    : bezier_of(o).derivatives(u, v);
+}
+
+/// Newton's method on p(u, v) = o + t d (object space) from a hit on the patch's tessellation:
+/// the exact intersection near it, to rounding. False if it does not converge inside [0, 1]²
+/// (grazing rays near a silhouette), and the tessellated hit stands.
+bool refine_patch_hit(const ObjectDesc& obj, const Vec3<double>& o, const Vec3<double>& d,
+                      Vec2<double>& uv, double& t) {
+  Vec3<double> x(uv(0), uv(1), t);
+  for (int it = 0; it < 16; ++it) {
+    const SurfaceDerivatives<double> s = patch_derivatives(obj, x(0), x(1));
+    const Vec3<double> f = s.position - (o + x(2) * d);
+    const double scale = s.position.norm() + o.norm() + 1;
+    if (f.norm() <= 1e-13 * scale) {
+      if (x(0) < -1e-9 || x(0) > 1 + 1e-9 || x(1) < -1e-9 || x(1) > 1 + 1e-9) return false;
+      uv = Vec2<double>(std::clamp(x(0), 0.0, 1.0), std::clamp(x(1), 0.0, 1.0));
+      t = x(2);
+      return true;
+    }
+    Mat3<double> j;  // row form: dF = [du dv dt]·J
+    j << s.dpdu, s.dpdv, -d;
+    const Eigen::PartialPivLU<Mat3<double>> lu(j.transpose());
+    if (!(std::abs(lu.determinant()) > 0)) return false;
+    x -= lu.solve(f.transpose()).transpose();
+    if (!x.allFinite()) return false;
+    x(0) = std::clamp(x(0), -0.25, 1.25), x(1) = std::clamp(x(1), -0.25, 1.25);
+  }
+  return false;
 }
 
 /// The ray's hits on the torus |x|² + R² − r²)² = 4R²(x² + y²) (the foundation's ImplicitTorus):
@@ -137,6 +202,7 @@ struct World::Impl {
   std::vector<Mat3<double>> inverse_linear;  ///< per object: L⁻¹
   std::vector<int> analytic;                 ///< objects intersected in closed form
   std::vector<MeshData> meshes;              ///< by Embree geometry id
+  bool has_patches = false;                  ///< shadow rays then take the exact path
   RTCDevice device = nullptr;
   RTCScene bvh = nullptr;
   std::string embree_error;
@@ -189,12 +255,27 @@ bool World::Impl::intersect_analytic(int id, const Vec3<double>& ow, const Vec3<
         if (std::abs(o(2) + c * d(2)) <= obj.height / 2) accept(c);
       break;
     }
+    case ObjectDesc::Kind::cone: {
+      // x² + y² = (k (h − z))², k = r/h, for 0 ≤ z ≤ h (the base circle at z = 0, open).
+      const double k2 = obj.radius * obj.radius / (obj.height * obj.height), hz = obj.height - o(2);
+      double t0, t1;
+      const int n = quadric_roots(d.head<2>().squaredNorm() - k2 * d(2) * d(2),
+                                  o.head<2>().dot(d.head<2>()) + k2 * hz * d(2),
+                                  o.head<2>().squaredNorm() - k2 * hz * hz, t0, t1);
+      for (int r = 0; r < n; ++r) {
+        const double c = r == 0 ? t0 : t1, z = o(2) + c * d(2);
+        if (z >= 0 && z <= obj.height) accept(c);
+      }
+      break;
+    }
     case ObjectDesc::Kind::torus:
       for (const double c : torus_roots(o, d, obj.radius, obj.minor_radius))
         accept(c);
       break;
+    case ObjectDesc::Kind::bilinear_patch:
+    case ObjectDesc::Kind::bezier_patch:
     case ObjectDesc::Kind::mesh:
-      return false;
+      return false;  // through Embree (patches: then refined exactly)
   }
   if (t == inf) return false;
   hit.t = t;
@@ -211,7 +292,7 @@ void World::Impl::fill_analytic(int id, const Vec3<double>& dw, SurfaceHit& hit)
   const Mat3<double>& linv = inverse_linear[std::size_t(id)];
   const Vec3<double>& x = hit.object_position;
   SurfaceDerivatives<double> d;
-  Vec2<double> uv;
+  Vec2<double> uv = hit.uv;
   Vec3<double> n_object = Vec3<double>::UnitZ();  // the closed-form normal, for degenerate points
   switch (obj.kind) {
     case ObjectDesc::Kind::plane:
@@ -248,6 +329,24 @@ void World::Impl::fill_analytic(int id, const Vec3<double>& dw, SurfaceHit& hit)
       d = Torus<double>{obj.radius, obj.minor_radius}.derivatives(u, v);
       const Vec3<double> ring(obj.radius * x(0) / rho, obj.radius * x(1) / rho, 0);
       n_object = (x - ring).normalized();
+      break;
+    }
+    case ObjectDesc::Kind::cone: {
+      double u = std::atan2(x(1), x(0)) / two_pi;
+      if (u < 0) u += 1;
+      uv = Vec2<double>(u, std::clamp(x(2) / obj.height, 0.0, 1.0));
+      d = Cone<double>{obj.radius, obj.height}.derivatives(uv(0), uv(1));
+      const double rho = std::hypot(x(0), x(1));  // the apex has no normal: +z stands in
+      if (rho > 0)
+        n_object = Vec3<double>(x(0) / rho, x(1) / rho, obj.radius / obj.height).normalized();
+      break;
+    }
+    case ObjectDesc::Kind::bilinear_patch:
+    case ObjectDesc::Kind::bezier_patch: {
+      uv = hit.uv;  // from the refined intersection: no inversion needed
+      d = patch_derivatives(obj, uv(0), uv(1));
+      const Vec3<double> c = d.dpdu.cross(d.dpdv);
+      if (c.norm() > 0) n_object = c.normalized();
       break;
     }
     case ObjectDesc::Kind::mesh:
@@ -338,6 +437,7 @@ bool World::intersect(const Vec3<double>& origin, const Vec3<double>& direction,
       found = true;
   int mesh = -1, face = -1;
   double b1 = 0, b2 = 0;
+  const double analytic_t = found ? hit.t : inf;  // hit holds that object's data
   if (impl_->bvh) {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
@@ -359,7 +459,35 @@ bool World::intersect(const Vec3<double>& origin, const Vec3<double>& direction,
     }
   }
   if (!found) return false;
-  if (mesh >= 0) {
+  if (mesh >= 0 && impl_->meshes[std::size_t(mesh)].patch) {
+    // The tessellation's hit is the initial guess; Newton finds the patch's own intersection.
+    const MeshData& m = impl_->meshes[std::size_t(mesh)];
+    const auto& tri = m.tri[std::size_t(face)];
+    Vec2<double> uv = (1 - b1 - b2) * m.uv[tri[0]] + b1 * m.uv[tri[1]] + b2 * m.uv[tri[2]];
+    const ObjectDesc& obj = impl_->scene.objects[std::size_t(m.object)];
+    const Mat3<double>& linv = impl_->inverse_linear[std::size_t(m.object)];
+    const Vec3<double> o = (origin - obj.translation) * linv, d = direction * linv;
+    double t = hit.t;
+    if (refine_patch_hit(obj, o, d, uv, t)) {
+      if (!(t > t_min && t < std::min(t_max, analytic_t))) {
+        // The patch's exact hit lies outside the interval (its tessellation did not): no hit
+        // on it here; the closer analytic object, if any, stands.
+        if (analytic_t == inf) return false;
+        hit.t = analytic_t;
+        impl_->fill_analytic(hit.object, direction, hit);
+        return true;
+      }
+    } else {
+      t = hit.t;  // no convergence (grazing): the tessellated hit stands
+    }
+    hit.t = t;
+    hit.uv = uv;
+    hit.object = m.object;
+    hit.material = obj.material;
+    hit.position = origin + t * direction;
+    hit.object_position = o + t * d;
+    impl_->fill_analytic(m.object, direction, hit);
+  } else if (mesh >= 0) {
     impl_->fill_mesh(impl_->meshes[std::size_t(mesh)], face, b1, b2, hit);
     hit.t = (hit.position - origin).dot(direction);  // from the double-precision point
     const ObjectDesc& obj = impl_->scene.objects[std::size_t(hit.object)];
@@ -377,6 +505,7 @@ bool World::occluded(const Vec3<double>& origin, const Vec3<double>& direction, 
   for (const int id : impl_->analytic)
     if (impl_->intersect_analytic(id, origin, direction, t_min, t_max, scratch)) return true;
   if (!impl_->bvh) return false;
+  if (impl_->has_patches) return intersect(origin, direction, t_min, t_max, scratch);  // exact
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRay ray{};
@@ -451,6 +580,29 @@ WorldLoad World::load(const Scene& scene) {
   for (std::size_t k = 0; k < scene.objects.size(); ++k) {
     const ObjectDesc& obj = scene.objects[k];
     impl->inverse_linear.push_back(obj.linear.inverse());
+    if (obj.kind == ObjectDesc::Kind::bilinear_patch ||
+        obj.kind == ObjectDesc::Kind::bezier_patch) {
+      // A fine tessellation for Embree: its hits start the exact Newton refinement.
+      const int n = obj.kind == ObjectDesc::Kind::bilinear_patch ? 16 : 48;
+      MeshData m;
+      m.object = int(k);
+      m.patch = true;
+      for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) {
+          const double u = double(i) / n, v = double(j) / n;
+          m.p.push_back(patch_derivatives(obj, u, v).position * obj.linear + obj.translation);
+          m.uv.emplace_back(u, v);
+        }
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          const int a = j * (n + 1) + i;
+          m.tri.push_back({a, a + 1, a + n + 2});
+          m.tri.push_back({a, a + n + 2, a + n + 1});
+        }
+      meshes.push_back(std::move(m));
+      impl->has_patches = true;
+      continue;
+    }
     if (obj.kind != ObjectDesc::Kind::mesh) {
       impl->analytic.push_back(int(k));
       continue;

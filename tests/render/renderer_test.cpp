@@ -78,6 +78,34 @@ const std::string direct_scene = R"({
   ]
 })";
 
+/// The cone and the two patches, each through its own (u, v); the patches' hits are Newton
+/// refinements of Embree hits on their tessellations, so their J must agree with FD too.
+const std::string surfaces_scene = R"({
+  "camera": {"eye": [0.2, 0.4, 3.2], "target": [0.2, 0.4, 0], "up": [0, 1, 0], "fov_y": 40,
+             "width": 160, "height": 120},
+  "textures": {"grid": {"type": "checker", "squares": 16}},
+  "materials": {"patch": {"texture": "grid"}, "cone": {"texture": "grid", "uv_scale": [4, 2]}},
+  "objects": [
+    {"type": "bezier", "material": "patch", "transform": {"translate": [-0.9, -0.6, -0.5]}},
+    {"type": "bilinear", "material": "patch", "transform": {"translate": [0.8, -0.1, 0]}},
+    {"type": "cone", "material": "cone", "radius": 0.4, "height": 0.9,
+     "transform": {"rotate": [1, 0, 0, -90], "translate": [1.3, -0.8, 0.3]}}
+  ]
+})";
+
+/// A curved mirror: the Bézier patch reflecting a textured wall behind the camera.
+const std::string curved_mirror_scene = R"({
+  "camera": {"eye": [0.8, 0.7, 3], "target": [0.8, 0.7, 0], "up": [0, 1, 0], "fov_y": 36,
+             "width": 160, "height": 120},
+  "textures": {"grid": {"type": "checker", "squares": 16}},
+  "materials": {"chrome": {"type": "mirror"},
+                "wall": {"texture": "grid", "uv_scale": [0.1, 0.1]}},
+  "objects": [
+    {"type": "bezier", "material": "chrome", "transform": {"scale": [1.2, 1.2, 0.6]}},
+    {"type": "plane", "material": "wall", "transform": {"translate": [0, 0, 8]}}
+  ]
+})";
+
 struct FdStats {
   int pixels = 0;
   double median = 0, p95 = 0;
@@ -122,11 +150,13 @@ TEST(Renderer, JacobianAovMatchesFiniteDifferencesOfUvAov) {
   const std::vector<std::pair<std::string, std::string>> scenes = {
       {"direct", direct_scene},
       {"mirror", specular_scene("mirror")},
-      {"glass", specular_scene("glass")}};
+      {"glass", specular_scene("glass")},
+      {"surfaces", surfaces_scene},
+      {"curved mirror", curved_mirror_scene}};
   for (const auto& [name, json] : scenes) {
     const Rendered r = render_json(json, {Aov::uv, Aov::jacobian});
     const FdStats s = jacobian_vs_finite_differences(r.frame);
-    std::printf("%-7s %5d smooth pixels: |FD − J|/|J| median %.2e, 95th percentile %.2e\n",
+    std::printf("%-13s %5d smooth pixels: |FD − J|/|J| median %.2e, 95th percentile %.2e\n",
                 name.c_str(), s.pixels, s.median, s.p95);
     EXPECT_GT(s.pixels, 2000) << name;
     EXPECT_LT(s.median, 1e-3) << name;  // measured: ≤ 2.4e-4

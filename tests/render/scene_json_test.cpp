@@ -83,8 +83,14 @@ TEST(SceneJson, WrongValuesNameTheElementAndWhatWasExpected) {
        "\"radius\"", "objects[0].radius: expected a number in (0, 1e+09], got -1"},
       {"{" + m + "\"objects\": [], \"camera\": {\"width\": \"wide\"}}", "\"width\"",
        "camera.width: expected an integer in [1, 16384], got \"wide\""},
-      {"{" + m + "\"objects\": [{\"type\": \"cone\", \"material\": \"m\"}]}", "\"type\": \"cone\"",
-       "objects[0].type: expected one of plane, sphere, cylinder, torus, mesh; got \"cone\""},
+      {"{" + m + "\"objects\": [{\"type\": \"teapot\", \"material\": \"m\"}]}",
+       "\"type\": \"teapot\"",
+       "objects[0].type: expected one of plane, sphere, cylinder, cone, torus, bilinear, bezier, "
+       "mesh; got \"teapot\""},
+      {"{" + m +
+           "\"objects\": [{\"type\": \"bezier\", \"material\": \"m\", \"control\": [[0, 0, 0]]}]}",
+       "\"control\"",
+       "objects[0].control: expected an array of 16 points [x, y, z], got [[0,0,0]]"},
       {"{" + m + "\"objects\": [{\"type\": \"sphere\", \"material\": \"glass\"}]}",
        "\"material\": \"glass\"", "objects[0].material: no material named \"glass\""},
       {"{\"materials\": {\"m\": {\"texture\": \"wood\"}}, \"objects\": []}", "\"texture\"",

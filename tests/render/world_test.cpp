@@ -46,6 +46,15 @@ Vec3<double> surface_point(const ObjectDesc& o, const Vec2<double>& uv) {
     case ObjectDesc::Kind::torus:
       x = Torus<double>{o.radius, o.minor_radius}.position(uv(0), uv(1));
       break;
+    case ObjectDesc::Kind::cone:
+      x = Cone<double>{o.radius, o.height}.position(uv(0), uv(1));
+      break;
+    case ObjectDesc::Kind::bilinear_patch:
+      x = BilinearPatch<double>{}.position(uv(0), uv(1));
+      break;
+    case ObjectDesc::Kind::bezier_patch:
+      x = BezierPatch<double>::example().position(uv(0), uv(1));
+      break;
     default:
       x = Cylinder<double>{o.radius, o.height}.position(uv(0), uv(1));
       x(2) -= o.height / 2;
@@ -56,8 +65,12 @@ Vec3<double> surface_point(const ObjectDesc& o, const Vec2<double>& uv) {
 TEST(World, AnalyticHitsLieOnTheParametricSurface) {
   std::mt19937_64 g(7);
   std::uniform_real_distribution<double> u(-1, 1);
-  for (const ObjectDesc::Kind kind : {ObjectDesc::Kind::plane, ObjectDesc::Kind::sphere,
-                                      ObjectDesc::Kind::cylinder, ObjectDesc::Kind::torus}) {
+  // Cones are closed-form quadrics; the patches start Newton from an Embree tessellation, and
+  // a hit counts as exact when it lies on the patch to 1e-9 (a grazing ray whose refinement
+  // does not converge keeps the tessellated hit: allowed for at most 1% of the hits).
+  using K = ObjectDesc::Kind;
+  for (const K kind :
+       {K::plane, K::sphere, K::cylinder, K::cone, K::torus, K::bilinear_patch, K::bezier_patch}) {
     ObjectDesc o;
     o.kind = kind;
     o.radius = 0.9;
@@ -66,7 +79,7 @@ TEST(World, AnalyticHitsLieOnTheParametricSurface) {
     transform(o);
     const WorldLoad w = World::load(one_object(o));
     ASSERT_TRUE(w.ok()) << w.error;
-    int hits = 0;
+    int hits = 0, inexact = 0;
     for (int k = 0; k < 2000; ++k) {
       const Vec3<double> origin = 4 * Vec3<double>(u(g), u(g), u(g)).normalized();
       const Vec3<double> aim = 0.8 * Vec3<double>(u(g), u(g), u(g)) + o.translation;
@@ -75,7 +88,10 @@ TEST(World, AnalyticHitsLieOnTheParametricSurface) {
       if (!w.world->intersect(origin, d, 0, 1e9, h)) continue;
       ++hits;
       EXPECT_NEAR((h.position - (origin + h.t * d)).norm(), 0, 1e-9);
-      EXPECT_NEAR((surface_point(o, h.uv) - h.position).norm(), 0, 1e-9)
+      const double off = (surface_point(o, h.uv) - h.position).norm();
+      const bool patch = kind == K::bilinear_patch || kind == K::bezier_patch;
+      if (off > 1e-9) ++inexact;
+      EXPECT_LT(off, patch ? 1e-3 : 1e-9)
           << int(kind) << " obj " << h.object_position << " uv " << h.uv;
       if (!h.has_tangents) continue;
       EXPECT_NEAR(h.geometric_normal.norm(), 1, 1e-12);
@@ -85,6 +101,32 @@ TEST(World, AnalyticHitsLieOnTheParametricSurface) {
       EXPECT_FALSE(w.world->occluded(origin, d, 0, h.t * (1 - 1e-9)));
     }
     EXPECT_GT(hits, 300) << int(kind);
+    EXPECT_LE(inexact, hits / 100) << int(kind);
+  }
+}
+
+TEST(World, PatchHitsFindTheAimedParameters) {
+  // Rays from above aimed at random patch points (u*, v*) return exactly those parameters
+  // (the patches are height fields over the xy plane seen from above, so the aimed point is
+  // the first hit), with a valid neighbourhood whose normal is the patch's own.
+  std::mt19937_64 g(11);
+  std::uniform_real_distribution<double> r01(0.02, 0.98), r(-1, 1);
+  for (const auto kind : {ObjectDesc::Kind::bilinear_patch, ObjectDesc::Kind::bezier_patch}) {
+    ObjectDesc o;
+    o.kind = kind;
+    const WorldLoad w = World::load(one_object(o));
+    ASSERT_TRUE(w.ok()) << w.error;
+    for (int k = 0; k < 500; ++k) {
+      const Vec2<double> target(r01(g), r01(g));
+      const Vec3<double> x = surface_point(o, target);
+      const Vec3<double> origin = x + Vec3<double>(0.3 * r(g), 0.3 * r(g), 3);
+      SurfaceHit h;
+      ASSERT_TRUE(w.world->intersect(origin, (x - origin).normalized(), 0, 1e9, h));
+      EXPECT_LT((h.uv - target).norm(), 1e-9) << int(kind) << " " << target;
+      ASSERT_TRUE(h.has_tangents);
+      const Vec3<double> c = h.tangents.row(0).cross(h.tangents.row(1));
+      EXPECT_NEAR(std::abs(c.normalized().dot(h.geometric_normal)), 1, 1e-12);
+    }
   }
 }
 

@@ -78,16 +78,21 @@ struct MaterialDesc {
 };
 
 struct ObjectDesc {
-  enum class Kind { plane, sphere, cylinder, torus, mesh };
+  enum class Kind { plane, sphere, cylinder, cone, torus, bilinear_patch, bezier_patch, mesh };
   Kind kind = Kind::sphere;
   std::string name;
   int material = -1;  ///< index into Scene::materials (required)
   /// object → world: x_world = x_object·linear + translation (scale, then rotate)
   Mat3<double> linear = Mat3<double>::Identity();
   Vec3<double> translation = Vec3<double>::Zero();
-  double radius = 1;                       ///< sphere, cylinder; torus: the major radius R
-  double minor_radius = 0.25;              ///< torus: the tube radius r < R (about the z axis)
-  double height = 2;                       ///< cylinder: z ∈ [−height/2, height/2], open ends
+  double radius = 1;           ///< sphere, cylinder; cone: of the base; torus: the major radius R
+  double minor_radius = 0.25;  ///< torus: the tube radius r < R (about the z axis)
+  /// cylinder: z ∈ [−height/2, height/2], open ends; cone: base at z = 0, apex at z = height
+  double height = 2;
+  /// bilinear patch: the corners p00, p10, p01, p11; Bézier patch: the 16 control points
+  /// b_ij, i (along u) major; empty: the foundation's defaults (BilinearPatch{},
+  /// BezierPatch::example())
+  std::vector<Vec3<double>> control;
   Vec2<double> size = Vec2<double>(0, 0);  ///< plane z = 0: extent in x, y; 0 = unbounded
   std::string path;             ///< mesh: OBJ or glTF, resolved against the scene's directory
   bool file_materials = false;  ///< mesh: use the OBJ's MTL diffuse textures per face
