@@ -130,10 +130,6 @@ Eigen::Array4f bilinear_texels(const float* row0, const float* row1, float tx, f
   return out;
 }
 
-}  // namespace
-
-namespace {
-
 /// The common case of a bilinear lookup: all four texels inside the level, straight from
 /// memory, no wrapping. False (and `out` untouched) near or beyond an edge.
 [[gnu::always_inline]] inline bool bilinear_inside(const Image& im, float u, float v,
@@ -286,10 +282,6 @@ struct GaussianTable {
   }
 };
 const GaussianTable kGaussian;
-
-}  // namespace
-
-namespace {
 
 /// The ellipse's extent and quadratic form at one level, in that level's texel coordinates:
 /// q(d) = a dx² + b dx dy + c dy² about the centre (cx, cy), texel rows y0..y1 and columns
