@@ -252,7 +252,7 @@ Eigen::Array4f Texture::ewa(float u, float v, const Mat2<float>& jt, const Filte
     lod = 0;
     const Eigen::Array4f bl = bilinear(0, u, v);
     if (major <= 0.25) return bl;
-    return lerp(bl, ewa_level(0, u, v, cov), float((major - 0.25) / 0.25));
+    return lerp(bl, ewa_level(0, u, v, cov, o.ewa_cutoff), float((major - 0.25) / 0.25));
   }
   // The level where the minor standard deviation is at least one texel.
   const double lod_d = std::max(0.0, 0.5 * std::log2(std::max(lambda2, 1e-300)) + o.lod_bias);
@@ -265,13 +265,13 @@ Eigen::Array4f Texture::ewa(float u, float v, const Mat2<float>& jt, const Filte
   // bands along edges where the LOD crosses an integer.
   const int l0 = int(std::floor(lod));
   const int l1 = std::min(l0 + 1, levels() - 1);
-  const Eigen::Array4f a0 = ewa_level(l0, u, v, cov);
-  return l1 == l0 ? a0 : lerp(a0, ewa_level(l1, u, v, cov), lod - float(l0));
+  const Eigen::Array4f a0 = ewa_level(l0, u, v, cov, o.ewa_cutoff);
+  return l1 == l0 ? a0 : lerp(a0, ewa_level(l1, u, v, cov, o.ewa_cutoff), lod - float(l0));
 }
 
 namespace {
 
-/// exp(−q/2) for q ∈ [0, 9) (3σ) in 512 steps, as Heckbert's weight table.
+/// exp(−q/2) for q ∈ [0, 9) (up to the 3σ cutoff) in 512 steps, as Heckbert's weight table.
 struct GaussianTable {
   static constexpr int kSize = 512;
   static constexpr float kScale = kSize / 9.0f;
@@ -289,6 +289,7 @@ const GaussianTable kGaussian;
 struct EwaEllipse {
   double a, b, c, cx, cy;
   int y0, y1, xb0, xb1;
+  float cut2;  ///< the truncation, q < cut2 (the cutoff in σ, squared)
 };
 
 /// Σ w·texel and Σ w over the ellipse's texels, with C channels; `Inside`: the bounding box lies
@@ -300,8 +301,8 @@ float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc
   float total = 0;
   for (int y = e.y0; y <= e.y1; ++y) {
     const double dy = y + 0.5 - e.cy;
-    // This row's extent of the ellipse: a dx² + b dy dx + (c dy² − 9) < 0.
-    const double disc = e.b * e.b * dy * dy - 4 * e.a * (e.c * dy * dy - 9);
+    // This row's extent of the ellipse: a dx² + b dy dx + (c dy² − cut²) < 0.
+    const double disc = e.b * e.b * dy * dy - 4 * e.a * (e.c * dy * dy - e.cut2);
     if (disc <= 0) continue;
     const double root = std::sqrt(disc), mid = -e.b * dy / (2 * e.a), half = root / (2 * e.a);
     const int x0 = std::max(e.xb0, int(std::ceil(e.cx + mid - half - 0.5)));
@@ -314,7 +315,7 @@ float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc
     const float ddq = float(2 * e.a);
     const float* row = Inside ? &im.texels[std::size_t(y) * im.width * C] : nullptr;
     for (int x = x0; x <= x1; ++x, q += dq, dq += ddq) {
-      if (q >= 9 || q < 0) continue;
+      if (q >= e.cut2 || q < 0) continue;
       const float w = kGaussian.w[int(q * GaussianTable::kScale)];
       total += w;
       if constexpr (Inside) {
@@ -339,19 +340,22 @@ float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, bool inside
 
 }  // namespace
 
-Eigen::Array4f Texture::ewa_level(int l, float u, float v, const Mat2<double>& cov) const {
+Eigen::Array4f Texture::ewa_level(int l, float u, float v, const Mat2<double>& cov,
+                                  float cutoff) const {
   const Image& im = levels_[std::size_t(l)];
   const double scale = std::ldexp(1.0, -l);
   // At level l, plus the bilinear tent's variance (1/6 texel²) as the reconstruction term, so
   // that magnified lookups still cover a texel neighbourhood (Heckbert's EWA adds one).
   const Mat2<double> cl = cov * (scale * scale) + (1.0 / 6) * Mat2<double>::Identity();
-  const double hx = 3 * std::sqrt(cl(0, 0)), hy = 3 * std::sqrt(cl(1, 1));
+  const double cut = std::isfinite(cutoff) ? std::clamp(double(cutoff), 1.0, 3.0) : 3.0;
+  const double hx = cut * std::sqrt(cl(0, 0)), hy = cut * std::sqrt(cl(1, 1));
   if (hx > 4.0 * im.width || hy > 4.0 * im.height)  // the whole level, many times over
     return trilinear(u, v, float(levels() - 1));
-  // q(d) = d Σ⁻¹ dᵀ = a dx² + b dx dy + c dy²; the Gaussian is cut at q = 9 (3σ).
+  // q(d) = d Σ⁻¹ dᵀ = a dx² + b dx dy + c dy²; the Gaussian is cut at q = cut² (3σ: 9).
   const Mat2<double> inv = cl.inverse();
   EwaEllipse e;
   e.a = inv(0, 0), e.b = inv(0, 1) + inv(1, 0), e.c = inv(1, 1);
+  e.cut2 = float(cut * cut);
   e.cx = double(u) * im.width, e.cy = (1 - double(v)) * im.height;
   e.y0 = int(std::ceil(e.cy - hy - 0.5)), e.y1 = int(std::floor(e.cy + hy - 0.5));
   e.xb0 = int(std::ceil(e.cx - hx - 0.5)), e.xb1 = int(std::floor(e.cx + hx - 0.5));

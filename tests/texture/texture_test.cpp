@@ -163,42 +163,49 @@ TEST(Texture, TrilinearLodFollowsTheChosenNorm) {
 }
 
 TEST(Texture, EwaConvergesToTheExactGaussianAverage) {
-  // Random texels; the reference is the same Gaussian (σ = ewa_sigma·J in texels) summed over
-  // level 0 by brute force. EWA reads a coarser level; its error shrinks as the footprint grows.
+  // Random texels; the reference is the same Gaussian (σ = ewa_sigma·J in texels), truncated at
+  // the same cutoff (3σ, the default, and 2σ), summed over level 0 by brute force. EWA reads a
+  // coarser level; its error shrinks as the footprint grows.
   auto g = test::rng(505);
   const int n = 256;
   const Texture t(filled(n, n, 1, [&](int, int, int) { return test::uniform(g, 0, 1); }));
-  double previous = 1;
-  for (double scale : {4.0, 16.0, 64.0}) {
-    double worst = 0;
-    for (int k = 0; k < 20; ++k) {
-      const float u = float(test::uniform(g, 0, 1)), v = float(test::uniform(g, 0, 1));
-      const float a = float(test::uniform(g, 0, 2 * std::numbers::pi));
-      Mat2<float> jt;  // texels per pixel, anisotropy 2
-      jt << float(scale * std::cos(a)), float(scale * std::sin(a)),
-          float(-0.5 * scale * std::sin(a)), float(0.5 * scale * std::cos(a));
-      Mat2<float> j = jt;
-      j.col(0) /= float(n);
-      j.col(1) /= -float(n);
-      const TextureSample s =
-          t.sample(Vec2<float>(u, v), jacobian(j(0, 0), j(0, 1), j(1, 0), j(1, 1)));
-      const double sigma = FilterOptions{}.ewa_sigma;
-      const Mat2<double> cov = sigma * sigma * (jt.transpose() * jt).cast<double>();
-      const Mat2<double> inv = cov.inverse();
-      const double cx = u * n, cy = (1 - v) * n, r = 3 * std::sqrt(cov.diagonal().maxCoeff());
-      double acc = 0, total = 0;
-      for (int y = int(cy - r) - 1; y <= int(cy + r) + 1; ++y)
-        for (int x = int(cx - r) - 1; x <= int(cx + r) + 1; ++x) {
-          const Vec2<double> d(x + 0.5 - cx, y + 0.5 - cy);
-          const double q = (d * inv * d.transpose())(0);
-          if (q >= 9) continue;
-          acc += std::exp(-0.5 * q) * t.texel(0, x, y)(0), total += std::exp(-0.5 * q);
-        }
-      worst = std::max(worst, std::abs(s.value(0) - acc / total));
+  for (const float cutoff : {3.0f, 2.0f}) {
+    SCOPED_TRACE(cutoff);
+    FilterOptions o;
+    o.ewa_cutoff = cutoff;
+    double previous = 1;
+    for (double scale : {4.0, 16.0, 64.0}) {
+      double worst = 0;
+      for (int k = 0; k < 20; ++k) {
+        const float u = float(test::uniform(g, 0, 1)), v = float(test::uniform(g, 0, 1));
+        const float a = float(test::uniform(g, 0, 2 * std::numbers::pi));
+        Mat2<float> jt;  // texels per pixel, anisotropy 2
+        jt << float(scale * std::cos(a)), float(scale * std::sin(a)),
+            float(-0.5 * scale * std::sin(a)), float(0.5 * scale * std::cos(a));
+        Mat2<float> j = jt;
+        j.col(0) /= float(n);
+        j.col(1) /= -float(n);
+        const TextureSample s =
+            t.sample(Vec2<float>(u, v), jacobian(j(0, 0), j(0, 1), j(1, 0), j(1, 1)), o);
+        const double sigma = FilterOptions{}.ewa_sigma;
+        const Mat2<double> cov = sigma * sigma * (jt.transpose() * jt).cast<double>();
+        const Mat2<double> inv = cov.inverse();
+        const double cx = u * n, cy = (1 - v) * n, r = 3 * std::sqrt(cov.diagonal().maxCoeff());
+        double acc = 0, total = 0;
+        for (int y = int(cy - r) - 1; y <= int(cy + r) + 1; ++y)
+          for (int x = int(cx - r) - 1; x <= int(cx + r) + 1; ++x) {
+            const Vec2<double> d(x + 0.5 - cx, y + 0.5 - cy);
+            const double q = (d * inv * d.transpose())(0);
+            if (q >= cutoff * cutoff) continue;
+            acc += std::exp(-0.5 * q) * t.texel(0, x, y)(0), total += std::exp(-0.5 * q);
+          }
+        worst = std::max(worst, std::abs(s.value(0) - acc / total));
+      }
+      // 2σ: fewer texels, so a rougher estimate while the footprint is small (measured 0.057).
+      EXPECT_LT(worst, cutoff == 3 ? 0.05 : 0.08) << "scale " << scale;
+      EXPECT_LT(worst, previous) << "scale " << scale;
+      previous = worst;
     }
-    EXPECT_LT(worst, 0.05) << "scale " << scale;
-    EXPECT_LT(worst, previous) << "scale " << scale;
-    previous = worst;
   }
 }
 

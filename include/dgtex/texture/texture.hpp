@@ -50,6 +50,10 @@ struct FilterOptions {
   /// box pixel's own standard deviation (measured: 1.7–8 dB better against the box-pixel ground
   /// truth than σ = 0.5, which makes ±1σ span the pixel and over-blurs).
   float ewa_sigma = 0.2887f;
+  /// ewa: where the Gaussian is truncated, in standard deviations, clamped to [1, 3]. 3 keeps
+  /// 98.9% of its weight; 2 reads 4/9 of the texels (measured: ~1.6× faster, −2.5 to −3 dB on
+  /// the quality table in bench/RESULTS.md, still above OpenImageIO's anisotropic lookup).
+  float ewa_cutoff = 3;
 };
 
 /// A filtered value: up to 4 channels (unused ones 0), the level of detail used, and why the
@@ -104,7 +108,7 @@ class Texture {
   Eigen::Array4f trilinear(float u, float v, float lod) const;
   Eigen::Array4f ewa(float u, float v, const Mat2<float>& jt, const FilterOptions& o,
                      float& lod) const;
-  Eigen::Array4f ewa_level(int l, float u, float v, const Mat2<double>& cov) const;
+  Eigen::Array4f ewa_level(int l, float u, float v, const Mat2<double>& cov, float cutoff) const;
 };
 
 /// J in texel units of level 0: columns scaled by (W, −H) (v up, rows down).
