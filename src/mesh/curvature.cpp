@@ -116,7 +116,8 @@ std::vector<VertexCurvature> vertex_curvatures(const Mesh& m) {
     ata(1, 1) = ata(0, 0) + ata(2, 2);
     ata(1, 0) = ata(1, 2) = ata(2, 1) = ata(0, 1);
     const Vec3<double> w = atr * ata.inverse();  // symmetric: row or column form alike
-    Mat2<double> d_face;  // this library's sign: D = −W (κ = −dn·dx/dx·dx)
+    if (!w.allFinite()) continue;  // a sliver too thin for its normal equations: no say
+    Mat2<double> d_face;           // this library's sign: D = −W (κ = −dn·dx/dx·dx)
     d_face << -w(0), -w(1), -w(1), -w(2);
     const std::array<double, 3> areas = mixed_areas(p, twice_area);
     for (int k = 0; k < 3; ++k) {
