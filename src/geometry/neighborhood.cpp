@@ -9,13 +9,10 @@ namespace dgtex {
 
 namespace {
 
-/// The slow path's diagnosis: why a neighbourhood that failed a check is invalid.
+/// The slow paths' question: was it an input that was not finite?
 template <class S>
-Status failure_reason(const SurfaceDerivatives<S>& d, Vec2<S> uv, S cross_len, S scale) {
-  if (!all_finite<S>(uv, d.position, d.dpdu, d.dpdv, d.d2pdu2, d.d2pdudv, d.d2pdv2))
-    return Status::non_finite_input;
-  if (!std::isfinite(cross_len) || !std::isfinite(scale)) return Status::non_finite_result;
-  return Status::degenerate_tangents;
+bool inputs_finite(const SurfaceDerivatives<S>& d, Vec2<S> uv) {
+  return all_finite<S>(uv, d.position, d.dpdu, d.dpdv, d.d2pdu2, d.d2pdudv, d.d2pdv2);
 }
 
 }  // namespace
@@ -39,7 +36,11 @@ Neighborhood<S> neighborhood_from_derivatives(const SurfaceDerivatives<S>& d, Ve
   // catches poles (one tangent → 0) as well as collapsed or parallel tangents.
   if (!(cross_len > S(16) * std::numeric_limits<S>::epsilon() * scale) ||
       !(scale < std::numeric_limits<S>::infinity())) {
-    detail::make_invalid(nb, failure_reason(d, uv, cross_len, scale), d.position, uv);
+    const Status why = !inputs_finite(d, uv) ? Status::non_finite_input
+                       : !std::isfinite(cross_len) || !std::isfinite(scale)
+                           ? Status::non_finite_result
+                           : Status::degenerate_tangents;
+    detail::make_invalid(nb, why, d.position, uv);
     return nb;
   }
 
@@ -58,10 +59,9 @@ Neighborhood<S> neighborhood_from_derivatives(const SurfaceDerivatives<S>& d, Ve
   detail::analyse_curvature(nb, d.dpdu, g00, g01, inv_det_g, inv_cross);
 
   if (!detail::computed_fields_finite(nb)) {
-    const Status why = failure_reason(d, uv, cross_len, scale) == Status::non_finite_input
-                           ? Status::non_finite_input
-                           : Status::non_finite_result;
-    detail::make_invalid(nb, why, d.position, uv);
+    detail::make_invalid(
+        nb, inputs_finite(d, uv) ? Status::non_finite_result : Status::non_finite_input, d.position,
+        uv);
   }
   return nb;
 }

@@ -6,6 +6,7 @@
 
 #include "dgtex/math/orthonormal_frame.hpp"
 #include "dgtex/math/symmetric_eigen2.hpp"
+#include "vertex_normals.hpp"
 
 namespace dgtex {
 
@@ -74,9 +75,7 @@ std::vector<int> weld_by_position(const std::vector<Vec3<double>>& positions, st
 
 std::vector<VertexCurvature> vertex_curvatures(const Mesh& m) {
   std::vector<Vec3<double>> computed_normals;
-  if (m.normals.size() != m.positions.size()) computed_normals = face_weighted_normals(m);
-  const std::vector<Vec3<double>>& normals =
-      computed_normals.empty() ? m.normals : computed_normals;
+  const std::vector<Vec3<double>>& normals = detail::vertex_normals(m, computed_normals);
   std::size_t slots = 0;
   const std::vector<int> slot = weld_by_position(m.positions, slots);
   std::vector<Vec3<double>> slot_normal(slots, Vec3<double>::Zero());

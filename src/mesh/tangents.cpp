@@ -8,6 +8,7 @@
 
 #include "dgtex/math/orthonormal_frame.hpp"
 #include "dgtex/math/small_matrix.hpp"
+#include "vertex_normals.hpp"
 
 namespace dgtex {
 
@@ -50,9 +51,7 @@ std::array<double, 3> corner_angles(const Vec3<double> p[3], double twice_area) 
 
 std::vector<VertexTangent> vertex_tangents(const Mesh& m) {
   std::vector<Vec3<double>> computed_normals;
-  if (m.normals.size() != m.positions.size()) computed_normals = face_weighted_normals(m);
-  const std::vector<Vec3<double>>& normals =
-      computed_normals.empty() ? m.normals : computed_normals;
+  const std::vector<Vec3<double>>& normals = detail::vertex_normals(m, computed_normals);
   std::vector<Mat23<double>> acc(m.positions.size(), Mat23<double>::Zero());
   std::vector<double> weight(m.positions.size(), 0);
   if (m.uvs.size() == m.positions.size()) {

@@ -15,6 +15,7 @@
 #include "dgtex/geometry/parametric_surfaces.hpp"
 #include "dgtex/mesh/mesh.hpp"
 #include "dgtex/mesh/tangents.hpp"
+#include "dgtex/mesh/tessellate.hpp"
 
 namespace dgtex::render {
 
@@ -292,7 +293,7 @@ void World::Impl::fill_analytic(int id, const Vec3<double>& dw, SurfaceHit& hit)
   const Mat3<double>& linv = inverse_linear[std::size_t(id)];
   const Vec3<double>& x = hit.object_position;
   SurfaceDerivatives<double> d;
-  Vec2<double> uv = hit.uv;
+  Vec2<double> uv = hit.uv;  // patches: set by the refinement; the others invert below
   Vec3<double> n_object = Vec3<double>::UnitZ();  // the closed-form normal, for degenerate points
   switch (obj.kind) {
     case ObjectDesc::Kind::plane:
@@ -343,8 +344,7 @@ void World::Impl::fill_analytic(int id, const Vec3<double>& dw, SurfaceHit& hit)
     }
     case ObjectDesc::Kind::bilinear_patch:
     case ObjectDesc::Kind::bezier_patch: {
-      uv = hit.uv;  // from the refined intersection: no inversion needed
-      d = patch_derivatives(obj, uv(0), uv(1));
+      d = patch_derivatives(obj, uv(0), uv(1));  // uv: the refined hit's, no inversion
       const Vec3<double> c = d.dpdu.cross(d.dpdv);
       if (c.norm() > 0) n_object = c.normalized();
       break;
@@ -583,22 +583,18 @@ WorldLoad World::load(const Scene& scene) {
     if (obj.kind == ObjectDesc::Kind::bilinear_patch ||
         obj.kind == ObjectDesc::Kind::bezier_patch) {
       // A fine tessellation for Embree: its hits start the exact Newton refinement.
-      const int n = obj.kind == ObjectDesc::Kind::bilinear_patch ? 16 : 48;
+      TessellateOptions open;
+      open.periodic_u = false;
+      const Mesh grid = obj.kind == ObjectDesc::Kind::bilinear_patch
+                            ? tessellate(bilinear_of(obj), 16, 16, open)
+                            : tessellate(bezier_of(obj), 48, 48, open);
       MeshData m;
       m.object = int(k);
       m.patch = true;
-      for (int j = 0; j <= n; ++j)
-        for (int i = 0; i <= n; ++i) {
-          const double u = double(i) / n, v = double(j) / n;
-          m.p.push_back(patch_derivatives(obj, u, v).position * obj.linear + obj.translation);
-          m.uv.emplace_back(u, v);
-        }
-      for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-          const int a = j * (n + 1) + i;
-          m.tri.push_back({a, a + 1, a + n + 2});
-          m.tri.push_back({a, a + n + 2, a + n + 1});
-        }
+      for (const Vec3<double>& p : grid.positions)
+        m.p.push_back(p * obj.linear + obj.translation);
+      m.uv = grid.uvs;
+      m.tri = grid.triangles;
       meshes.push_back(std::move(m));
       impl->has_patches = true;
       continue;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 
 #include "dgtex/footprint/footprint.hpp"
 #include "dgtex/math/finite.hpp"
@@ -130,32 +131,44 @@ Eigen::Array4f bilinear_texels(const float* row0, const float* row1, float tx, f
   return out;
 }
 
-/// The common case of a bilinear lookup: all four texels inside the level, straight from
-/// memory, no wrapping. False (and `out` untouched) near or beyond an edge.
-[[gnu::always_inline]] inline bool bilinear_inside(const Image& im, float u, float v,
-                                                   Eigen::Array4f& out) {
-  const float x = u * im.width - 0.5f, y = (1 - v) * im.height - 0.5f;
-  const float fx0 = std::floor(x), fy0 = std::floor(y);
-  if (!(fx0 >= 0 && fy0 >= 0 && fx0 + 1 < float(im.width) && fy0 + 1 < float(im.height)))
-    return false;
-  const float tx = x - fx0, ty = y - fy0;
-  const int c = im.channels;
-  const float* row0 = im.texels.data() + (std::size_t(fy0) * im.width + std::size_t(fx0)) * c;
-  const float* row1 = row0 + std::size_t(im.width) * c;
+/// Calls f(std::integral_constant<int, C>{}) for the channel count C ∈ 1..4 (4 for anything
+/// else), so that per-texel loops see C as a compile-time constant.
+template <class F>
+decltype(auto) with_channels(int c, F&& f) {
   switch (c) {
     case 1:
-      out = bilinear_texels<1>(row0, row1, tx, ty);
-      break;
+      return f(std::integral_constant<int, 1>{});
     case 2:
-      out = bilinear_texels<2>(row0, row1, tx, ty);
-      break;
+      return f(std::integral_constant<int, 2>{});
     case 3:
-      out = bilinear_texels<3>(row0, row1, tx, ty);
-      break;
+      return f(std::integral_constant<int, 3>{});
     default:
-      out = bilinear_texels<4>(row0, row1, tx, ty);
-      break;
+      return f(std::integral_constant<int, 4>{});
   }
+}
+
+/// Where (u, v) falls in a level for bilinear reconstruction: the texel (x0, y0) up and left of
+/// it, kept as floats (so that far-out coordinates stay defined), and the weights (tx, ty).
+struct BilinearCoords {
+  float fx0, fy0, tx, ty;
+};
+
+BilinearCoords bilinear_coords(const Image& im, float u, float v) {
+  const float x = u * im.width - 0.5f, y = (1 - v) * im.height - 0.5f;
+  const float fx0 = std::floor(x), fy0 = std::floor(y);
+  return {fx0, fy0, x - fx0, y - fy0};
+}
+
+/// The common case of a bilinear lookup: all four texels inside the level, straight from
+/// memory, no wrapping. False (and `out` untouched) near or beyond an edge.
+[[gnu::always_inline]] inline bool bilinear_inside(const Image& im, const BilinearCoords& q,
+                                                   Eigen::Array4f& out) {
+  if (!(q.fx0 >= 0 && q.fy0 >= 0 && q.fx0 + 1 < float(im.width) && q.fy0 + 1 < float(im.height)))
+    return false;
+  const int c = im.channels;
+  const float* row0 = im.texels.data() + (std::size_t(q.fy0) * im.width + std::size_t(q.fx0)) * c;
+  const float* row1 = row0 + std::size_t(im.width) * c;
+  out = with_channels(c, [&](auto C) { return bilinear_texels<C>(row0, row1, q.tx, q.ty); });
   return true;
 }
 
@@ -163,16 +176,14 @@ Eigen::Array4f bilinear_texels(const float* row0, const float* row1, float tx, f
 
 Eigen::Array4f Texture::bilinear(int l, float u, float v) const {
   const Image& im = levels_[std::size_t(l)];
+  const BilinearCoords q = bilinear_coords(im, u, v);
   Eigen::Array4f out;
-  if (bilinear_inside(im, u, v, out)) return out;
+  if (bilinear_inside(im, q, out)) return out;
   // Near or beyond an edge: through the wrap mode. Coordinates this far out have no texel
   // precision left; clamping them keeps the int conversion defined.
-  const float x = u * im.width - 0.5f, y = (1 - v) * im.height - 0.5f;
-  const float fx0 = std::floor(x), fy0 = std::floor(y);
-  const float tx = x - fx0, ty = y - fy0;
-  const int x0 = int(std::clamp(fx0, -1e9f, 1e9f)), y0 = int(std::clamp(fy0, -1e9f, 1e9f));
-  return lerp(lerp(texel(l, x0, y0), texel(l, x0 + 1, y0), tx),
-              lerp(texel(l, x0, y0 + 1), texel(l, x0 + 1, y0 + 1), tx), ty);
+  const int x0 = int(std::clamp(q.fx0, -1e9f, 1e9f)), y0 = int(std::clamp(q.fy0, -1e9f, 1e9f));
+  return lerp(lerp(texel(l, x0, y0), texel(l, x0 + 1, y0), q.tx),
+              lerp(texel(l, x0, y0 + 1), texel(l, x0 + 1, y0 + 1), q.tx), q.ty);
 }
 
 double Texture::integral(const double* sat, double x, double y, int c) const {
@@ -227,8 +238,9 @@ Eigen::Array4f Texture::trilinear(float u, float v, float lod) const {
   const int l0 = int(std::floor(lod));
   const int l1 = std::min(l0 + 1, levels() - 1);
   Eigen::Array4f a, b;
-  if (!bilinear_inside(levels_[std::size_t(l0)], u, v, a)) a = bilinear(l0, u, v);
-  if (!bilinear_inside(levels_[std::size_t(l1)], u, v, b)) b = bilinear(l1, u, v);
+  const Image &i0 = levels_[std::size_t(l0)], &i1 = levels_[std::size_t(l1)];
+  if (!bilinear_inside(i0, bilinear_coords(i0, u, v), a)) a = bilinear(l0, u, v);
+  if (!bilinear_inside(i1, bilinear_coords(i1, u, v), b)) b = bilinear(l1, u, v);
   return lerp(a, b, lod - float(l0));
 }
 
@@ -332,12 +344,6 @@ float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc
   return total;
 }
 
-template <int C>
-float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, bool inside, float (&acc)[4]) {
-  return inside ? ewa_accumulate<C, true>(tex, l, e, acc)
-                : ewa_accumulate<C, false>(tex, l, e, acc);
-}
-
 }  // namespace
 
 Eigen::Array4f Texture::ewa_level(int l, float u, float v, const Mat2<double>& cov,
@@ -362,21 +368,10 @@ Eigen::Array4f Texture::ewa_level(int l, float u, float v, const Mat2<double>& c
   const bool inside = e.xb0 >= 0 && e.xb1 < im.width && e.y0 >= 0 && e.y1 < im.height;
   const int nc = im.channels;
   float acc[4] = {0, 0, 0, 0};
-  float total = 0;
-  switch (nc) {
-    case 1:
-      total = ewa_accumulate<1>(*this, l, e, inside, acc);
-      break;
-    case 2:
-      total = ewa_accumulate<2>(*this, l, e, inside, acc);
-      break;
-    case 3:
-      total = ewa_accumulate<3>(*this, l, e, inside, acc);
-      break;
-    default:
-      total = ewa_accumulate<4>(*this, l, e, inside, acc);
-      break;
-  }
+  const float total = with_channels(nc, [&](auto C) {
+    return inside ? ewa_accumulate<C, true>(*this, l, e, acc)
+                  : ewa_accumulate<C, false>(*this, l, e, acc);
+  });
   if (!(total > 0)) return bilinear(l, u, v);
   Eigen::Array4f out = Eigen::Array4f::Zero();
   for (int ch = 0; ch < nc; ++ch)

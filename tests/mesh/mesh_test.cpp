@@ -97,23 +97,46 @@ TEST(MeshTangents, DegenerateUVsFallBackWithoutNaN) {
     EXPECT_TRUE(v.fallback);
 }
 
-struct CurvatureErrors {
-  double k1_rms, k2_rms, h_rms, k_rms;
+/// Errors of a mesh's tangents and curvatures against the exact surface, over the interior
+/// vertices (`interior_only`: a non-periodic grid's boundary vertices see half a ring, where
+/// both estimators are one-sided by construction).
+struct MeshErrors {
+  double tangent_rms = 0, tangent_max = 0;  ///< radians, the direction of x_u
+  int tangent_fallbacks = 0;
+  double k1_rms = 0, k2_rms = 0, h_rms = 0, k_rms = 0;
+  double k1_max = 0, k2_max = 0, h_max = 0, k_max = 0;
 };
 
+double angle(const Vec3<double>& a, const Vec3<double>& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));  // no acos floor at 1e-8
+}
+
 template <class Surface>
-CurvatureErrors curvature_errors(const Surface& s, const Mesh& m) {
+MeshErrors mesh_errors(const Surface& s, const Mesh& m, bool interior_only = false, int nu = 0,
+                       int nv = 0) {
+  const auto t = vertex_tangents(m);
   const auto c = vertex_curvatures(m);
-  double e1 = 0, e2 = 0, eh = 0, ek = 0;
+  MeshErrors e;
+  int n = 0;
   for (std::size_t v = 0; v < c.size(); ++v) {
+    const int i = int(v) % (nu + 1), j = int(v) / (nu + 1);
+    if (interior_only && (i == 0 || i == nu || j == 0 || j == nv)) continue;
     EXPECT_TRUE(c[v].valid);
+    e.tangent_fallbacks += t[v].fallback ? 1 : 0;
     const Neighborhood<double> nb = neighborhood(s, m.uvs[v](0), m.uvs[v](1));
-    e1 += std::pow(c[v].kappa1 - nb.kappa1, 2), e2 += std::pow(c[v].kappa2 - nb.kappa2, 2);
-    eh += std::pow(c[v].mean - nb.mean_curvature, 2);
-    ek += std::pow(c[v].gaussian - nb.gaussian_curvature, 2);
+    const double a = angle(t[v].dpdu, nb.tangents.row(0));
+    e.tangent_rms += a * a, e.tangent_max = std::max(e.tangent_max, a);
+    const double d[4] = {c[v].kappa1 - nb.kappa1, c[v].kappa2 - nb.kappa2,
+                         c[v].mean - nb.mean_curvature, c[v].gaussian - nb.gaussian_curvature};
+    double* rms[4] = {&e.k1_rms, &e.k2_rms, &e.h_rms, &e.k_rms};
+    double* mx[4] = {&e.k1_max, &e.k2_max, &e.h_max, &e.k_max};
+    for (int k = 0; k < 4; ++k)
+      *rms[k] += d[k] * d[k], *mx[k] = std::max(*mx[k], std::abs(d[k]));
+    ++n;
   }
-  const double n = double(c.size());
-  return {std::sqrt(e1 / n), std::sqrt(e2 / n), std::sqrt(eh / n), std::sqrt(ek / n)};
+  for (double* r : {&e.tangent_rms, &e.k1_rms, &e.k2_rms, &e.h_rms, &e.k_rms})
+    *r = std::sqrt(*r / n);
+  return e;
 }
 
 TEST(MeshCurvature, TorusConvergesAtSecondOrder) {
@@ -125,9 +148,9 @@ TEST(MeshCurvature, TorusConvergesAtSecondOrder) {
   // numpy estimator in trimesh2's structure, measures the same two errors (tube 2.8e-3,
   // around 9.1e-3 at 48×16).
   const Torus<double> torus{3, 1};
-  std::vector<CurvatureErrors> errs;
+  std::vector<MeshErrors> errs;
   for (int res : {16, 32, 64})
-    errs.push_back(curvature_errors(torus, grid(torus, 3 * res, res, 0, 1, 0, 1, true, true)));
+    errs.push_back(mesh_errors(torus, grid(torus, 3 * res, res, 0, 1, 0, 1, true, true)));
   for (const auto& e : errs)
     std::printf("torus κ1 (around) RMS %.2e  κ2 (tube) %.2e  H %.2e  K %.2e\n", e.k1_rms, e.k2_rms,
                 e.h_rms, e.k_rms);
@@ -145,56 +168,17 @@ TEST(MeshCurvature, TorusConvergesAtSecondOrder) {
 
 TEST(MeshCurvature, SphereCylinderAndBezierPatch) {
   const auto sphere =
-      curvature_errors(Sphere<double>{2}, grid(Sphere<double>{2}, 64, 32, 0, 1, 0.1, 0.9));
+      mesh_errors(Sphere<double>{2}, grid(Sphere<double>{2}, 64, 32, 0, 1, 0.1, 0.9));
   EXPECT_LT(sphere.k1_rms, 2e-3);  // κ = −1/2 everywhere
   const auto cyl =
-      curvature_errors(Cylinder<double>{1, 2}, grid(Cylinder<double>{1, 2}, 64, 8, 0, 1, 0.2, 0.8));
+      mesh_errors(Cylinder<double>{1, 2}, grid(Cylinder<double>{1, 2}, 64, 8, 0, 1, 0.2, 0.8));
   EXPECT_LT(cyl.k2_rms, 2e-3);
   // Jittered vertices: still convergent, at first order.
   const Torus<double> torus{3, 1};
-  const auto coarse = curvature_errors(torus, grid(torus, 96, 32, 0.5, 7, 0, 1, true, true));
-  const auto fine = curvature_errors(torus, grid(torus, 192, 64, 0.5, 7, 0, 1, true, true));
+  const auto coarse = mesh_errors(torus, grid(torus, 96, 32, 0.5, 7, 0, 1, true, true));
+  const auto fine = mesh_errors(torus, grid(torus, 192, 64, 0.5, 7, 0, 1, true, true));
   EXPECT_GT(coarse.k1_rms / fine.k1_rms, 1.6);
   EXPECT_LT(fine.k1_rms, 0.05);
-}
-
-/// Errors of a mesh's tangents and curvatures against the exact surface, over the interior
-/// vertices (`interior_only`: a non-periodic grid's boundary vertices see half a ring, where
-/// both estimators are one-sided by construction).
-struct MeshErrors {
-  double tangent_rms = 0, tangent_max = 0;  ///< radians, the direction of x_u
-  double k1_rms = 0, k2_rms = 0, h_rms = 0, k_rms = 0;
-  double k1_max = 0, k2_max = 0, h_max = 0, k_max = 0;
-};
-
-double angle(const Vec3<double>& a, const Vec3<double>& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b));  // no acos floor at 1e-8
-}
-
-template <class Surface>
-MeshErrors mesh_errors(const Surface& s, const Mesh& m, bool interior_only, int nu, int nv) {
-  const auto t = vertex_tangents(m);
-  const auto c = vertex_curvatures(m);
-  MeshErrors e;
-  int n = 0;
-  for (std::size_t v = 0; v < c.size(); ++v) {
-    const int i = int(v) % (nu + 1), j = int(v) / (nu + 1);
-    if (interior_only && (i == 0 || i == nu || j == 0 || j == nv)) continue;
-    EXPECT_TRUE(c[v].valid && !t[v].fallback);
-    const Neighborhood<double> nb = neighborhood(s, m.uvs[v](0), m.uvs[v](1));
-    const double a = angle(t[v].dpdu, nb.tangents.row(0));
-    e.tangent_rms += a * a, e.tangent_max = std::max(e.tangent_max, a);
-    const double d[4] = {c[v].kappa1 - nb.kappa1, c[v].kappa2 - nb.kappa2,
-                         c[v].mean - nb.mean_curvature, c[v].gaussian - nb.gaussian_curvature};
-    double* rms[4] = {&e.k1_rms, &e.k2_rms, &e.h_rms, &e.k_rms};
-    double* mx[4] = {&e.k1_max, &e.k2_max, &e.h_max, &e.k_max};
-    for (int k = 0; k < 4; ++k)
-      *rms[k] += d[k] * d[k], *mx[k] = std::max(*mx[k], std::abs(d[k]));
-    ++n;
-  }
-  for (double* r : {&e.tangent_rms, &e.k1_rms, &e.k2_rms, &e.h_rms, &e.k_rms})
-    *r = std::sqrt(*r / n);
-  return e;
 }
 
 TEST(MeshAccuracy, FourSurfacesThreeResolutionsRegularAndJittered) {
@@ -248,6 +232,8 @@ TEST(MeshAccuracy, FourSurfacesThreeResolutionsRegularAndJittered) {
             (c.base << k) + 1, e[k].tangent_rms, e[k].tangent_max, e[k].k1_rms, e[k].k1_max,
             e[k].k2_rms, e[k].k2_max, e[k].h_rms, e[k].h_max, e[k].k_rms, e[k].k_max);
       SCOPED_TRACE(std::string(c.name) + (jitter > 0 ? " jittered" : " regular"));
+      for (const MeshErrors& x : e)
+        EXPECT_EQ(x.tangent_fallbacks, 0);
       if (c.exact_tangents) {
         EXPECT_LT(e[2].tangent_max, 1e-9);
       } else {
