@@ -53,6 +53,35 @@ TEST(MeshTangents, ExactOnAnAffinePlane) {
   ASSERT_EQ(mikktspace_layout(tm[3])(3), -1);
 }
 
+TEST(MeshTangents, VerticesAverageFaceTangentsByCornerAngle) {
+  // A fan of four coplanar triangles around vertex 0 with UVs that are not one affine map, so
+  // each face has its own x_u, x_v: the vertex gets their average weighted by its corner angles
+  // (computed here with acos), and the correction leaves in-plane tangents as they are.
+  Mesh m;
+  m.positions = {Vec3<double>(0, 0, 0), Vec3<double>(1, 0, 0), Vec3<double>(0.3, 1.2, 0),
+                 Vec3<double>(-0.8, 0.4, 0), Vec3<double>(-0.2, -0.9, 0)};
+  m.uvs = {Vec2<double>(0.5, 0.5), Vec2<double>(0.9, 0.45), Vec2<double>(0.55, 0.95),
+           Vec2<double>(0.1, 0.6), Vec2<double>(0.45, 0.05)};
+  m.normals.assign(5, Vec3<double>(0, 0, 1));
+  m.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 1}};
+  Mat23<double> sum = Mat23<double>::Zero();
+  double total = 0;
+  for (const auto& t : m.triangles) {
+    const Vec3<double> p[3] = {m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]};
+    const Vec2<double> uv[3] = {m.uvs[t[0]], m.uvs[t[1]], m.uvs[t[2]]};
+    const FaceTangents f = face_tangents(p, uv);
+    ASSERT_EQ(f.status, Status::ok);
+    const double angle =
+        std::acos((p[1] - p[0]).normalized().dot((p[2] - p[0]).normalized()));  // at vertex 0
+    sum += angle * f.dpduv;
+    total += angle;
+  }
+  const VertexTangent v = vertex_tangents(m)[0];
+  EXPECT_NEAR(total, 2 * std::numbers::pi, 1e-12);
+  EXPECT_LT((v.dpdu - sum.row(0) / total).norm(), 1e-12);
+  EXPECT_LT((v.dpdv - sum.row(1) / total).norm(), 1e-12);
+}
+
 TEST(MeshTangents, CorrectionKeepsLengthAlongTheTangent) {
   // On a curved surface the averaged tangents are corrected to ⊥ n with t′·t = |t|² preserved,
   // and converge to the exact x_u at first order (formulas.md [2-curved]: a triangle's tangent is

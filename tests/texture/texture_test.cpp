@@ -238,6 +238,34 @@ TEST(Texture, BadInputHasDocumentedOutcomes) {
   }
 }
 
+TEST(Texture, FarCoordinatesWrapOrClampInsteadOfOverflowing) {
+  // Repeat: any whole number of periods away is the same lookup (x − ⌊x⌋ is exact), however far;
+  // mirror: every two periods; clamp and black: far out reads the edge or black. Every filter,
+  // and coordinates far beyond int range in texels (3e9 · 64 texels) stay finite.
+  auto g = test::rng(77);
+  const Image im = filled(64, 32, 1, [&](int, int, int) { return test::uniform(g, 0, 1); });
+  const TextureJacobian<float> j = jacobian(0.02f, 0.005f, -0.004f, 0.03f);
+  for (Filter f : kAll) {
+    FilterOptions o;
+    o.filter = f;
+    const Texture repeat(im, Wrap::repeat), mirror(im, Wrap::mirror), clamp(im, Wrap::clamp),
+        black(im, Wrap::black);
+    const Vec2<float> uv(0.3125f, 0.625f);
+    EXPECT_EQ(repeat.sample(uv + Vec2<float>(4096, -2048), j, o).value(0),
+              repeat.sample(uv, j, o).value(0))
+        << int(f);
+    EXPECT_EQ(mirror.sample(uv + Vec2<float>(4096, 2048), j, o).value(0),
+              mirror.sample(uv, j, o).value(0))
+        << int(f);
+    EXPECT_EQ(clamp.sample(Vec2<float>(1e9f, 0.625f), j, o).value(0),
+              clamp.sample(Vec2<float>(3, 0.625f), j, o).value(0))
+        << int(f);
+    EXPECT_EQ(black.sample(Vec2<float>(-1e9f, 0.625f), j, o).value(0), 0) << int(f);
+    for (const Texture* t : {&repeat, &mirror, &clamp, &black})
+      EXPECT_TRUE(std::isfinite(t->sample(Vec2<float>(3e9f, -3e9f), j, o).value(0))) << int(f);
+  }
+}
+
 TEST(Image, RoundTripsAndErrorsNameTheFile) {
   const std::string dir = ::testing::TempDir();
   auto g = test::rng(506);
