@@ -28,8 +28,12 @@ find_package(TinyGLTF REQUIRED)
 # Options for dgtex's own targets only; dependencies come in as SYSTEM includes. Warnings; and
 # -fno-math-errno: nothing here reads errno, and without it every std::sqrt carries a branch to
 # the library call that would set it (the neighbourhood kernel has four square roots).
+# -fno-trapping-math: nothing here reads the floating-point exception flags either, and without
+# it GCC will not turn a select such as `len2 > 0 ? w / √len2 : 1` into branch-free code, so
+# the batched kernels' loops over points would not vectorise.
 add_library(dgtex_build_options INTERFACE)
 target_compile_options(dgtex_build_options INTERFACE -Wall -Wextra -Wpedantic -fno-math-errno
+                       -fno-trapping-math
                        $<$<BOOL:${DGTEX_WERROR}>:-Werror>)
 
 add_subdirectory(src)

@@ -8,6 +8,7 @@
 
 #include "dgtex/camera/wavefront.hpp"
 #include "dgtex/footprint/footprint.hpp"
+#include "dgtex/footprint/pixel_footprints.hpp"
 #include "dgtex/geometry/neighborhood.hpp"
 #include "dgtex/geometry/parametric_surfaces.hpp"
 
@@ -15,15 +16,15 @@ namespace {
 
 using namespace dgtex;
 
-struct PixelHit {
+struct ScreenHit {  // float ij, as the chain reads it
   Vec2<float> ij;
   float u, v;
 };
 
 /// The pixels of a 256×256 view whose ray hits the surface, with their (u, v).
 template <class Surface>
-std::vector<PixelHit> hits(const Surface& surface, const Camera<double>& cam) {
-  std::vector<PixelHit> out;
+std::vector<ScreenHit> hits(const Surface& surface, const Camera<double>& cam) {
+  std::vector<ScreenHit> out;
   for (int row = 0; row < 256; row += 2)
     for (int col = 0; col < 256; col += 2) {
       const Vec2<double> ij = pixel_center<double>(col, row);
@@ -62,11 +63,11 @@ Camera<double> view_of(const Vec3<double>& eye) {
 }
 
 template <class Surface>
-void chain(benchmark::State& state, const Surface& surface, const std::vector<PixelHit>& px,
+void chain(benchmark::State& state, const Surface& surface, const std::vector<ScreenHit>& px,
            const Camera<float>& cam) {
   std::size_t i = 0;
   for (auto _ : state) {
-    const PixelHit& p = px[i++ % px.size()];
+    const ScreenHit& p = px[i++ % px.size()];
     const RayDifferentials<float> rd = camera_ray_differentials(cam, p.ij);  // §6
     const Neighborhood<float> nb = neighborhood(surface, p.u, p.v);          // §1
     const float t = (nb.position - rd.origin).dot(rd.direction);
@@ -75,6 +76,38 @@ void chain(benchmark::State& state, const Surface& surface, const std::vector<Pi
     benchmark::DoNotOptimize(f.ellipse());  // §1.10
   }
   state.SetItemsProcessed(state.iterations());
+}
+
+/// The same chain through the batched API, pixel_footprints(): the camera's rays prepared
+/// once (camera_rays(), outside the loop: once per image), block_size<float> pixels per
+/// kernel call, counted per pixel.
+template <class Surface>
+void batched(benchmark::State& state, const Surface& surface, const std::vector<ScreenHit>& px,
+             const Camera<float>& cam) {
+  std::vector<dgtex::PixelHit<float>> hits;
+  for (const ScreenHit& p : px)
+    hits.push_back({p.ij, Vec2<float>(p.u, p.v)});
+  std::vector<PixelFootprint<float>> out(hits.size());
+  const CameraRays<float> rays = camera_rays(cam);
+  for (auto _ : state) {
+    pixel_footprints(rays, surface, hits, std::span(out));
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * std::int64_t(hits.size()));
+}
+
+void BM_PixelFootprintSphereBatch(benchmark::State& state) {
+  const Camera<double> cam = view_of(Vec3<double>(3, 1, 1.5));
+  static const auto px = hits(Sphere<double>{1}, cam);
+  batched(state, Sphere<float>{1}, px, make_camera<float>(cam.screen_from_world.cast<float>()));
+}
+
+void BM_PixelFootprintTorusBatch(benchmark::State& state) {
+  const Camera<double> cam = view_of(Vec3<double>(6, 2, 4));
+  static const auto px = hits(Torus<double>{2, 0.7}, cam);
+  batched(state, Torus<float>{2, 0.7f}, px,
+          make_camera<float>(cam.screen_from_world.cast<float>()));
 }
 
 void BM_PixelFootprintSphere(benchmark::State& state) {
@@ -93,3 +126,5 @@ void BM_PixelFootprintTorus(benchmark::State& state) {
 
 BENCHMARK(BM_PixelFootprintSphere);
 BENCHMARK(BM_PixelFootprintTorus);
+BENCHMARK(BM_PixelFootprintSphereBatch);
+BENCHMARK(BM_PixelFootprintTorusBatch);

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <random>
+#include <span>
 
 #include "dgtex/geometry/autodiff_surface.hpp"
 #include "dgtex/geometry/implicit_surfaces.hpp"
@@ -98,8 +99,47 @@ void BM_TorusDerivativesOnly(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
+/// The batched API, neighborhoods(): the whole table per pass (block_size<S> points per
+/// kernel call, the built-ins' sines and cosines vectorised), counted per point.
+template <class S, class Surface>
+void batched(benchmark::State& state, const Surface& surface) {
+  const auto& uv = parameters<S>();
+  static std::array<dgtex::Neighborhood<S>, kTable> out;
+  for (auto _ : state) {
+    dgtex::neighborhoods(surface, uv, std::span<dgtex::Neighborhood<S>>(out));
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * kTable);
+}
+template <class S>
+void BM_SphereBatch(benchmark::State& s) {
+  batched<S>(s, dgtex::Sphere<S>{});
+}
+template <class S>
+void BM_TorusBatch(benchmark::State& s) {
+  batched<S>(s, dgtex::Torus<S>{});
+}
+template <class S>
+void BM_BezierBatch(benchmark::State& s) {
+  batched<S>(s, dgtex::BezierPatch<S>::example());
+}
+template <class S>
+void BM_TorusAutodiffBatch(benchmark::State& s) {
+  const dgtex::Torus<S> torus;
+  batched<S>(s, dgtex::make_surface([torus](auto u, auto v) { return torus.position(u, v); }));
+}
+
 }  // namespace
 
+BENCHMARK_TEMPLATE(BM_SphereBatch, float);
+BENCHMARK_TEMPLATE(BM_SphereBatch, double);
+BENCHMARK_TEMPLATE(BM_TorusBatch, float);
+BENCHMARK_TEMPLATE(BM_TorusBatch, double);
+BENCHMARK_TEMPLATE(BM_BezierBatch, float);
+BENCHMARK_TEMPLATE(BM_BezierBatch, double);
+BENCHMARK_TEMPLATE(BM_TorusAutodiffBatch, float);
+BENCHMARK_TEMPLATE(BM_TorusAutodiffBatch, double);
 BENCHMARK_TEMPLATE(BM_KernelOnly, float);
 BENCHMARK_TEMPLATE(BM_KernelOnly, double);
 BENCHMARK_TEMPLATE(BM_TorusDerivativesOnly, float);

@@ -7,6 +7,7 @@ add_library(dgtex
   camera/wavefront.cpp
   footprint/texture_jacobian.cpp
   footprint/footprint.cpp
+  footprint/pixel_footprints.cpp
   math/norms.cpp
   mesh/curvature.cpp
   mesh/gltf.cpp

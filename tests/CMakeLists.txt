@@ -16,6 +16,7 @@ dgtex_test(geometry_test
   geometry/parametric_surfaces_test.cpp
   geometry/autodiff_surface_test.cpp
   geometry/neighborhood_test.cpp
+  geometry/neighborhood_batch_test.cpp
   geometry/implicit_surfaces_test.cpp
   geometry/bad_input_test.cpp)
 dgtex_test(mapping_test
@@ -43,6 +44,7 @@ dgtex_test(camera_test
 dgtex_test(footprint_test
   footprint/texture_jacobian_test.cpp
   footprint/footprint_test.cpp
+  footprint/pixel_footprints_test.cpp
   footprint/bad_input_test.cpp)
 dgtex_test(projective_test
   math/projective_map_test.cpp

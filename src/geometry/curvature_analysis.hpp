@@ -10,37 +10,63 @@
 
 namespace dgtex::detail {
 
-/// K, H, κ1 ≥ κ2 and the principal directions from the tangent x_u, the unit normal n, the
-/// metric's g00 = |x_u|² and g01 = x_u·x_v, det G = |x_u × x_v|² through its reciprocal
-/// `inv_det_g` and its root's reciprocal `inv_cross` = 1/|x_u × x_v|, and D.
+/// K, H, κ1 ≥ κ2 and the κ1 direction v1 in the orthonormal tangent frame e1 = x_u/|x_u|,
+/// e2 = n × e1, from D, the metric's g00 = |x_u|² (and its reciprocal) and g01 = x_u·x_v, and
+/// det G = |x_u × x_v|² through its reciprocal `inv_det_g` and its root's reciprocal
+/// `inv_cross`. (Reciprocals, not divisions: the caller shares them, and in the batched
+/// kernel each division is a costly SIMD instruction.)
 ///
-/// In the orthonormal tangent frame e1 = x_u/|x_u|, e2 = n × e1 the tangents are the lower
-/// triangular L = T Eᵀ = [[|x_u|, 0], [g01/|x_u|, |x_u × x_v|/|x_u|]] (G = L Lᵀ), and the shape
-/// operator is the symmetric S = L⁻¹ D L⁻ᵀ = [[a, b], [b, c]], written out below in g00, g01 and
-/// det G so that only the directions wait for a square root of g00: a = D00/g00,
-/// b = (D01 − g01 D00/g00)/|x_u × x_v|, c = (g01² D00/g00 − 2 g01 D01 + g00 D11)/det G.
-/// Always inlined: a call boundary would make the kernel store its fields and reload them here.
+/// In that frame the tangents are the lower triangular L = T Eᵀ = [[|x_u|, 0],
+/// [g01/|x_u|, |x_u × x_v|/|x_u|]] (G = L Lᵀ), and the shape operator is the symmetric
+/// S = L⁻¹ D L⁻ᵀ = [[a, b], [b, c]], written out in g00, g01 and det G so that nothing here
+/// waits for a square root of g00: a = D00/g00, b = (D01 − g01 D00/g00)/|x_u × x_v|,
+/// c = (g01² D00/g00 − 2 g01 D01 + g00 D11)/det G. Scalars only: it is inlined into the
+/// batched kernel's loop over points, which it must not stop from vectorising.
+template <class S>
+struct PrincipalCurvatures {
+  S gaussian, mean, kappa1, kappa2;
+  Vec2<S> v1;  ///< unit, in (e1, e2); at an umbilic (1, 0)
+};
+template <class S>
+[[gnu::always_inline]] inline PrincipalCurvatures<S> principal_curvatures(S d00, S d01, S d11,
+                                                                          S g00, S g01, S inv_g00,
+                                                                          S inv_det_g,
+                                                                          S inv_cross) {
+  const S a = d00 * inv_g00;
+  const S b = (d01 - g01 * a) * inv_cross;
+  const S c = (g01 * g01 * a - 2 * g01 * d01 + g00 * d11) * inv_det_g;
+  const SymmetricEigen2<S> eig = symmetric_eigen2(a, b, c);
+  // §1.8 with Lagrange's det G = |x_u × x_v|² (no cancellation).
+  return {(d00 * d11 - d01 * d01) * inv_det_g, (a + c) / 2, eig.lambda1, eig.lambda2, eig.v1};
+}
+
+/// The unit 3-D principal directions from v1 in the frame e1 = x_u·alpha (alpha = 1/|x_u|),
+/// e2 = n × e1: d1 = v1₀ e1 + v1₁ e2 and d2 = n × d1 = v1₀ e2 − v1₁ e1.
+template <class S>
+[[gnu::always_inline]] inline void principal_directions(const Vec3<S>& xu, S alpha,
+                                                        const Vec3<S>& n, Vec2<S> v1, Vec3<S>& d1,
+                                                        Vec3<S>& d2) {
+  const Vec3<S> e1 = xu * alpha;
+  const Vec3<S> e2 = n.cross(e1);
+  d1 = v1(0) * e1 + v1(1) * e2;
+  d2 = v1(0) * e2 - v1(1) * e1;  // n × e1 = e2 and n × e2 = −e1
+}
+
+/// The curvature fields of `nb` (K, H, κ1, κ2, the directions) from its D and normal; see
+/// principal_curvatures() for the arguments. Always inlined: a call boundary would make the
+/// kernel store its fields and reload them here.
 template <class S>
 [[gnu::always_inline]] inline void analyse_curvature(Neighborhood<S>& nb, const Vec3<S>& xu, S g00,
                                                      S g01, S inv_det_g, S inv_cross) {
   const Mat2<S>& d = nb.curvature;
   const S inv_g00 = S(1) / g00;
-  const S alpha = std::sqrt(inv_g00);  // 1/|x_u|
-  // §1.8 with Lagrange's det G = |x_u × x_v|² (no cancellation).
-  nb.gaussian_curvature = (d(0, 0) * d(1, 1) - d(0, 1) * d(1, 0)) * inv_det_g;
-  const S d00_g = d(0, 0) * inv_g00;
-  const S a = d00_g;
-  const S b = (d(0, 1) - g01 * d00_g) * inv_cross;
-  const S c = (g01 * g01 * d00_g - 2 * g01 * d(0, 1) + g00 * d(1, 1)) * inv_det_g;
-  const SymmetricEigen2<S> eig = symmetric_eigen2(a, b, c);
-  nb.mean_curvature = (a + c) / 2;
-  nb.kappa1 = eig.lambda1;
-  nb.kappa2 = eig.lambda2;
-  const Vec3<S> e1 = xu * alpha;
-  const Vec3<S> e2 = nb.normal.cross(e1);
-  const Vec2<S>& w = eig.v1;  // at an umbilic, e1
-  nb.direction1 = w(0) * e1 + w(1) * e2;
-  nb.direction2 = w(0) * e2 - w(1) * e1;  // n × direction1, as n × e1 = e2 and n × e2 = −e1
+  const PrincipalCurvatures<S> pc =
+      principal_curvatures(d(0, 0), d(0, 1), d(1, 1), g00, g01, inv_g00, inv_det_g, inv_cross);
+  nb.gaussian_curvature = pc.gaussian;
+  nb.mean_curvature = pc.mean;
+  nb.kappa1 = pc.kappa1;
+  nb.kappa2 = pc.kappa2;
+  principal_directions(xu, std::sqrt(inv_g00), nb.normal, pc.v1, nb.direction1, nb.direction2);
 }
 
 /// True when every field that the inputs do not already vouch for is finite: position and uv

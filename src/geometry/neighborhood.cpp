@@ -1,5 +1,6 @@
 #include "dgtex/geometry/neighborhood.hpp"
 
+#include <algorithm>
 #include <limits>
 
 #include "curvature_analysis.hpp"
@@ -15,55 +16,156 @@ bool inputs_finite(const SurfaceDerivatives<S>& d, Vec2<S> uv) {
   return all_finite<S>(uv, d.position, d.dpdu, d.dpdv, d.d2pdu2, d.d2pdudv, d.d2pdv2);
 }
 
+/// Why point k of a block failed (the rare path, scalar): the checks of the lane loop again,
+/// this time asking which one.
+template <class S>
+Status failure(const SurfaceDerivatives<S>& d, Vec2<S> uv) {
+  const S g00 = d.dpdu.squaredNorm(), g11 = d.dpdv.squaredNorm();
+  const S scale = std::max(g00, g11), cross_len = d.dpdu.cross(d.dpdv).norm();
+  if (cross_len > S(16) * std::numeric_limits<S>::epsilon() * scale &&
+      scale < std::numeric_limits<S>::infinity())
+    return inputs_finite(d, uv) ? Status::non_finite_result : Status::non_finite_input;
+  return !inputs_finite(d, uv)                                ? Status::non_finite_input
+         : !std::isfinite(cross_len) || !std::isfinite(scale) ? Status::non_finite_result
+                                                              : Status::degenerate_tangents;
+}
+
+/// The kernel's inputs: component c of point k's derivatives, from a block (by component)
+/// or from one SurfaceDerivatives (read in place: copying it into a one-point block first
+/// cost the one-point call a third of its time).
+template <class S, int N>
+struct BlockInput {
+  const DerivativeBlock<S, N>& d;
+  S position(int c, int k) const { return d.position[c][k]; }
+  S dpdu(int c, int k) const { return d.dpdu[c][k]; }
+  S dpdv(int c, int k) const { return d.dpdv[c][k]; }
+  S d2pdu2(int c, int k) const { return d.d2pdu2[c][k]; }
+  S d2pdudv(int c, int k) const { return d.d2pdudv[c][k]; }
+  S d2pdv2(int c, int k) const { return d.d2pdv2[c][k]; }
+  SurfaceDerivatives<S> get(int k) const { return d.get(k); }
+};
+template <class S>
+struct PointInput {
+  const SurfaceDerivatives<S>& d;
+  S position(int c, int) const { return d.position(c); }
+  S dpdu(int c, int) const { return d.dpdu(c); }
+  S dpdv(int c, int) const { return d.dpdv(c); }
+  S d2pdu2(int c, int) const { return d.d2pdu2(c); }
+  S d2pdudv(int c, int) const { return d.d2pdudv(c); }
+  S d2pdv2(int c, int) const { return d.d2pdv2(c); }
+  const SurfaceDerivatives<S>& get(int) const { return d; }
+};
+
+/// The kernel (§1.2–1.8), for N points in lockstep. The first loop is straight-line
+/// arithmetic over lanes — no calls, no branches, only selects — so that the compiler turns
+/// it into SIMD across the N points (N = 1 is the one-point call); the second writes the
+/// results out. Nothing is checked up front: a non-finite or degenerate input reaches
+/// |x_u × x_v| or D, fails the lane's check, and only then does the slow path find out why.
+/// The independent square roots and reciprocals are issued together (1/det G next to √det G,
+/// not 1/√det G) because one point's chain is latency-bound.
+template <int N, class S, class In>
+void kernel(const In& in, const S (&u)[N], const S (&v)[N], int count, Neighborhood<S>* out) {
+  constexpr S kEps = std::numeric_limits<S>::epsilon(), kInf = std::numeric_limits<S>::infinity();
+  // The inputs that are copied as they are go out first: they do not wait for the chain, and
+  // storing them early overlaps the stores with it (one point's kernel is latency-bound).
+  for (int k = 0; k < count; ++k) {
+    Neighborhood<S>& nb = out[k];
+    nb.position = Vec3<S>(in.position(0, k), in.position(1, k), in.position(2, k));
+    nb.uv = Vec2<S>(u[k], v[k]);
+    nb.tangents << in.dpdu(0, k), in.dpdu(1, k), in.dpdu(2, k), in.dpdv(0, k), in.dpdv(1, k),
+        in.dpdv(2, k);                                                           // §1.4
+    nb.hessian[0] = Vec3<S>(in.d2pdu2(0, k), in.d2pdu2(1, k), in.d2pdu2(2, k));  // §1.5
+    nb.hessian[1] = Vec3<S>(in.d2pdudv(0, k), in.d2pdudv(1, k), in.d2pdudv(2, k));
+    nb.hessian[2] = Vec3<S>(in.d2pdv2(0, k), in.d2pdv2(1, k), in.d2pdv2(2, k));
+  }
+  S n[3][N], g[3][N], dd[3][N], kg[N], hm[N], k1[N], k2[N], dir1[3][N], dir2[3][N], ok[N];
+  for (int k = 0; k < N; ++k) {
+    const S xu0 = in.dpdu(0, k), xu1 = in.dpdu(1, k), xu2 = in.dpdu(2, k);
+    const S xv0 = in.dpdv(0, k), xv1 = in.dpdv(1, k), xv2 = in.dpdv(2, k);
+    const S c0 = xu1 * xv2 - xu2 * xv1, c1 = xu2 * xv0 - xu0 * xv2, c2 = xu0 * xv1 - xu1 * xv0;
+    const S det_g = c0 * c0 + c1 * c1 + c2 * c2;  // §1.6 with Lagrange: det G = |x_u × x_v|²
+    const S g00 = xu0 * xu0 + xu1 * xu1 + xu2 * xu2, g11 = xv0 * xv0 + xv1 * xv1 + xv2 * xv2;
+    const S g01 = xu0 * xv0 + xu1 * xv1 + xu2 * xv2;
+    const S scale = g00 > g11 ? g00 : g11;
+    const S cross_len = std::sqrt(det_g);
+    const S inv_det_g = S(1) / det_g;  // in parallel with the square root, not after it
+    const S inv_cross = cross_len * inv_det_g;
+    const S inv_g00 = S(1) / g00;
+    const S alpha = std::sqrt(inv_g00);  // 1/|x_u|
+    // §1.2, n = x_u × x_v / |x_u × x_v|. §1.7, D = n·H (D_vu = D_uv), from the unnormalised
+    // cross product so that D does not wait for the square root.
+    const S n0 = c0 * inv_cross, n1 = c1 * inv_cross, n2 = c2 * inv_cross;
+    const S d00 = (c0 * in.d2pdu2(0, k) + c1 * in.d2pdu2(1, k) + c2 * in.d2pdu2(2, k)) * inv_cross;
+    const S d01 =
+        (c0 * in.d2pdudv(0, k) + c1 * in.d2pdudv(1, k) + c2 * in.d2pdudv(2, k)) * inv_cross;
+    const S d11 = (c0 * in.d2pdv2(0, k) + c1 * in.d2pdv2(1, k) + c2 * in.d2pdv2(2, k)) * inv_cross;
+    const detail::PrincipalCurvatures<S> pc =  // §1.8, κ1 ≥ κ2
+        detail::principal_curvatures(d00, d01, d11, g00, g01, inv_g00, inv_det_g, inv_cross);
+    // detail::principal_directions() in scalars (with Eigen's Vec3 this loop ran 1.5× slower)
+    const S v0 = pc.v1(0), v1 = pc.v1(1);
+    const S e10 = xu0 * alpha, e11 = xu1 * alpha, e12 = xu2 * alpha;
+    const S e20 = n1 * e12 - n2 * e11, e21 = n2 * e10 - n0 * e12, e22 = n0 * e11 - n1 * e10;
+    n[0][k] = n0, n[1][k] = n1, n[2][k] = n2;
+    g[0][k] = g00, g[1][k] = g01, g[2][k] = g11;
+    dd[0][k] = d00, dd[1][k] = d01, dd[2][k] = d11;
+    kg[k] = pc.gaussian;
+    hm[k] = pc.mean;
+    k1[k] = pc.kappa1;
+    k2[k] = pc.kappa2;
+    dir1[0][k] = v0 * e10 + v1 * e20, dir1[1][k] = v0 * e11 + v1 * e21;
+    dir1[2][k] = v0 * e12 + v1 * e22;
+    dir2[0][k] = v0 * e20 - v1 * e10, dir2[1][k] = v0 * e21 - v1 * e11;
+    dir2[2][k] = v0 * e22 - v1 * e12;
+    // Every computed field finite (x·0 = 0 exactly for finite x): position and uv are copies,
+    // and every other input reaches D or |x_u × x_v|. Summed as a tree, not a chain.
+    const S z = ((in.position(0, k) + in.position(1, k) + in.position(2, k) + u[k] + v[k]) * S(0) +
+                 (d00 + d01 + d11) * S(0)) +
+                ((pc.gaussian + pc.kappa1 + pc.kappa2) * S(0) +
+                 (dir1[0][k] + dir1[1][k] + dir1[2][k]) * S(0));
+    // Degenerate when |x_u × x_v| is rounding noise against the longer tangent: this catches
+    // poles (one tangent → 0) as well as collapsed or parallel tangents.
+    ok[k] = (cross_len > S(16) * kEps * scale) & (scale < kInf) & (z == S(0)) ? S(1) : S(0);
+  }
+  for (int k = 0; k < count; ++k) {
+    Neighborhood<S>& nb = out[k];
+    if (!(ok[k] == S(1))) {
+      nb.normal_source = NormalSource::tangent_cross;
+      const Vec3<S> position = nb.position;
+      const Vec2<S> uv = nb.uv;
+      detail::make_invalid(nb, failure(in.get(k), uv), position, uv);
+      continue;
+    }
+    nb.normal = Vec3<S>(n[0][k], n[1][k], n[2][k]);
+    nb.metric << g[0][k], g[1][k], g[1][k], g[2][k];  // §1.6, G = T Tᵀ
+    nb.curvature << dd[0][k], dd[1][k], dd[1][k], dd[2][k];
+    nb.gaussian_curvature = kg[k];
+    nb.mean_curvature = hm[k];
+    nb.kappa1 = k1[k];
+    nb.kappa2 = k2[k];
+    nb.direction1 = Vec3<S>(dir1[0][k], dir1[1][k], dir1[2][k]);
+    nb.direction2 = Vec3<S>(dir2[0][k], dir2[1][k], dir2[2][k]);
+    nb.normal_source = NormalSource::tangent_cross;
+    nb.flipped = false;
+    nb.status = Status::ok;
+  }
+}
+
 }  // namespace
 
 template <class S>
 Neighborhood<S> neighborhood_from_derivatives(const SurfaceDerivatives<S>& d, Vec2<S> uv) {
-  Neighborhood<S> nb;  // every path returns this one object (NRVO: no 200–400-byte copies)
-  nb.normal_source = NormalSource::tangent_cross;
-  // Nothing is checked up front: a non-finite input reaches |x_u × x_v| or D and fails one of
-  // the two checks below, and only then does the slow path find out which input it was. The
-  // kernel is latency-bound (square roots and divisions in a chain), so the independent
-  // square roots and reciprocals are issued together rather than one after another.
-  const Vec3<S> cross = d.dpdu.cross(d.dpdv);
-  const S det_g = cross.squaredNorm();  // §1.6 with Lagrange: det G = |x_u × x_v|²
-  const S g00 = d.dpdu.squaredNorm(), g11 = d.dpdv.squaredNorm(), g01 = d.dpdu.dot(d.dpdv);
-  const S scale = std::max(g00, g11);
-  const S cross_len = std::sqrt(det_g);
-  const S inv_det_g = S(1) / det_g;  // in parallel with the square root, not after it
-  const S inv_cross = cross_len * inv_det_g;
-  // §1.2. Degenerate when |x_u × x_v| is rounding noise against the longer tangent: this
-  // catches poles (one tangent → 0) as well as collapsed or parallel tangents.
-  if (!(cross_len > S(16) * std::numeric_limits<S>::epsilon() * scale) ||
-      !(scale < std::numeric_limits<S>::infinity())) {
-    const Status why = !inputs_finite(d, uv) ? Status::non_finite_input
-                       : !std::isfinite(cross_len) || !std::isfinite(scale)
-                           ? Status::non_finite_result
-                           : Status::degenerate_tangents;
-    detail::make_invalid(nb, why, d.position, uv);
-    return nb;
-  }
-
-  nb.position = d.position;
-  nb.uv = uv;
-  nb.normal = cross * inv_cross;
-  nb.tangents << d.dpdu, d.dpdv;  // §1.4
-  nb.hessian[0] = d.d2pdu2;       // §1.5
-  nb.hessian[1] = d.d2pdudv;
-  nb.hessian[2] = d.d2pdv2;
-  nb.metric << g00, g01, g01, g11;  // §1.6, G = T Tᵀ
-  // §1.7, D = n·H (D_vu = D_uv), from the unnormalized cross product so that it does not wait
-  // for the square root.
-  const S duv = cross.dot(d.d2pdudv) * inv_cross;
-  nb.curvature << cross.dot(d.d2pdu2) * inv_cross, duv, duv, cross.dot(d.d2pdv2) * inv_cross;
-  detail::analyse_curvature(nb, d.dpdu, g00, g01, inv_det_g, inv_cross);
-
-  if (!detail::computed_fields_finite(nb)) {
-    detail::make_invalid(
-        nb, inputs_finite(d, uv) ? Status::non_finite_result : Status::non_finite_input, d.position,
-        uv);
-  }
+  const S u[1] = {uv(0)}, v[1] = {uv(1)};
+  Neighborhood<S> nb;  // NRVO: no 200–400-byte copy
+  kernel<1>(PointInput<S>{d}, u, v, 1, &nb);
   return nb;
+}
+
+template <class S>
+void neighborhoods_from_derivatives(const DerivativeBlock<S, block_size<S>>& d,
+                                    const S (&u)[block_size<S>], const S (&v)[block_size<S>],
+                                    int count, Neighborhood<S>* out) {
+  kernel<block_size<S>>(BlockInput<S, block_size<S>>{d}, u, v, std::clamp(count, 0, block_size<S>),
+                        out);
 }
 
 template <class S>
@@ -96,10 +198,13 @@ Mat23<S> normal_derivatives(const Neighborhood<S>& nb) {
   return -nb.curvature * inv_metric * nb.tangents;
 }
 
-#define DGTEX_INSTANTIATE(S)                                                                     \
-  template Neighborhood<S> neighborhood_from_derivatives(const SurfaceDerivatives<S>&, Vec2<S>); \
-  template Neighborhood<S> flip_orientation(const Neighborhood<S>&);                             \
-  template Vec2<S> parameter_direction(const Neighborhood<S>&, const Vec3<S>&);                  \
+#define DGTEX_INSTANTIATE(S)                                                                      \
+  template Neighborhood<S> neighborhood_from_derivatives(const SurfaceDerivatives<S>&, Vec2<S>);  \
+  template void neighborhoods_from_derivatives(const DerivativeBlock<S, block_size<S>>&,          \
+                                               const S(&)[block_size<S>],                         \
+                                               const S(&)[block_size<S>], int, Neighborhood<S>*); \
+  template Neighborhood<S> flip_orientation(const Neighborhood<S>&);                              \
+  template Vec2<S> parameter_direction(const Neighborhood<S>&, const Vec3<S>&);                   \
   template Mat23<S> normal_derivatives(const Neighborhood<S>&);
 DGTEX_INSTANTIATE(float)
 DGTEX_INSTANTIATE(double)

@@ -98,4 +98,33 @@ std::optional<Mat2<double>> ray_cast_jacobian(const Camera<double>& cam, const S
   return j;
 }
 
+/// A camera looking at a surface point, with the arbiter's Jacobian at that point's pixel.
+struct View {
+  Camera<double> camera;
+  Neighborhood<double> nb;
+  Vec2<double> ij;
+  double t;  ///< distance from the ray origin to the hit
+  Mat2<double> jfd;
+};
+
+/// One visible, non-grazing view of a random point of `surface` (u ∈ [0,1], v ∈ [v_lo, v_hi])
+/// under a random camera of `kind`; nullopt if this draw is unusable (retry).
+template <class Surface>
+std::optional<View> random_view(std::mt19937_64& g, const Surface& surface, CameraKind kind,
+                                double v_lo, double v_hi) {
+  const double u = uniform(g, 0, 1), v = uniform(g, v_lo, v_hi);
+  const Neighborhood<double> nb = neighborhood(surface, u, v);
+  const auto cam = random_camera(g, kind, nb.position, nb.normal);
+  if (!cam) return std::nullopt;
+  const ScreenPoint<double> sp = project(*cam, nb.position);
+  if (!sp.valid()) return std::nullopt;
+  const Ray<double> ray = ray_from_screen(*cam, sp.ij);
+  // Grazing views (|cos| < 0.2) leave the arbiter's tangent regime; tested separately.
+  if (!ray.valid() || std::abs(ray.direction.dot(nb.normal)) < 0.2) return std::nullopt;
+  const double t = (nb.position - ray.origin).dot(ray.direction);
+  const auto jfd = ray_cast_jacobian(*cam, surface, sp.ij, Vec3<double>(u, v, t));
+  if (!jfd) return std::nullopt;
+  return View{*cam, nb, sp.ij, t, *jfd};
+}
+
 }  // namespace dgtex::test

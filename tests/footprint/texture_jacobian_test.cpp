@@ -29,13 +29,7 @@ class TextureJacobianTest : public ::testing::Test {
 };
 TYPED_TEST_SUITE(TextureJacobianTest, test::Scalars);
 
-struct View {
-  Camera<double> camera;
-  Neighborhood<double> nb;
-  Vec2<double> ij;
-  double t;  ///< distance from the ray origin to the hit
-  Mat2<double> jfd;
-};
+using test::View;
 
 /// 1000 visible, non-grazing views of `surface` under cameras of `kind`.
 template <class Surface>
@@ -43,21 +37,8 @@ std::vector<View> random_views(const Surface& surface, CameraKind kind, double v
                                unsigned seed, int count = 1000) {
   auto g = test::rng(seed);
   std::vector<View> views;
-  for (int tries = 0; int(views.size()) < count && tries < 50 * count; ++tries) {
-    const double u = test::uniform(g, 0, 1), v = test::uniform(g, v_lo, v_hi);
-    const Neighborhood<double> nb = neighborhood(surface, u, v);
-    const auto cam = test::random_camera(g, kind, nb.position, nb.normal);
-    if (!cam) continue;
-    const ScreenPoint<double> sp = project(*cam, nb.position);
-    if (!sp.valid()) continue;
-    const Ray<double> ray = ray_from_screen(*cam, sp.ij);
-    // Grazing views (|cos| < 0.2) leave the FD arbiter's tangent regime; tested separately.
-    if (!ray.valid() || std::abs(ray.direction.dot(nb.normal)) < 0.2) continue;
-    const double t = (nb.position - ray.origin).dot(ray.direction);
-    const auto jfd = test::ray_cast_jacobian(*cam, surface, sp.ij, Vec3<double>(u, v, t));
-    if (!jfd) continue;
-    views.push_back({*cam, nb, sp.ij, t, *jfd});
-  }
+  for (int tries = 0; int(views.size()) < count && tries < 50 * count; ++tries)
+    if (const auto view = test::random_view(g, surface, kind, v_lo, v_hi)) views.push_back(*view);
   return views;
 }
 

@@ -8,6 +8,10 @@
 // Sign and orientation conventions: see dgtex/math/conventions.hpp (κ > 0 bends towards n).
 #pragma once
 
+#include <algorithm>
+#include <span>
+#include <type_traits>
+
 #include "dgtex/geometry/surface_derivatives.hpp"
 #include "dgtex/math/conventions.hpp"
 #include "dgtex/math/status.hpp"
@@ -54,6 +58,39 @@ Neighborhood<S> neighborhood_from_derivatives(const SurfaceDerivatives<S>& d, Ve
 template <class Surface, class S>
 Neighborhood<S> neighborhood(const Surface& surface, S u, S v) {
   return neighborhood_from_derivatives(surface.derivatives(u, v), Vec2<S>(u, v));
+}
+
+/// The neighbourhoods of N = block_size<S> points at once, point k from the derivatives in
+/// lane k of `d` at (u[k], v[k]); writes out[0, count) (count ≤ N; lanes ≥ count are ignored).
+/// The same kernel as neighborhood_from_derivatives, run across the block with SIMD: each
+/// result equals the one-point call's, status included.
+template <class S>
+void neighborhoods_from_derivatives(const DerivativeBlock<S, block_size<S>>& d,
+                                    const S (&u)[block_size<S>], const S (&v)[block_size<S>],
+                                    int count, Neighborhood<S>* out);
+
+/// The neighbourhood at every uv[k] into out[k] (out.size() ≥ uv.size(); S is deduced from
+/// `out`, e.g. std::span(a_vector), and uv converts from any contiguous range), block_size<S>
+/// points at a time: the surface's derivatives through fill_derivatives() (its own block
+/// evaluation, e.g. vectorised sines and cosines, when it has one), then the batched kernel.
+/// Equal to neighborhood(surface, u, v) per point up to the surface's block evaluation (the
+/// built-ins' vectorised sin/cos differ from std::sin/cos by an ulp or two).
+template <class Surface, class S>
+void neighborhoods(const Surface& surface, std::span<const Vec2<std::type_identity_t<S>>> uv,
+                   std::span<Neighborhood<S>> out) {
+  constexpr int n = block_size<S>;
+  S u[n], v[n];
+  DerivativeBlock<S, n> d;
+  for (std::size_t first = 0; first < uv.size(); first += n) {
+    const int count = int(std::min<std::size_t>(n, uv.size() - first));
+    for (int k = 0; k < n; ++k) {  // a short last block repeats its first point
+      const Vec2<S>& p = uv[first + std::size_t(k < count ? k : 0)];
+      u[k] = p(0);
+      v[k] = p(1);
+    }
+    fill_derivatives(surface, u, v, d);
+    neighborhoods_from_derivatives(d, u, v, count, out.data() + first);
+  }
 }
 
 /// The same neighbourhood with the opposite normal: n, D, H and every κ change sign, the

@@ -21,6 +21,18 @@ namespace dgtex {
 namespace detail {
 template <class S>
 inline constexpr S two_pi = S(2) * std::numbers::pi_v<S>;
+
+/// sin and cos of N angles at once, for the surfaces' block derivatives: Eigen's vectorised
+/// sin/cos for float (within 2 ulp of std::sin/cos, tested); Eigen 3.4 does not vectorise them
+/// for double, where this is std::sin/cos per lane.
+/// Flattened: GCC otherwise leaves Eigen's small packet primitives (pmadd, pselect, …) as
+/// calls inside psincos, which made it 3× slower.
+template <class S, int N>
+[[gnu::flatten]] void sincos_block(const S (&x)[N], S (&s)[N], S (&c)[N]) {
+  const Eigen::Map<const Eigen::Array<S, N, 1>> a(x);
+  Eigen::Map<Eigen::Array<S, N, 1>>{s} = a.sin();
+  Eigen::Map<Eigen::Array<S, N, 1>>{c} = a.cos();
+}
 }  // namespace detail
 
 /// p = origin + u·edge_u + v·edge_v.
@@ -73,6 +85,29 @@ struct Sphere {
     d.d2pdv2 = -b * b * radius * radial;
     return d;
   }
+  /// The same for N points, the sines and cosines N at a time (see DerivativeBlock).
+  template <int N>
+  void derivatives(const S (&u)[N], const S (&v)[N], DerivativeBlock<S, N>& d) const {
+    const S a = detail::two_pi<S>, b = std::numbers::pi_v<S>;
+    S phi[N], theta[N], cp[N], sp[N], ct[N], st[N];
+    for (int k = 0; k < N; ++k)
+      phi[k] = a * u[k], theta[k] = b * (v[k] - S(0.5));
+    detail::sincos_block(phi, sp, cp);
+    detail::sincos_block(theta, st, ct);
+    for (int k = 0; k < N; ++k) {
+      const S ru = a * radius * ct[k], rv = b * radius, ruu = -a * a * radius * ct[k];
+      const S ruv = -a * b * radius * st[k], rvv = -b * b * radius;
+      d.position[0][k] = radius * (ct[k] * cp[k]), d.position[1][k] = radius * (ct[k] * sp[k]);
+      d.position[2][k] = radius * st[k];
+      d.dpdu[0][k] = -ru * sp[k], d.dpdu[1][k] = ru * cp[k], d.dpdu[2][k] = 0;
+      d.dpdv[0][k] = rv * (-st[k] * cp[k]), d.dpdv[1][k] = rv * (-st[k] * sp[k]);
+      d.dpdv[2][k] = rv * ct[k];
+      d.d2pdu2[0][k] = ruu * cp[k], d.d2pdu2[1][k] = ruu * sp[k], d.d2pdu2[2][k] = 0;
+      d.d2pdudv[0][k] = -ruv * sp[k], d.d2pdudv[1][k] = ruv * cp[k], d.d2pdudv[2][k] = 0;
+      d.d2pdv2[0][k] = rvv * (ct[k] * cp[k]), d.d2pdv2[1][k] = rvv * (ct[k] * sp[k]);
+      d.d2pdv2[2][k] = rvv * st[k];
+    }
+  }
 };
 
 /// Open cylinder about the z axis: φ = 2πu, p = (r cos φ, r sin φ, h·v).
@@ -96,6 +131,23 @@ struct Cylinder {
     d.dpdv = Vec3<S>(0, 0, height);
     d.d2pdu2 = -a * a * radius * Vec3<S>(cp, sp, 0);
     return d;
+  }
+  template <int N>
+  void derivatives(const S (&u)[N], const S (&v)[N], DerivativeBlock<S, N>& d) const {
+    const S a = detail::two_pi<S>;
+    S phi[N], cp[N], sp[N];
+    for (int k = 0; k < N; ++k)
+      phi[k] = a * u[k];
+    detail::sincos_block(phi, sp, cp);
+    d = DerivativeBlock<S, N>{};
+    for (int k = 0; k < N; ++k) {
+      const S ru = a * radius, ruu = -a * a * radius;
+      d.position[0][k] = radius * cp[k], d.position[1][k] = radius * sp[k];
+      d.position[2][k] = height * v[k];
+      d.dpdu[0][k] = -ru * sp[k], d.dpdu[1][k] = ru * cp[k];
+      d.dpdv[2][k] = height;
+      d.d2pdu2[0][k] = ruu * cp[k], d.d2pdu2[1][k] = ruu * sp[k];
+    }
   }
 };
 
@@ -124,6 +176,24 @@ struct Cone {
     d.d2pdu2 = -a * a * rho * Vec3<S>(cp, sp, 0);
     d.d2pdudv = -a * radius * east;
     return d;
+  }
+  template <int N>
+  void derivatives(const S (&u)[N], const S (&v)[N], DerivativeBlock<S, N>& d) const {
+    const S a = detail::two_pi<S>;
+    S phi[N], cp[N], sp[N];
+    for (int k = 0; k < N; ++k)
+      phi[k] = a * u[k];
+    detail::sincos_block(phi, sp, cp);
+    d = DerivativeBlock<S, N>{};
+    for (int k = 0; k < N; ++k) {
+      const S rho = radius * (S(1) - v[k]), ru = a * rho, ruu = -a * a * rho, ruv = -a * radius;
+      d.position[0][k] = rho * cp[k], d.position[1][k] = rho * sp[k];
+      d.position[2][k] = height * v[k];
+      d.dpdu[0][k] = -ru * sp[k], d.dpdu[1][k] = ru * cp[k];
+      d.dpdv[0][k] = -radius * cp[k], d.dpdv[1][k] = -radius * sp[k], d.dpdv[2][k] = height;
+      d.d2pdu2[0][k] = ruu * cp[k], d.d2pdu2[1][k] = ruu * sp[k];
+      d.d2pdudv[0][k] = -ruv * sp[k], d.d2pdudv[1][k] = ruv * cp[k];
+    }
   }
 };
 
@@ -155,6 +225,27 @@ struct Torus {
     d.d2pdudv = -a * a * r * ss * east;
     d.d2pdv2 = -a * a * r * Vec3<S>(cs * cp, cs * sp, ss);
     return d;
+  }
+  template <int N>
+  void derivatives(const S (&u)[N], const S (&v)[N], DerivativeBlock<S, N>& d) const {
+    const S a = detail::two_pi<S>, r = minor_radius;
+    S phi[N], psi[N], cp[N], sp[N], cs[N], ss[N];
+    for (int k = 0; k < N; ++k)
+      phi[k] = a * u[k], psi[k] = a * v[k];
+    detail::sincos_block(phi, sp, cp);
+    detail::sincos_block(psi, ss, cs);
+    for (int k = 0; k < N; ++k) {
+      const S rho = major_radius + r * cs[k], ru = a * rho, rv = a * r, ruu = -a * a * rho;
+      const S ruv = -a * a * r * ss[k], rvv = -a * a * r;
+      d.position[0][k] = rho * cp[k], d.position[1][k] = rho * sp[k], d.position[2][k] = r * ss[k];
+      d.dpdu[0][k] = -ru * sp[k], d.dpdu[1][k] = ru * cp[k], d.dpdu[2][k] = 0;
+      d.dpdv[0][k] = rv * (-ss[k] * cp[k]), d.dpdv[1][k] = rv * (-ss[k] * sp[k]);
+      d.dpdv[2][k] = rv * cs[k];
+      d.d2pdu2[0][k] = ruu * cp[k], d.d2pdu2[1][k] = ruu * sp[k], d.d2pdu2[2][k] = 0;
+      d.d2pdudv[0][k] = -ruv * sp[k], d.d2pdudv[1][k] = ruv * cp[k], d.d2pdudv[2][k] = 0;
+      d.d2pdv2[0][k] = rvv * (cs[k] * cp[k]), d.d2pdv2[1][k] = rvv * (cs[k] * sp[k]);
+      d.d2pdv2[2][k] = rvv * ss[k];
+    }
   }
 };
 

@@ -22,12 +22,15 @@ struct SymmetricEigen2 {
 
 template <class S>
 SymmetricEigen2<S> symmetric_eigen2(S a, S b, S c) {
+  // Scalars and selects only, no branches: inlined into a loop over points, this vectorises
+  // (the batched neighbourhood and footprint kernels rely on it).
   const S mean = (a + c) / 2, h = (a - c) / 2;
   const S r = std::sqrt(h * h + b * b);
-  Vec2<S> w = h >= S(0) ? Vec2<S>(h + r, b) : Vec2<S>(b, r - h);
-  const S len2 = w.squaredNorm();
-  w = len2 > S(0) ? Vec2<S>(w * (S(1) / std::sqrt(len2))) : Vec2<S>(1, 0);
-  return {mean + r, mean - r, w};
+  const S w0 = h >= S(0) ? h + r : b, w1 = h >= S(0) ? b : r - h;
+  const S len2 = w0 * w0 + w1 * w1;
+  const S inv_len = S(1) / std::sqrt(len2);
+  return {mean + r, mean - r,
+          Vec2<S>(len2 > S(0) ? w0 * inv_len : S(1), len2 > S(0) ? w1 * inv_len : S(0))};
 }
 
 }  // namespace dgtex

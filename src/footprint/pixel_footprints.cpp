@@ -1,0 +1,194 @@
+#include "dgtex/footprint/pixel_footprints.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "dgtex/camera/wavefront.hpp"
+#include "dgtex/math/finite.hpp"
+#include "dgtex/math/symmetric_eigen2.hpp"
+
+namespace dgtex {
+
+template <class S>
+CameraRays<S> camera_rays(const Camera<S>& camera) {
+  CameraRays<S> r;
+  r.camera = camera;
+  // The case is the camera's, not the pixel's: ray_from_screen() at the image centre (or at
+  // (0, 0) for a camera without an image size) says which family its rays form.
+  const Ray<S> ray = ray_from_screen(camera, Vec2<S>(S(camera.width) / 2, S(camera.height) / 2));
+  if (!ray.valid()) {
+    r.status = ray.status;
+    return r;
+  }
+  const Mat4<S>& b = camera.world_from_screen;
+  if (ray.ray_case == RayCase::parallel) {
+    r.ray_case = RayCase::parallel;
+    r.direction0 = b.template block<1, 3>(2, 0);
+    return r;
+  }
+  // Pinhole: d = c_xyz − c_w e with c = i b_0 + j b_1 + b_3 (§5.1 cases 1 and 3 in one form:
+  // in case 3, c_w = 0 and d = c_xyz).
+  r.ray_case = RayCase::perspective;
+  r.eye = ray.origin;
+  r.ddirection << b.template block<1, 3>(0, 0) - b(0, 3) * r.eye,
+      b.template block<1, 3>(1, 0) - b(1, 3) * r.eye;
+  r.direction0 = b.template block<1, 3>(3, 0) - b(3, 3) * r.eye;
+  return r;
+}
+
+template <class S>
+PixelFootprint<S> pixel_footprint(const CameraRays<S>& rays, const SurfaceDerivatives<S>& d,
+                                  Vec2<S> ij) {
+  PixelFootprint<S> p;
+  const auto fail = [&p](Status why) {
+    p.footprint.status = why;
+    return p;
+  };
+  if (!rays.valid()) return fail(rays.status);
+  if (!all_finite<S>(ij, d.position, d.dpdu, d.dpdv)) return fail(Status::non_finite_input);
+  const S ws = d.position.homogeneous().dot(rays.camera.screen_from_world.col(3));
+  if (!(std::abs(ws) > S(0))) return fail(Status::at_infinity);
+  if (ws < S(0)) return fail(Status::behind_eye);
+  const RayDifferentials<S> rd = camera_ray_differentials(rays.camera, ij);  // §6
+  if (!rd.valid()) return fail(rd.status);
+  const Vec3<S> cross = d.dpdu.cross(d.dpdv);
+  if (!(cross.squaredNorm() >
+        S(64) * std::numeric_limits<S>::epsilon() * d.dpdu.squaredNorm() * d.dpdv.squaredNorm()))
+    return fail(Status::degenerate_tangents);
+  const S t = (d.position - rd.origin).dot(rd.direction);
+  bool ok = false;
+  const Mat23<S> xh = slide_onto_surface(transfer(rd, t), rd.direction, cross.normalized(), &ok);
+  if (!ok) return fail(Status::edge_on);  // §8
+  Mat23<S> tangents;
+  tangents << d.dpdu, d.dpdv;
+  p.footprint = make_footprint(jacobian_from_surface_differentials(xh, tangents));
+  if (p.footprint.valid()) p.ellipse = p.footprint.ellipse();  // §1.10
+  return p;
+}
+
+namespace {
+
+/// The chain for N pixels in lockstep: straight-line arithmetic over lanes, selects only, so
+/// that it vectorises across the pixels. `ok[k]` is 1 where lane k passed every check the
+/// reference makes (in front, tangents independent, not grazing, everything finite).
+template <bool Pinhole, class S, int N>
+void lanes(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, const S (&pi)[N],
+           const S (&pj)[N], S (&jac)[4][N], S (&ell)[4][N], S (&ok)[N]) {
+  constexpr S kEps = S(64) * std::numeric_limits<S>::epsilon();
+  // σ₁ below which the squares in the ellipse may have underflowed: √(min normal)/ε.
+  const S kTiny = std::sqrt(std::numeric_limits<S>::min()) / std::numeric_limits<S>::epsilon();
+  const Mat4<S>& a = rays.camera.screen_from_world;
+  const Mat4<S>& b = rays.camera.world_from_screen;
+  const S a03 = a(0, 3), a13 = a(1, 3), a23 = a(2, 3), a33 = a(3, 3);
+  const Vec3<S> e = rays.eye, d0 = rays.direction0;
+  const Vec3<S> di = rays.ddirection.row(0), dj = rays.ddirection.row(1);
+  for (int k = 0; k < N; ++k) {
+    const S x0 = d.position[0][k], x1 = d.position[1][k], x2 = d.position[2][k];
+    const S xu0 = d.dpdu[0][k], xu1 = d.dpdu[1][k], xu2 = d.dpdu[2][k];
+    const S xv0 = d.dpdv[0][k], xv1 = d.dpdv[1][k], xv2 = d.dpdv[2][k];
+    const S i = pi[k], j = pj[k];
+    // N = x_u × x_v, and the dual basis (x_v × N, N × x_u)/|N|² of the tangent plane.
+    const S c0 = xu1 * xv2 - xu2 * xv1, c1 = xu2 * xv0 - xu0 * xv2, c2 = xu0 * xv1 - xu1 * xv0;
+    const S nn = c0 * c0 + c1 * c1 + c2 * c2;
+    const S g00 = xu0 * xu0 + xu1 * xu1 + xu2 * xu2, g11 = xv0 * xv0 + xv1 * xv1 + xv2 * xv2;
+    const S p0 = xv1 * c2 - xv2 * c1, p1 = xv2 * c0 - xv0 * c2, p2 = xv0 * c1 - xv1 * c0;
+    const S q0 = c1 * xu2 - c2 * xu1, q1 = c2 * xu0 - c0 * xu2, q2 = c0 * xu1 - c1 * xu0;
+    const S ws = x0 * a03 + x1 * a13 + x2 * a23 + a33;  // w_s > 0: in front of the eye
+    // The ray's direction at (i, j), and the wavefront's spread X = ∂x/∂(i,j) at the hit (§6).
+    S dx, dy, dz, xi0, xi1, xi2, xj0, xj1, xj2;
+    if constexpr (Pinhole) {
+      dx = i * di(0) + j * dj(0) + d0(0);
+      dy = i * di(1) + j * dj(1) + d0(1);
+      dz = i * di(2) + j * dj(2) + d0(2);
+      // x = e + s d: s = (x − e)·N / (d·N), and X = s ∂d/∂(i,j).
+      const S s =
+          ((x0 - e(0)) * c0 + (x1 - e(1)) * c1 + (x2 - e(2)) * c2) / (dx * c0 + dy * c1 + dz * c2);
+      xi0 = s * di(0), xi1 = s * di(1), xi2 = s * di(2);
+      xj0 = s * dj(0), xj1 = s * dj(1), xj2 = s * dj(2);
+    } else {
+      // o = p0 = c_xyz / c_w, X = ∂p0/∂(i,j) = (b_r,xyz − b_r3 p0)/c_w; d = b_2.
+      dx = d0(0), dy = d0(1), dz = d0(2);
+      const S inv_cw = S(1) / (i * b(0, 3) + j * b(1, 3) + b(3, 3));
+      const S o0 = (i * b(0, 0) + j * b(1, 0) + b(3, 0)) * inv_cw;
+      const S o1 = (i * b(0, 1) + j * b(1, 1) + b(3, 1)) * inv_cw;
+      const S o2 = (i * b(0, 2) + j * b(1, 2) + b(3, 2)) * inv_cw;
+      xi0 = (b(0, 0) - b(0, 3) * o0) * inv_cw, xi1 = (b(0, 1) - b(0, 3) * o1) * inv_cw;
+      xi2 = (b(0, 2) - b(0, 3) * o2) * inv_cw;
+      xj0 = (b(1, 0) - b(1, 3) * o0) * inv_cw, xj1 = (b(1, 1) - b(1, 3) * o1) * inv_cw;
+      xj2 = (b(1, 2) - b(1, 3) * o2) * inv_cw;
+    }
+    // §8: slide along d onto the tangent plane, X_h = X − (X·N)/(d·N) d; then J = X_h Tᵀ G⁻¹
+    // through the dual basis.
+    const S dn = dx * c0 + dy * c1 + dz * c2, inv_dn = S(1) / dn, inv_nn = S(1) / nn;
+    const S ai = (xi0 * c0 + xi1 * c1 + xi2 * c2) * inv_dn;
+    const S aj = (xj0 * c0 + xj1 * c1 + xj2 * c2) * inv_dn;
+    const S hi0 = xi0 - ai * dx, hi1 = xi1 - ai * dy, hi2 = xi2 - ai * dz;
+    const S hj0 = xj0 - aj * dx, hj1 = xj1 - aj * dy, hj2 = xj2 - aj * dz;
+    const S ui = (hi0 * p0 + hi1 * p1 + hi2 * p2) * inv_nn;
+    const S vi = (hi0 * q0 + hi1 * q1 + hi2 * q2) * inv_nn;
+    const S uj = (hj0 * p0 + hj1 * p1 + hj2 * p2) * inv_nn;
+    const S vj = (hj0 * q0 + hj1 * q1 + hj2 * q2) * inv_nn;
+    jac[0][k] = ui, jac[1][k] = vi, jac[2][k] = uj, jac[3][k] = vj;
+    // §1.10, the ellipse: σ₁, σ₂ as singular_values(J), the axes as eigenvectors of JᵀJ.
+    const S se = (ui + vj) / 2, sf = (ui - vj) / 2, sg = (uj + vi) / 2, sh = (uj - vi) / 2;
+    // Plain √(a² + b²) where singular_values() takes care against overflow: a footprint so
+    // large or so small that the squares leave S's range fails the checks below (Inf, or
+    // σ₁ under kTiny) and goes to the reference, which has that care.
+    const S sq = std::sqrt(se * se + sh * sh), sr = std::sqrt(sf * sf + sg * sg);
+    const S s1 = sq + sr, s2 = std::abs(sq - sr);
+    const S det = std::abs(ui * vj - vi * uj);
+    ell[0][k] = s1;
+    ell[1][k] = (s1 > S(0)) & (s2 < S(1e-2) * s1) ? det / s1 : s2;  // no cancellation
+    const SymmetricEigen2<S> eig =
+        symmetric_eigen2(ui * ui + uj * uj, ui * vi + uj * vj, vi * vi + vj * vj);
+    ell[2][k] = eig.v1(0), ell[3][k] = eig.v1(1);
+    const S dd = dx * dx + dy * dy + dz * dz;
+    const S z = (ui + vi + uj + vj + s1 + ell[1][k]) * S(0);  // 0 exactly when all finite
+    ok[k] = (ws > S(0)) & (nn > kEps * g00 * g11) & (dn * dn > kEps * kEps * dd * nn) &
+                    (s1 > kTiny) & (z == S(0))
+                ? S(1)
+                : S(0);
+  }
+}
+
+}  // namespace
+
+template <class S>
+void pixel_footprints_from_derivatives(const CameraRays<S>& rays,
+                                       const DerivativeBlock<S, block_size<S>>& d,
+                                       const S (&i)[block_size<S>], const S (&j)[block_size<S>],
+                                       int count, PixelFootprint<S>* out) {
+  constexpr int n = block_size<S>;
+  count = std::clamp(count, 0, n);
+  S jac[4][n], ell[4][n], ok[n] = {};
+  if (rays.ray_case == RayCase::perspective)
+    lanes<true>(rays, d, i, j, jac, ell, ok);
+  else if (rays.ray_case == RayCase::parallel)
+    lanes<false>(rays, d, i, j, jac, ell, ok);
+  for (int k = 0; k < count; ++k) {
+    PixelFootprint<S>& p = out[k];
+    if (!(ok[k] == S(1))) {  // the rare path: the reference decides, and says why
+      p = pixel_footprint(rays, d.get(k), Vec2<S>(i[k], j[k]));
+      continue;
+    }
+    p.footprint.duv_dij << jac[0][k], jac[1][k], jac[2][k], jac[3][k];
+    p.footprint.status = Status::ok;
+    p.ellipse.major_diameter = ell[0][k];
+    p.ellipse.minor_diameter = ell[1][k];
+    p.ellipse.major_axis = Vec2<S>(ell[2][k], ell[3][k]);
+    p.ellipse.minor_axis = Vec2<S>(-ell[3][k], ell[2][k]);
+  }
+}
+
+#define DGTEX_INSTANTIATE(S)                                                                     \
+  template CameraRays<S> camera_rays(const Camera<S>&);                                          \
+  template PixelFootprint<S> pixel_footprint(const CameraRays<S>&, const SurfaceDerivatives<S>&, \
+                                             Vec2<S>);                                           \
+  template void pixel_footprints_from_derivatives(                                               \
+      const CameraRays<S>&, const DerivativeBlock<S, block_size<S>>&, const S(&)[block_size<S>], \
+      const S(&)[block_size<S>], int, PixelFootprint<S>*);
+DGTEX_INSTANTIATE(float)
+DGTEX_INSTANTIATE(double)
+#undef DGTEX_INSTANTIATE
+
+}  // namespace dgtex

@@ -1,0 +1,170 @@
+// The batched neighbourhood, neighborhoods(), against the one-point call it must equal: every
+// built-in and autodiff surface, float and double, 10³ seeded points with invalid ones mixed
+// in (poles, NaN, Inf) and a block count that does not divide the number of points. The
+// built-ins' block derivatives take their sines and cosines from Eigen's vectorised sin/cos,
+// which is checked against std::sin/cos here too.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "dgtex/geometry/neighborhood.hpp"
+#include "geometry/all_surfaces.hpp"
+#include "support/finite_differences.hpp"
+
+namespace dgtex {
+namespace {
+
+template <class S>
+class NeighborhoodBatchTest : public ::testing::Test {};
+TYPED_TEST_SUITE(NeighborhoodBatchTest, test::Scalars);
+
+/// |a − b| ≤ tol·(1 + |b|) entrywise.
+template <class M>
+bool close(const M& a, const M& b, double tol) {
+  return ((a - b).array().abs() <= tol * (1 + b.array().abs())).all();
+}
+
+template <class S>
+double tolerance() {
+  // float: the vectorised sin/cos differ from std's by ~1 ulp, and κ's eigen-decomposition
+  // amplifies that where κ1 ≈ κ2, g01 = x_u·x_v cancels to ε·|x_u||x_v|; double: the same
+  // scalar sin/cos, so rounding only.
+  return std::is_same_v<S, float> ? 5e-5 : 1e-14;
+}
+
+/// 1003 points of [0,1] × [v_lo, v_hi], every 37th at v = 0 (a pole on the sphere, an edge
+/// elsewhere), every 41st with a NaN u, every 43rd with an infinite v.
+template <class S>
+std::vector<Vec2<S>> points(double v_lo, double v_hi) {
+  auto g = test::rng(21);
+  std::vector<Vec2<S>> uv;
+  for (int k = 0; k < 1003; ++k) {
+    Vec2<S> p(S(test::uniform(g, 0, 1)), S(test::uniform(g, v_lo, v_hi)));
+    if (k % 37 == 5) p(1) = S(0);
+    if (k % 41 == 7) p(0) = std::numeric_limits<S>::quiet_NaN();
+    if (k % 43 == 9) p(1) = std::numeric_limits<S>::infinity();
+    uv.push_back(p);
+  }
+  return uv;
+}
+
+TYPED_TEST(NeighborhoodBatchTest, EqualsTheOnePointCallOnEverySurface) {
+  using S = TypeParam;
+  test::for_each_surface<S>([](const char* name, const auto& surface, const auto&, double v_lo,
+                               double v_hi) {
+    const std::vector<Vec2<S>> uv = points<S>(v_lo, v_hi);
+    std::vector<Neighborhood<S>> batch(uv.size());
+    neighborhoods(surface, uv, std::span(batch));
+    const double tol = tolerance<S>();
+    int valid = 0, invalid = 0;
+    for (std::size_t k = 0; k < uv.size(); ++k) {
+      const Neighborhood<S> one = neighborhood(surface, uv[k](0), uv[k](1));
+      const Neighborhood<S>& b = batch[k];
+      SCOPED_TRACE(testing::Message() << name << " point " << k << " uv " << uv[k]);
+      ASSERT_EQ(b.status, one.status);
+      EXPECT_EQ(b.normal_source, one.normal_source);
+      EXPECT_EQ(b.flipped, one.flipped);
+      if (!one.valid()) {
+        ++invalid;
+        EXPECT_TRUE(close(b.position, one.position, tol)) << b.position << " vs " << one.position;
+        EXPECT_EQ(b.normal, Vec3<S>::Zero());
+        EXPECT_EQ(b.gaussian_curvature, S(0));
+        continue;
+      }
+      ++valid;
+      EXPECT_TRUE(close(b.position, one.position, tol));
+      EXPECT_TRUE(close(b.normal, one.normal, tol)) << b.normal << " vs " << one.normal;
+      EXPECT_EQ(b.uv, one.uv);
+      EXPECT_TRUE(close(b.tangents, one.tangents, tol));
+      for (int h = 0; h < 3; ++h)
+        EXPECT_TRUE(close(b.hessian[h], one.hessian[h], tol));
+      EXPECT_TRUE(close(b.metric, one.metric, tol));
+      EXPECT_TRUE(close(b.curvature, one.curvature, tol)) << b.curvature << "\nvs\n"
+                                                          << one.curvature;
+      const double kscale = 1 + std::abs(double(one.kappa1)) + std::abs(double(one.kappa2));
+      EXPECT_NEAR(b.gaussian_curvature, one.gaussian_curvature, tol * kscale * kscale);
+      EXPECT_NEAR(b.mean_curvature, one.mean_curvature, tol * kscale);
+      EXPECT_NEAR(b.kappa1, one.kappa1, tol * kscale);
+      EXPECT_NEAR(b.kappa2, one.kappa2, tol * kscale);
+      // Principal directions are defined only where κ1 ≠ κ2 (the sphere and the plane are
+      // umbilic everywhere); there they must agree, elsewhere both must be a tangent frame.
+      if (one.kappa1 - one.kappa2 > 1e-2 * kscale) {
+        EXPECT_TRUE(close(b.direction1, one.direction1, 100 * tol));
+        EXPECT_TRUE(close(b.direction2, one.direction2, 100 * tol));
+      }
+      EXPECT_NEAR(b.direction1.norm(), 1, tol);
+      EXPECT_NEAR(b.direction1.dot(b.normal), 0, tol);
+      EXPECT_TRUE(close(b.direction2, Vec3<S>(b.normal.cross(b.direction1)), tol));
+    }
+    EXPECT_GT(valid, 900) << name;
+    EXPECT_GT(invalid, 40) << name;  // the NaN and Inf points at least
+  });
+}
+
+TYPED_TEST(NeighborhoodBatchTest, TheKernelWritesExactlyCountPoints) {
+  using S = TypeParam;
+  constexpr int n = block_size<S>;
+  const Torus<S> torus;
+  S u[n], v[n];
+  DerivativeBlock<S, n> d;
+  for (int k = 0; k < n; ++k)
+    u[k] = S(k) / n, v[k] = S(0.3);
+  fill_derivatives(torus, u, v, d);
+  for (int count : {-1, 0, 1, n - 1, n, n + 5}) {
+    std::vector<Neighborhood<S>> out(n + 1);
+    for (auto& nb : out)
+      nb.status = Status::singular;  // a sentinel no kernel writes
+    neighborhoods_from_derivatives(d, u, v, count, out.data());
+    const int written = std::clamp(count, 0, n);
+    for (int k = 0; k <= n; ++k) {
+      SCOPED_TRACE(testing::Message() << "count " << count << " point " << k);
+      if (k < written) {
+        ASSERT_TRUE(out[k].valid());
+        EXPECT_TRUE(close(out[k].normal, neighborhood(torus, u[k], v[k]).normal, 1e-5));
+      } else {
+        EXPECT_EQ(out[k].status, Status::singular);
+      }
+    }
+  }
+}
+
+TEST(NeighborhoodBatchTest, AnEmptyInputWritesNothing) {
+  std::vector<Vec2<float>> none;
+  std::vector<Neighborhood<float>> out(1);
+  out[0].status = Status::singular;
+  neighborhoods(Sphere<float>{}, none, std::span(out));
+  EXPECT_EQ(out[0].status, Status::singular);
+}
+
+TEST(NeighborhoodBatchTest, VectorisedSinCosAgreeWithTheStandardLibrary) {
+  // Over the angles the built-ins use (2π·u for u in [−2, 3], beyond one period on purpose)
+  // and a few large ones: within 2 float ulp of 1, absolutely (what the derivatives see).
+  constexpr int n = block_size<float>;
+  auto g = test::rng(5);
+  double worst = 0;
+  for (int rep = 0; rep < 20000; ++rep) {
+    float x[n], s[n], c[n];
+    for (int k = 0; k < n; ++k)
+      x[k] =
+          float(rep < 19000 ? test::uniform(g, -4 * M_PI, 6 * M_PI) : test::uniform(g, -1e4, 1e4));
+    detail::sincos_block(x, s, c);
+    for (int k = 0; k < n; ++k) {
+      worst = std::max(worst, std::abs(double(s[k]) - std::sin(double(x[k]))));
+      worst = std::max(worst, std::abs(double(c[k]) - std::cos(double(x[k]))));
+    }
+  }
+  EXPECT_LE(worst, 2 * std::numeric_limits<float>::epsilon());
+  // and exact at the angles where the built-ins' seams and poles are
+  float x[n] = {0, float(M_PI / 2), -float(M_PI / 2), float(M_PI), 0, 0, 0, 0}, s[n], c[n];
+  detail::sincos_block(x, s, c);
+  EXPECT_EQ(s[0], 0.0f);
+  EXPECT_EQ(c[0], 1.0f);
+  EXPECT_NEAR(s[1], 1.0f, 1e-7);
+  EXPECT_NEAR(s[2], -1.0f, 1e-7);
+  EXPECT_NEAR(c[3], -1.0f, 1e-7);
+}
+
+}  // namespace
+}  // namespace dgtex
