@@ -139,9 +139,9 @@ void lanes(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, const S (&
     const S det = std::abs(ui * vj - vi * uj);
     ell[0][k] = s1;
     ell[1][k] = (s1 > S(0)) & (s2 < S(1e-2) * s1) ? det / s1 : s2;  // no cancellation
-    const SymmetricEigen2<S> eig =
-        symmetric_eigen2(ui * ui + uj * uj, ui * vi + uj * vj, vi * vi + vj * vj);
-    ell[2][k] = eig.v1(0), ell[3][k] = eig.v1(1);
+    const detail::Eigen2Scalars<S> eig =
+        detail::symmetric_eigen2_scalars(ui * ui + uj * uj, ui * vi + uj * vj, vi * vi + vj * vj);
+    ell[2][k] = eig.v0, ell[3][k] = eig.v1;
     const S dd = dx * dx + dy * dy + dz * dz;
     const S z = (ui + vi + uj + vj + s1 + ell[1][k]) * S(0);  // 0 exactly when all finite
     ok[k] = (ws > S(0)) & (nn > kEps * g00 * g11) & (dn * dn > kEps * kEps * dd * nn) &

@@ -25,7 +25,7 @@ namespace dgtex::detail {
 template <class S>
 struct PrincipalCurvatures {
   S gaussian, mean, kappa1, kappa2;
-  Vec2<S> v1;  ///< unit, in (e1, e2); at an umbilic (1, 0)
+  S v0, v1;  ///< the unit κ1 direction in (e1, e2); at an umbilic (1, 0)
 };
 template <class S>
 [[gnu::always_inline]] inline PrincipalCurvatures<S> principal_curvatures(S d00, S d01, S d11,
@@ -35,9 +35,10 @@ template <class S>
   const S a = d00 * inv_g00;
   const S b = (d01 - g01 * a) * inv_cross;
   const S c = (g01 * g01 * a - 2 * g01 * d01 + g00 * d11) * inv_det_g;
-  const SymmetricEigen2<S> eig = symmetric_eigen2(a, b, c);
+  const Eigen2Scalars<S> eig = symmetric_eigen2_scalars(a, b, c);
   // §1.8 with Lagrange's det G = |x_u × x_v|² (no cancellation).
-  return {(d00 * d11 - d01 * d01) * inv_det_g, (a + c) / 2, eig.lambda1, eig.lambda2, eig.v1};
+  return {
+      (d00 * d11 - d01 * d01) * inv_det_g, (a + c) / 2, eig.lambda1, eig.lambda2, eig.v0, eig.v1};
 }
 
 /// The unit 3-D principal directions from v1 in the frame e1 = x_u·alpha (alpha = 1/|x_u|),
@@ -66,7 +67,8 @@ template <class S>
   nb.mean_curvature = pc.mean;
   nb.kappa1 = pc.kappa1;
   nb.kappa2 = pc.kappa2;
-  principal_directions(xu, std::sqrt(inv_g00), nb.normal, pc.v1, nb.direction1, nb.direction2);
+  principal_directions(xu, std::sqrt(inv_g00), nb.normal, Vec2<S>(pc.v0, pc.v1), nb.direction1,
+                       nb.direction2);
 }
 
 /// True when every field that the inputs do not already vouch for is finite: position and uv

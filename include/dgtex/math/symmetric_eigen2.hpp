@@ -20,17 +20,30 @@ struct SymmetricEigen2 {
   Vec2<S> v1;  ///< unit eigenvector of λ1; λ2's is (−v1(1), v1(0))
 };
 
+namespace detail {
+/// The closed form in plain scalars, for kernels that loop over points: inlined into such a
+/// loop, this vectorises; returning Eigen's Vec2 from inside the loop made the batched
+/// neighbourhood kernel 1.7× slower. (v0, v1) is the unit λ1 eigenvector.
 template <class S>
-SymmetricEigen2<S> symmetric_eigen2(S a, S b, S c) {
-  // Scalars and selects only, no branches: inlined into a loop over points, this vectorises
-  // (the batched neighbourhood and footprint kernels rely on it).
+struct Eigen2Scalars {
+  S lambda1, lambda2, v0, v1;
+};
+template <class S>
+[[gnu::always_inline]] inline Eigen2Scalars<S> symmetric_eigen2_scalars(S a, S b, S c) {
+  // Selects only, no branches.
   const S mean = (a + c) / 2, h = (a - c) / 2;
   const S r = std::sqrt(h * h + b * b);
   const S w0 = h >= S(0) ? h + r : b, w1 = h >= S(0) ? b : r - h;
   const S len2 = w0 * w0 + w1 * w1;
   const S inv_len = S(1) / std::sqrt(len2);
-  return {mean + r, mean - r,
-          Vec2<S>(len2 > S(0) ? w0 * inv_len : S(1), len2 > S(0) ? w1 * inv_len : S(0))};
+  return {mean + r, mean - r, len2 > S(0) ? w0 * inv_len : S(1), len2 > S(0) ? w1 * inv_len : S(0)};
+}
+}  // namespace detail
+
+template <class S>
+SymmetricEigen2<S> symmetric_eigen2(S a, S b, S c) {
+  const detail::Eigen2Scalars<S> e = detail::symmetric_eigen2_scalars(a, b, c);
+  return {e.lambda1, e.lambda2, Vec2<S>(e.v0, e.v1)};
 }
 
 }  // namespace dgtex
