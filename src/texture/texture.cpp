@@ -121,7 +121,8 @@ namespace {
 /// Bilinear interpolation of C interleaved channels between two rows' adjacent texel pairs:
 /// the same operations, in the same order, as lerp(lerp(t00, t10, tx), lerp(t01, t11, tx), ty).
 template <int C>
-Eigen::Array4f bilinear_texels(const float* row0, const float* row1, float tx, float ty) {
+[[gnu::always_inline]] inline Eigen::Array4f bilinear_texels(const float* row0, const float* row1,
+                                                             float tx, float ty) {
   Eigen::Array4f out = Eigen::Array4f::Zero();
   for (int k = 0; k < C; ++k) {
     const float a = row0[k] + tx * (row0[C + k] - row0[k]);
@@ -134,7 +135,7 @@ Eigen::Array4f bilinear_texels(const float* row0, const float* row1, float tx, f
 /// Calls f(std::integral_constant<int, C>{}) for the channel count C ∈ 1..4 (4 for anything
 /// else), so that per-texel loops see C as a compile-time constant.
 template <class F>
-decltype(auto) with_channels(int c, F&& f) {
+[[gnu::always_inline]] inline decltype(auto) with_channels(int c, F&& f) {
   switch (c) {
     case 1:
       return f(std::integral_constant<int, 1>{});
@@ -168,7 +169,9 @@ BilinearCoords bilinear_coords(const Image& im, float u, float v) {
   const int c = im.channels;
   const float* row0 = im.texels.data() + (std::size_t(q.fy0) * im.width + std::size_t(q.fx0)) * c;
   const float* row1 = row0 + std::size_t(im.width) * c;
-  out = with_channels(c, [&](auto C) { return bilinear_texels<C>(row0, row1, q.tx, q.ty); });
+  out = with_channels(
+      c, [&](auto C)
+             __attribute__((always_inline)) { return bilinear_texels<C>(row0, row1, q.tx, q.ty); });
   return true;
 }
 
