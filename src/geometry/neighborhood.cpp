@@ -101,7 +101,8 @@ void kernel(const In& in, const S (&u)[N], const S (&v)[N], int count, Neighborh
     const S d11 = (c0 * in.d2pdv2(0, k) + c1 * in.d2pdv2(1, k) + c2 * in.d2pdv2(2, k)) * inv_cross;
     const detail::PrincipalCurvatures<S> pc =  // §1.8, κ1 ≥ κ2
         detail::principal_curvatures(d00, d01, d11, g00, g01, inv_g00, inv_det_g, inv_cross);
-    // detail::principal_directions() in scalars (with Eigen's Vec3 this loop ran 1.5× slower)
+    // detail::principal_directions() written out in scalars: Eigen types inside this loop
+    // can cost it its speed (see detail::symmetric_eigen2_scalars)
     const S v0 = pc.v0, v1 = pc.v1;
     const S e10 = xu0 * alpha, e11 = xu1 * alpha, e12 = xu2 * alpha;
     const S e20 = n1 * e12 - n2 * e11, e21 = n2 * e10 - n0 * e12, e22 = n0 * e11 - n1 * e10;

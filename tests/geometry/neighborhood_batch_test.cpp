@@ -130,6 +130,41 @@ TYPED_TEST(NeighborhoodBatchTest, TheKernelWritesExactlyCountPoints) {
   }
 }
 
+TYPED_TEST(NeighborhoodBatchTest, TheBlockKernelEqualsTheOnePointKernel) {
+  // The same derivatives into both: no sin/cos difference, so the two agree to rounding
+  // (bit for bit without FMA contraction), statuses included — on every surface.
+  using S = TypeParam;
+  constexpr int n = block_size<S>;
+  test::for_each_surface<S>([](const char* name, const auto& surface, const auto&, double v_lo,
+                               double v_hi) {
+    const std::vector<Vec2<S>> uv = points<S>(v_lo, v_hi);
+    for (std::size_t first = 0; first + n <= uv.size(); first += n) {
+      S u[n], v[n];
+      DerivativeBlock<S, n> d;
+      for (int k = 0; k < n; ++k) {
+        u[k] = uv[first + k](0), v[k] = uv[first + k](1);
+        d.set(k, surface.derivatives(u[k], v[k]));
+      }
+      Neighborhood<S> out[n];
+      neighborhoods_from_derivatives(d, u, v, n, out);
+      for (int k = 0; k < n; ++k) {
+        SCOPED_TRACE(testing::Message() << name << " point " << first + k);
+        const Neighborhood<S> one = neighborhood_from_derivatives(d.get(k), Vec2<S>(u[k], v[k]));
+        ASSERT_EQ(out[k].status, one.status);
+        const double tol = 4 * std::numeric_limits<S>::epsilon();
+        EXPECT_TRUE(close(out[k].normal, one.normal, tol));
+        EXPECT_TRUE(close(out[k].curvature, one.curvature, tol));
+        EXPECT_TRUE(close(out[k].direction1, one.direction1, tol));
+        EXPECT_TRUE(close(out[k].direction2, one.direction2, tol));
+        EXPECT_NEAR(out[k].kappa1, one.kappa1, tol * (1 + std::abs(one.kappa1)));
+        EXPECT_NEAR(out[k].kappa2, one.kappa2, tol * (1 + std::abs(one.kappa2)));
+        EXPECT_NEAR(out[k].gaussian_curvature, one.gaussian_curvature,
+                    tol * (1 + std::abs(one.gaussian_curvature)));
+      }
+    }
+  });
+}
+
 TEST(NeighborhoodBatchTest, AnEmptyInputWritesNothing) {
   std::vector<Vec2<float>> none;
   std::vector<Neighborhood<float>> out(1);

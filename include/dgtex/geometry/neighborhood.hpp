@@ -63,7 +63,8 @@ Neighborhood<S> neighborhood(const Surface& surface, S u, S v) {
 /// The neighbourhoods of N = block_size<S> points at once, point k from the derivatives in
 /// lane k of `d` at (u[k], v[k]); writes out[0, count) (count ≤ N; lanes ≥ count are ignored).
 /// The same kernel as neighborhood_from_derivatives, run across the block with SIMD: each
-/// result equals the one-point call's, status included.
+/// result equals the one-point call's — status for status, and value for value to rounding
+/// (bit for bit on the default build, which has no FMA contraction).
 template <class S>
 void neighborhoods_from_derivatives(const DerivativeBlock<S, block_size<S>>& d,
                                     const S (&u)[block_size<S>], const S (&v)[block_size<S>],
