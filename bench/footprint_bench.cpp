@@ -97,6 +97,37 @@ void batched(benchmark::State& state, const Surface& surface, const std::vector<
   state.SetItemsProcessed(state.iterations() * std::int64_t(hits.size()));
 }
 
+/// The batched chain with the whole neighbourhood too (curvature included, which the
+/// footprint itself does not need): neighborhoods() then pixel_footprints() on the same hits.
+template <class Surface>
+void batched_with_neighborhoods(benchmark::State& state, const Surface& surface,
+                                const std::vector<ScreenHit>& px, const Camera<float>& cam) {
+  std::vector<dgtex::PixelHit<float>> hits;
+  std::vector<Vec2<float>> uv;
+  for (const ScreenHit& p : px) {
+    hits.push_back({p.ij, Vec2<float>(p.u, p.v)});
+    uv.push_back(Vec2<float>(p.u, p.v));
+  }
+  std::vector<PixelFootprint<float>> out(hits.size());
+  std::vector<Neighborhood<float>> nbs(hits.size());
+  const CameraRays<float> rays = camera_rays(cam);
+  for (auto _ : state) {
+    neighborhoods(surface, uv, std::span(nbs));
+    pixel_footprints(rays, surface, hits, std::span(out));
+    benchmark::DoNotOptimize(out.data());
+    benchmark::DoNotOptimize(nbs.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * std::int64_t(hits.size()));
+}
+
+void BM_PixelNeighborhoodAndFootprintTorusBatch(benchmark::State& state) {
+  const Camera<double> cam = view_of(Vec3<double>(6, 2, 4));
+  static const auto px = hits(Torus<double>{2, 0.7}, cam);
+  batched_with_neighborhoods(state, Torus<float>{2, 0.7f}, px,
+                             make_camera<float>(cam.screen_from_world.cast<float>()));
+}
+
 void BM_PixelFootprintSphereBatch(benchmark::State& state) {
   const Camera<double> cam = view_of(Vec3<double>(3, 1, 1.5));
   static const auto px = hits(Sphere<double>{1}, cam);
@@ -128,3 +159,4 @@ BENCHMARK(BM_PixelFootprintSphere);
 BENCHMARK(BM_PixelFootprintTorus);
 BENCHMARK(BM_PixelFootprintSphereBatch);
 BENCHMARK(BM_PixelFootprintTorusBatch);
+BENCHMARK(BM_PixelNeighborhoodAndFootprintTorusBatch);

@@ -1,5 +1,7 @@
 #include "dgtex/footprint/footprint.hpp"
 
+#include <limits>
+
 #include "dgtex/math/symmetric_eigen2.hpp"
 
 namespace dgtex {
@@ -20,7 +22,13 @@ template <class S>
 Ellipse<S> Footprint<S>::ellipse() const {
   // The image of the unit circle x·J has |xJ|² = x JJᵀ xᵀ; its axes in texture space are the
   // eigenvectors of JᵀJ, with lengths σ₁ ≥ σ₂ (the inscribed disc halves them: diameters σ).
-  const Mat2<S> m = duv_dij.transpose() * duv_dij;
+  // JᵀJ of J scaled to unit largest entry: the axes do not depend on the scale, and the
+  // squares of a huge (or tiny) footprint would overflow (underflow) S.
+  const S scale = duv_dij.cwiseAbs().maxCoeff();
+  const Mat2<S> js = scale > S(0) && scale < std::numeric_limits<S>::infinity()
+                         ? Mat2<S>(duv_dij / scale)
+                         : duv_dij;
+  const Mat2<S> m = js.transpose() * js;
   const SymmetricEigen2<S> eig = symmetric_eigen2(m(0, 0), (m(0, 1) + m(1, 0)) / 2, m(1, 1));
   const SingularValues<S> sv = singular_values(duv_dij);
   Ellipse<S> e;

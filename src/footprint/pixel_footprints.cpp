@@ -95,19 +95,18 @@ void lanes(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, const S (&
     const S q0 = c1 * xu2 - c2 * xu1, q1 = c2 * xu0 - c0 * xu2, q2 = c0 * xu1 - c1 * xu0;
     const S ws = x0 * a03 + x1 * a13 + x2 * a23 + a33;  // w_s > 0: in front of the eye
     // The ray's direction at (i, j), and the wavefront's spread X = ∂x/∂(i,j) at the hit (§6).
-    S dx, dy, dz, xi0, xi1, xi2, xj0, xj1, xj2;
+    const S dx = Pinhole ? i * di(0) + j * dj(0) + d0(0) : d0(0);
+    const S dy = Pinhole ? i * di(1) + j * dj(1) + d0(1) : d0(1);
+    const S dz = Pinhole ? i * di(2) + j * dj(2) + d0(2) : d0(2);
+    const S dn = dx * c0 + dy * c1 + dz * c2, inv_dn = S(1) / dn, inv_nn = S(1) / nn;
+    S xi0, xi1, xi2, xj0, xj1, xj2;
     if constexpr (Pinhole) {
-      dx = i * di(0) + j * dj(0) + d0(0);
-      dy = i * di(1) + j * dj(1) + d0(1);
-      dz = i * di(2) + j * dj(2) + d0(2);
       // x = e + s d: s = (x − e)·N / (d·N), and X = s ∂d/∂(i,j).
-      const S s =
-          ((x0 - e(0)) * c0 + (x1 - e(1)) * c1 + (x2 - e(2)) * c2) / (dx * c0 + dy * c1 + dz * c2);
+      const S s = ((x0 - e(0)) * c0 + (x1 - e(1)) * c1 + (x2 - e(2)) * c2) * inv_dn;
       xi0 = s * di(0), xi1 = s * di(1), xi2 = s * di(2);
       xj0 = s * dj(0), xj1 = s * dj(1), xj2 = s * dj(2);
     } else {
       // o = p0 = c_xyz / c_w, X = ∂p0/∂(i,j) = (b_r,xyz − b_r3 p0)/c_w; d = b_2.
-      dx = d0(0), dy = d0(1), dz = d0(2);
       const S inv_cw = S(1) / (i * b(0, 3) + j * b(1, 3) + b(3, 3));
       const S o0 = (i * b(0, 0) + j * b(1, 0) + b(3, 0)) * inv_cw;
       const S o1 = (i * b(0, 1) + j * b(1, 1) + b(3, 1)) * inv_cw;
@@ -119,7 +118,6 @@ void lanes(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, const S (&
     }
     // §8: slide along d onto the tangent plane, X_h = X − (X·N)/(d·N) d; then J = X_h Tᵀ G⁻¹
     // through the dual basis.
-    const S dn = dx * c0 + dy * c1 + dz * c2, inv_dn = S(1) / dn, inv_nn = S(1) / nn;
     const S ai = (xi0 * c0 + xi1 * c1 + xi2 * c2) * inv_dn;
     const S aj = (xj0 * c0 + xj1 * c1 + xj2 * c2) * inv_dn;
     const S hi0 = xi0 - ai * dx, hi1 = xi1 - ai * dy, hi2 = xi2 - ai * dz;
@@ -143,7 +141,8 @@ void lanes(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, const S (&
         detail::symmetric_eigen2_scalars(ui * ui + uj * uj, ui * vi + uj * vj, vi * vi + vj * vj);
     ell[2][k] = eig.v0, ell[3][k] = eig.v1;
     const S dd = dx * dx + dy * dy + dz * dz;
-    const S z = (ui + vi + uj + vj + s1 + ell[1][k]) * S(0);  // 0 exactly when all finite
+    // 0 exactly when all finite (JᵀJ can overflow where J does not: the axes are in it too)
+    const S z = (ui + vi + uj + vj + s1 + ell[1][k] + eig.v0 + eig.v1) * S(0);
     ok[k] = (ws > S(0)) & (nn > kEps * g00 * g11) & (dn * dn > kEps * kEps * dd * nn) &
                     (s1 > kTiny) & (z == S(0))
                 ? S(1)

@@ -169,6 +169,37 @@ TYPED_TEST(PixelFootprintsTest, BadPixelsGetTheReferenceStatusAndNoNaN) {
   }
 }
 
+TYPED_TEST(PixelFootprintsTest, HugeAndTinyFootprintsKeepFiniteAxes) {
+  // A plane z = −D under a pinhole at the origin looking down, its (u, v) edges 2 and 1 long
+  // and turned 30° (u, v ⊥ each other): one pixel spans w = D·2 tan(0.4)/64 world units, so
+  // the footprint has σ₁ = w along v and σ₂ = w/2 along u. At D = 10²² its squares overflow
+  // float: the fast path hands such pixels to the reference, whose ellipse scales J before
+  // squaring it (unscaled, JᵀJ was infinite and the axes fell back to (1, 0): wrong).
+  // (Tiny footprints cannot be made this way: a hit closer to the eye than the rounding of
+  // the eye's own position, ~ε, has no meaningful footprint in either path.)
+  using S = TypeParam;
+  const auto view = look_at_view<S>(Vec3<S>(0, 0, 0), Vec3<S>(0, 0, -1), Vec3<S>(0, 1, 0));
+  const CameraRays<S> rays = camera_rays(
+      make_camera<S>(Mat4<S>::Identity(), *view, perspective_projection<S>(S(0.8), 1, S(0.1), 100),
+                     screen_map<S>(64, 64), 64, 64));
+  const S c = std::sqrt(S(3)) / 2, s = S(0.5);
+  for (const double depth : {1e-3, 1.0, 1e10, 1e22}) {
+    SCOPED_TRACE(testing::Message() << "depth " << depth);
+    const Plane<S> plane{Vec3<S>(-1, -1, S(-depth)), Vec3<S>(2 * c, 2 * s, 0), Vec3<S>(-s, c, 0)};
+    std::vector<PixelHit<S>> hits(9, {Vec2<S>(32, 32), Vec2<S>(0.5, 0.5)});
+    std::vector<PixelFootprint<S>> out(hits.size());
+    pixel_footprints(rays, plane, hits, std::span(out));
+    const double w = depth * 2 * std::tan(0.4) / 64;
+    for (const auto& p : out) {
+      ASSERT_TRUE(p.valid()) << to_string(p.footprint.status);
+      EXPECT_NEAR(p.ellipse.major_diameter / w, 1, 1e-3);
+      EXPECT_NEAR(p.ellipse.minor_diameter / w, 0.5, 1e-3);
+      EXPECT_NEAR(std::abs(p.ellipse.major_axis(1)), 1, 1e-4) << p.ellipse.major_axis;
+      EXPECT_NEAR(std::abs(p.ellipse.minor_axis(0)), 1, 1e-4) << p.ellipse.minor_axis;
+    }
+  }
+}
+
 TYPED_TEST(PixelFootprintsTest, BehindTheEyeAndGrazingAreFlagged) {
   using S = TypeParam;
   const CameraRays<S> rays = camera_rays(overhead<S>());
