@@ -89,7 +89,13 @@ SingularValues<S> singular_values(const Mat23<S>& j) {
 /// ‖J‖₂ = σ₁, the spectral norm.
 template <class S, int C>
 S sigma1(const Eigen::Matrix<S, 2, C>& j) {
-  return singular_values(j).sigma1;
+  if constexpr (C == 2) {  // singular_values()' σ₁ alone: a texture lookup's LOD needs no σ₂
+    const S e = (j(0, 0) + j(1, 1)) / 2, f = (j(0, 0) - j(1, 1)) / 2;
+    const S g = (j(1, 0) + j(0, 1)) / 2, h = (j(1, 0) - j(0, 1)) / 2;
+    return detail::hypot(e, h) + detail::hypot(f, g);
+  } else {
+    return singular_values(j).sigma1;
+  }
 }
 
 /// σ₂, the ellipse's semi-minor axis.
