@@ -5,8 +5,10 @@
 // which is checked against std::sin/cos here too.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <vector>
 
 #include "dgtex/geometry/neighborhood.hpp"
@@ -174,6 +176,7 @@ TEST(NeighborhoodBatchTest, AnEmptyInputWritesNothing) {
 }
 
 TEST(NeighborhoodBatchTest, VectorisedSinCosAgreeWithTheStandardLibrary) {
+  constexpr double kPi = std::numbers::pi;
   // Over the angles the built-ins use (2π·u for u in [−2, 3], beyond one period on purpose)
   // and a few large ones: within 2 float ulp of 1, absolutely (what the derivatives see).
   constexpr int n = block_size<float>;
@@ -182,8 +185,7 @@ TEST(NeighborhoodBatchTest, VectorisedSinCosAgreeWithTheStandardLibrary) {
   for (int rep = 0; rep < 20000; ++rep) {
     float x[n], s[n], c[n];
     for (int k = 0; k < n; ++k)
-      x[k] =
-          float(rep < 19000 ? test::uniform(g, -4 * M_PI, 6 * M_PI) : test::uniform(g, -1e4, 1e4));
+      x[k] = float(rep < 19000 ? test::uniform(g, -4 * kPi, 6 * kPi) : test::uniform(g, -1e4, 1e4));
     detail::sincos_block(x, s, c);
     for (int k = 0; k < n; ++k) {
       worst = std::max(worst, std::abs(double(s[k]) - std::sin(double(x[k]))));
@@ -192,7 +194,7 @@ TEST(NeighborhoodBatchTest, VectorisedSinCosAgreeWithTheStandardLibrary) {
   }
   EXPECT_LE(worst, 2 * std::numeric_limits<float>::epsilon());
   // and exact at the angles where the built-ins' seams and poles are
-  float x[n] = {0, float(M_PI / 2), -float(M_PI / 2), float(M_PI), 0, 0, 0, 0}, s[n], c[n];
+  float x[n] = {0, float(kPi / 2), -float(kPi / 2), float(kPi), 0, 0, 0, 0}, s[n], c[n];
   detail::sincos_block(x, s, c);
   EXPECT_EQ(s[0], 0.0f);
   EXPECT_EQ(c[0], 1.0f);
