@@ -127,16 +127,15 @@ void lanes(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, const S (&
     const S uj = (hj0 * p0 + hj1 * p1 + hj2 * p2) * inv_nn;
     const S vj = (hj0 * q0 + hj1 * q1 + hj2 * q2) * inv_nn;
     jac[0][k] = ui, jac[1][k] = vi, jac[2][k] = uj, jac[3][k] = vj;
-    // §1.10, the ellipse: σ₁, σ₂ as singular_values(J), the axes as eigenvectors of JᵀJ.
-    const S se = (ui + vj) / 2, sf = (ui - vj) / 2, sg = (uj + vi) / 2, sh = (uj - vi) / 2;
-    // Plain √(a² + b²) where singular_values() takes care against overflow: a footprint so
-    // large or so small that the squares leave S's range fails the checks below (Inf, or
-    // σ₁ under kTiny) and goes to the reference, which has that care.
-    const S sq = std::sqrt(se * se + sh * sh), sr = std::sqrt(sf * sf + sg * sg);
-    const S s1 = sq + sr, s2 = std::abs(sq - sr);
-    const S det = std::abs(ui * vj - vi * uj);
+    // §1.10, the ellipse: σ₁, σ₂ as singular_values(J) but with a plain √(a² + b²): a
+    // footprint so large or so small that the squares leave S's range fails the checks below
+    // (Inf, or σ₁ under kTiny) and goes to the reference, which guards against that. The axes
+    // are the eigenvectors of JᵀJ.
+    const SingularValues<S> sv = detail::singular_values_2x2(
+        ui, vi, uj, vj, [](S x, S y) { return std::sqrt(x * x + y * y); });
+    const S s1 = sv.sigma1;
     ell[0][k] = s1;
-    ell[1][k] = (s1 > S(0)) & (s2 < S(1e-2) * s1) ? det / s1 : s2;  // no cancellation
+    ell[1][k] = sv.sigma2;
     const detail::Eigen2Scalars<S> eig =
         detail::symmetric_eigen2_scalars(ui * ui + uj * uj, ui * vi + uj * vj, vi * vi + vj * vj);
     ell[2][k] = eig.v0, ell[3][k] = eig.v1;

@@ -41,16 +41,19 @@ template <class S>
       (d00 * d11 - d01 * d01) * inv_det_g, (a + c) / 2, eig.lambda1, eig.lambda2, eig.v0, eig.v1};
 }
 
-/// The unit 3-D principal directions from v1 in the frame e1 = x_u·alpha (alpha = 1/|x_u|),
-/// e2 = n × e1: d1 = v1₀ e1 + v1₁ e2 and d2 = n × d1 = v1₀ e2 − v1₁ e1.
+/// The unit 3-D principal directions from (v0, v1) in the frame e1 = x_u·alpha
+/// (alpha = 1/|x_u|), e2 = n × e1: d1 = v0 e1 + v1 e2 and d2 = n × d1 = v0 e2 − v1 e1.
+/// Scalars only, for the same reason as principal_curvatures().
 template <class S>
-[[gnu::always_inline]] inline void principal_directions(const Vec3<S>& xu, S alpha,
-                                                        const Vec3<S>& n, Vec2<S> v1, Vec3<S>& d1,
-                                                        Vec3<S>& d2) {
-  const Vec3<S> e1 = xu * alpha;
-  const Vec3<S> e2 = n.cross(e1);
-  d1 = v1(0) * e1 + v1(1) * e2;
-  d2 = v1(0) * e2 - v1(1) * e1;  // n × e1 = e2 and n × e2 = −e1
+[[gnu::always_inline]] inline void principal_directions(const S (&xu)[3], S alpha, const S (&n)[3],
+                                                        S v0, S v1, S (&d1)[3], S (&d2)[3]) {
+  const S e1[3] = {xu[0] * alpha, xu[1] * alpha, xu[2] * alpha};
+  const S e2[3] = {n[1] * e1[2] - n[2] * e1[1], n[2] * e1[0] - n[0] * e1[2],
+                   n[0] * e1[1] - n[1] * e1[0]};
+  for (int c = 0; c < 3; ++c) {
+    d1[c] = v0 * e1[c] + v1 * e2[c];
+    d2[c] = v0 * e2[c] - v1 * e1[c];  // n × e1 = e2 and n × e2 = −e1
+  }
 }
 
 /// The curvature fields of `nb` (K, H, κ1, κ2, the directions) from its D and normal; see
@@ -67,8 +70,11 @@ template <class S>
   nb.mean_curvature = pc.mean;
   nb.kappa1 = pc.kappa1;
   nb.kappa2 = pc.kappa2;
-  principal_directions(xu, std::sqrt(inv_g00), nb.normal, Vec2<S>(pc.v0, pc.v1), nb.direction1,
-                       nb.direction2);
+  const S x[3] = {xu(0), xu(1), xu(2)}, n[3] = {nb.normal(0), nb.normal(1), nb.normal(2)};
+  S d1[3], d2[3];
+  principal_directions(x, std::sqrt(inv_g00), n, pc.v0, pc.v1, d1, d2);
+  nb.direction1 = Vec3<S>(d1[0], d1[1], d1[2]);
+  nb.direction2 = Vec3<S>(d2[0], d2[1], d2[2]);
 }
 
 /// True when every field that the inputs do not already vouch for is finite: position and uv

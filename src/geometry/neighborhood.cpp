@@ -101,11 +101,8 @@ void kernel(const In& in, const S (&u)[N], const S (&v)[N], int count, Neighborh
     const S d11 = (c0 * in.d2pdv2(0, k) + c1 * in.d2pdv2(1, k) + c2 * in.d2pdv2(2, k)) * inv_cross;
     const detail::PrincipalCurvatures<S> pc =  // §1.8, κ1 ≥ κ2
         detail::principal_curvatures(d00, d01, d11, g00, g01, inv_g00, inv_det_g, inv_cross);
-    // detail::principal_directions() written out in scalars: Eigen types inside this loop
-    // can cost it its speed (see detail::symmetric_eigen2_scalars)
-    const S v0 = pc.v0, v1 = pc.v1;
-    const S e10 = xu0 * alpha, e11 = xu1 * alpha, e12 = xu2 * alpha;
-    const S e20 = n1 * e12 - n2 * e11, e21 = n2 * e10 - n0 * e12, e22 = n0 * e11 - n1 * e10;
+    S d1[3], d2[3];
+    detail::principal_directions({xu0, xu1, xu2}, alpha, {n0, n1, n2}, pc.v0, pc.v1, d1, d2);
     n[0][k] = n0, n[1][k] = n1, n[2][k] = n2;
     g[0][k] = g00, g[1][k] = g01, g[2][k] = g11;
     dd[0][k] = d00, dd[1][k] = d01, dd[2][k] = d11;
@@ -113,10 +110,8 @@ void kernel(const In& in, const S (&u)[N], const S (&v)[N], int count, Neighborh
     hm[k] = pc.mean;
     k1[k] = pc.kappa1;
     k2[k] = pc.kappa2;
-    dir1[0][k] = v0 * e10 + v1 * e20, dir1[1][k] = v0 * e11 + v1 * e21;
-    dir1[2][k] = v0 * e12 + v1 * e22;
-    dir2[0][k] = v0 * e20 - v1 * e10, dir2[1][k] = v0 * e21 - v1 * e11;
-    dir2[2][k] = v0 * e22 - v1 * e12;
+    for (int c = 0; c < 3; ++c)
+      dir1[c][k] = d1[c], dir2[c][k] = d2[c];
     // Every computed field finite (x·0 = 0 exactly for finite x): position and uv are copies,
     // and every other input reaches D or |x_u × x_v|. Summed as a tree, not a chain.
     const S z = ((in.position(0, k) + in.position(1, k) + in.position(2, k) + u[k] + v[k]) * S(0) +

@@ -17,8 +17,7 @@ namespace dgtex {
 namespace {
 
 using test::CameraKind;
-constexpr CameraKind kKinds[] = {CameraKind::perspective, CameraKind::orthographic,
-                                 CameraKind::oblique};
+using test::kKinds;
 
 template <class S>
 class PixelFootprintsTest : public ::testing::Test {

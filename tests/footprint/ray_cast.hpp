@@ -20,6 +20,10 @@ inline const char* name(CameraKind k) {
                                          : "oblique";
 }
 
+/// Every camera kind, for tests that run each.
+constexpr CameraKind kKinds[] = {CameraKind::perspective, CameraKind::orthographic,
+                                 CameraKind::oblique};
+
 constexpr int kWidth = 640, kHeight = 480;
 
 /// A camera of `kind` whose eye sees world point x (normal n) from within 65° of n, from

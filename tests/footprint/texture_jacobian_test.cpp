@@ -19,8 +19,7 @@ namespace dgtex {
 namespace {
 
 using test::CameraKind;
-constexpr CameraKind kKinds[] = {CameraKind::perspective, CameraKind::orthographic,
-                                 CameraKind::oblique};
+using test::kKinds;
 
 template <class S>
 class TextureJacobianTest : public ::testing::Test {

@@ -58,20 +58,26 @@ S hypot(S a, S b) {
 }
 }  // namespace detail
 
+namespace detail {
+/// The closed form below for [[a, b], [c, d]] in plain scalars and selects only, so that it
+/// vectorises inside a loop over points; `hyp` is the caller's √(x² + y²) (the batched
+/// footprint passes a plain one and sends out-of-range footprints to this one).
+template <class S, class Hypot>
+[[gnu::always_inline]] inline SingularValues<S> singular_values_2x2(S a, S b, S c, S d, Hypot hyp) {
+  const S e = (a + d) / 2, f = (a - d) / 2, g = (c + b) / 2, h = (c - b) / 2;
+  const S q = hyp(e, h), r = hyp(f, g);
+  const S s1 = q + r, s2 = std::abs(q - r);
+  // σ₂ from |det|/σ₁ when the ellipse is thin: avoids the cancellation in |q − r|.
+  return {s1, (s1 > S(0)) & (s2 < S(1e-2) * s1) ? std::abs(a * d - b * c) / s1 : s2};
+}
+}  // namespace detail
+
 /// Closed-form singular values of a 2×2 (no squaring of entries, so no overflow or
 /// cancellation in σ₁; σ₂ from |det|/σ₁ when the ellipse is thin).
 template <class S>
 SingularValues<S> singular_values(const Mat2<S>& m) {
-  const S e = (m(0, 0) + m(1, 1)) / 2, f = (m(0, 0) - m(1, 1)) / 2;
-  const S g = (m(1, 0) + m(0, 1)) / 2, h = (m(1, 0) - m(0, 1)) / 2;
-  const S q = detail::hypot(e, h), r = detail::hypot(f, g);
-  const S s1 = q + r;
-  S s2 = std::abs(q - r);
-  if (s1 > S(0)) {
-    const S det = std::abs(m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0));
-    if (s2 < S(1e-2) * s1) s2 = det / s1;  // avoids the cancellation in |q − r|
-  }
-  return {s1, s2};
+  return detail::singular_values_2x2(m(0, 0), m(0, 1), m(1, 0), m(1, 1),
+                                     [](S x, S y) { return detail::hypot(x, y); });
 }
 
 /// Singular values of a 2×3 (§1.16) from the 2×2 Gram matrix M = J Jᵀ, with
@@ -89,13 +95,7 @@ SingularValues<S> singular_values(const Mat23<S>& j) {
 /// ‖J‖₂ = σ₁, the spectral norm.
 template <class S, int C>
 S sigma1(const Eigen::Matrix<S, 2, C>& j) {
-  if constexpr (C == 2) {  // singular_values()' σ₁ alone: a texture lookup's LOD needs no σ₂
-    const S e = (j(0, 0) + j(1, 1)) / 2, f = (j(0, 0) - j(1, 1)) / 2;
-    const S g = (j(1, 0) + j(0, 1)) / 2, h = (j(1, 0) - j(0, 1)) / 2;
-    return detail::hypot(e, h) + detail::hypot(f, g);
-  } else {
-    return singular_values(j).sigma1;
-  }
+  return singular_values(j).sigma1;
 }
 
 /// σ₂, the ellipse's semi-minor axis.
