@@ -22,12 +22,17 @@ struct Fixture {
   Texture texture{scene.texture, Wrap::repeat};
   std::vector<bench::Lookup> coherent = scene.lookups();
   std::vector<bench::Lookup> random;
+  std::vector<TextureLookup> coherent_batch, random_batch;  ///< the same lookups, for sample(span)
   OIIO::TextureSystem* ts = nullptr;
   OIIO::TextureSystem::TextureHandle* handle = nullptr;
 
   Fixture() {
     random = coherent;
     std::shuffle(random.begin(), random.end(), std::mt19937_64(9));
+    for (const auto& l : coherent)
+      coherent_batch.push_back({l.uv, l.j});
+    for (const auto& l : random)
+      random_batch.push_back({l.uv, l.j});
     const std::string tx =
         (std::filesystem::temp_directory_path() / "dgtex_bench_checker.exr").string();
     OIIO::ImageBuf buf(
@@ -60,6 +65,25 @@ void dgtex_lookups(benchmark::State& state, Filter filter, bool shuffled) {
   state.SetItemsProcessed(state.iterations());
 }
 
+/// The batched API, `chunk` lookups per call (a renderer's tile row, say), counted per lookup.
+void dgtex_batched_lookups(benchmark::State& state, Filter filter, bool shuffled) {
+  Fixture& f = fixture();
+  const auto& ls = shuffled ? f.random_batch : f.coherent_batch;
+  FilterOptions o;
+  o.filter = filter;
+  constexpr std::size_t chunk = 64;
+  std::vector<TextureSample> out(chunk);
+  std::size_t first = 0;
+  for (auto _ : state) {
+    if (first + chunk > ls.size()) first = 0;
+    f.texture.sample(std::span(ls).subspan(first, chunk), std::span(out), o);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+    first += chunk;
+  }
+  state.SetItemsProcessed(std::int64_t(state.iterations() * chunk));
+}
+
 void oiio_lookups(benchmark::State& state, OIIO::TextureOpt::MipMode mip, bool shuffled) {
   Fixture& f = fixture();
   const auto& ls = shuffled ? f.random : f.coherent;
@@ -83,11 +107,43 @@ void oiio_lookups(benchmark::State& state, OIIO::TextureOpt::MipMode mip, bool s
   state.SetItemsProcessed(state.iterations());
 }
 
+/// OIIO's own batched API (Tex::BatchWidth lookups per call), for the batched comparison.
+void oiio_batched_lookups(benchmark::State& state, OIIO::Tex::MipMode mip, bool shuffled) {
+  Fixture& f = fixture();
+  const auto& ls = shuffled ? f.random : f.coherent;
+  OIIO::TextureSystem::Perthread* thread = f.ts->get_perthread_info();
+  OIIO::TextureOptBatch opt;
+  for (int k = 0; k < OIIO::Tex::BatchWidth; ++k)
+    opt.sblur[k] = opt.tblur[k] = 0, opt.swidth[k] = opt.twidth[k] = 1;
+  opt.mipmode = mip;
+  opt.interpmode = OIIO::Tex::InterpMode::Bilinear;
+  opt.swrap = opt.twrap = OIIO::Tex::Wrap::Periodic;
+  constexpr int w = OIIO::Tex::BatchWidth;
+  alignas(64) float s[w], t[w], dsdx[w], dtdx[w], dsdy[w], dtdy[w], rgb[3 * w];
+  std::size_t first = 0;
+  for (auto _ : state) {
+    if (first + w > ls.size()) first = 0;
+    for (int k = 0; k < w; ++k) {
+      const bench::Lookup& l = ls[first + std::size_t(k)];
+      const Mat2<float>& j = l.j.duv_dij;
+      s[k] = l.uv(0), t[k] = 1 - l.uv(1);
+      dsdx[k] = j(0, 0), dtdx[k] = -j(0, 1), dsdy[k] = j(1, 0), dtdy[k] = -j(1, 1);
+    }
+    f.ts->texture(f.handle, thread, opt, OIIO::Tex::RunMaskOn, s, t, dsdx, dtdx, dsdy, dtdy, 3,
+                  rgb);
+    benchmark::DoNotOptimize(rgb);
+    first += w;
+  }
+  state.SetItemsProcessed(std::int64_t(state.iterations() * w));
+}
+
 }  // namespace
 
 BENCHMARK_CAPTURE(dgtex_lookups, bilinear_coherent, Filter::bilinear, false);
 BENCHMARK_CAPTURE(dgtex_lookups, trilinear_coherent, Filter::trilinear, false);
 BENCHMARK_CAPTURE(dgtex_lookups, trilinear_random, Filter::trilinear, true);
+BENCHMARK_CAPTURE(dgtex_batched_lookups, trilinear_coherent, Filter::trilinear, false);
+BENCHMARK_CAPTURE(dgtex_batched_lookups, trilinear_random, Filter::trilinear, true);
 BENCHMARK_CAPTURE(dgtex_lookups, anisotropic_coherent, Filter::anisotropic, false);
 BENCHMARK_CAPTURE(dgtex_lookups, anisotropic_random, Filter::anisotropic, true);
 BENCHMARK_CAPTURE(dgtex_lookups, sat_coherent, Filter::sat, false);
@@ -98,3 +154,5 @@ BENCHMARK_CAPTURE(oiio_lookups, trilinear_coherent, OIIO::TextureOpt::MipModeTri
 BENCHMARK_CAPTURE(oiio_lookups, trilinear_random, OIIO::TextureOpt::MipModeTrilinear, true);
 BENCHMARK_CAPTURE(oiio_lookups, aniso_coherent, OIIO::TextureOpt::MipModeAniso, false);
 BENCHMARK_CAPTURE(oiio_lookups, aniso_random, OIIO::TextureOpt::MipModeAniso, true);
+BENCHMARK_CAPTURE(oiio_batched_lookups, trilinear_coherent, OIIO::Tex::MipMode::Trilinear, false);
+BENCHMARK_CAPTURE(oiio_batched_lookups, trilinear_random, OIIO::Tex::MipMode::Trilinear, true);

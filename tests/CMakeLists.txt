@@ -55,6 +55,7 @@ dgtex_test(wavefront_test
   wavefront/events_test.cpp)
 dgtex_test(texture_test
   texture/texture_test.cpp
+  texture/texture_batch_test.cpp
   texture/solid_texture_test.cpp)
 dgtex_test(mesh_test
   mesh/mesh_test.cpp)

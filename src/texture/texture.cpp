@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 
 #include "dgtex/footprint/footprint.hpp"
@@ -61,7 +62,8 @@ Image downsample_axis(const Image& src, int axis, int m, Wrap wrap) {
   return out;
 }
 
-Eigen::Array4f lerp(const Eigen::Array4f& a, const Eigen::Array4f& b, float t) {
+[[gnu::always_inline]] inline Eigen::Array4f lerp(const Eigen::Array4f& a, const Eigen::Array4f& b,
+                                                  float t) {
   return a + t * (b - a);
 }
 
@@ -118,17 +120,24 @@ Eigen::Array4f Texture::texel(int l, int x, int y) const {
 
 namespace {
 
-/// Bilinear interpolation of C interleaved channels between two rows' adjacent texel pairs:
-/// the same operations, in the same order, as lerp(lerp(t00, t10, tx), lerp(t01, t11, tx), ty).
+/// Bilinear interpolation of channel k of C interleaved channels between two rows' adjacent
+/// texel pairs: the same operations, in the same order, as lerp(lerp(t00, t10, tx),
+/// lerp(t01, t11, tx), ty).
+template <int C>
+[[gnu::always_inline]] inline float bilinear_channel(const float* row0, const float* row1, float tx,
+                                                     float ty, int k) {
+  const float a = row0[k] + tx * (row0[C + k] - row0[k]);
+  const float b = row1[k] + tx * (row1[C + k] - row1[k]);
+  return a + ty * (b - a);
+}
+
+/// All C channels of it (the rest 0).
 template <int C>
 [[gnu::always_inline]] inline Eigen::Array4f bilinear_texels(const float* row0, const float* row1,
                                                              float tx, float ty) {
   Eigen::Array4f out = Eigen::Array4f::Zero();
-  for (int k = 0; k < C; ++k) {
-    const float a = row0[k] + tx * (row0[C + k] - row0[k]);
-    const float b = row1[k] + tx * (row1[C + k] - row1[k]);
-    out(k) = a + ty * (b - a);
-  }
+  for (int k = 0; k < C; ++k)
+    out(k) = bilinear_channel<C>(row0, row1, tx, ty, k);
   return out;
 }
 
@@ -458,6 +467,201 @@ TextureSample Texture::sample(Vec2<float> uv, const TextureJacobian<float>& j,
       break;
   }
   return s;
+}
+
+namespace {
+
+constexpr int kLookupBlock = 8;
+
+/// ⌊x⌋ by an int conversion, which vectorises on SSE2 (std::floor does not without SSE4.1);
+/// exact for |x| < 2²², the lanes that use it. Others (NaN included: max(−b, NaN) = −b) are
+/// clamped first, so that the conversion stays defined.
+inline float floor_small(float x) {
+  constexpr float kBound = 4194304.0f;
+  const float t = float(int(std::min(kBound, std::max(-kBound, x))));
+  return t > x ? t - 1 : t;
+}
+
+/// A lane's norm of J = [[a, b], [c, d]] in texels, the same closed forms as norm() (float
+/// squares: the lane has |entries| < 10¹⁸).
+template <Norm Which>
+inline float lane_norm(float a, float b, float c, float d) {
+  if constexpr (Which == Norm::l1)
+    return std::max(std::abs(a) + std::abs(b), std::abs(c) + std::abs(d));
+  if constexpr (Which == Norm::linf)
+    return std::max(std::abs(a) + std::abs(c), std::abs(b) + std::abs(d));
+  if constexpr (Which == Norm::heckbert) return std::sqrt(std::max(a * a + b * b, c * c + d * d));
+  if constexpr (Which == Norm::sigma1) {
+    const float e = (a + d) / 2, f = (a - d) / 2, g = (c + b) / 2, h = (c - b) / 2;
+    return std::sqrt(e * e + h * h) + std::sqrt(f * f + g * g);
+  }
+  if constexpr (Which == Norm::sqrt_area) return std::sqrt(std::abs(a * d - b * c));
+  return 0;
+}
+
+template <Norm Which, int N>
+void lane_norms(const float (&a)[N], const float (&b)[N], const float (&c)[N], const float (&d)[N],
+                float (&out)[N]) {
+  for (int k = 0; k < N; ++k)
+    out[k] = lane_norm<Which>(a[k], b[k], c[k], d[k]);
+}
+
+/// log2 of N positive values at once: Eigen's vectorised log2. Flattened, as sincos_block.
+template <int N>
+[[gnu::flatten]] void log2_block(const float (&x)[N], float (&out)[N]) {
+  Eigen::Map<Eigen::Array<float, N, 1>>{out} =
+      Eigen::Map<const Eigen::Array<float, N, 1>>(x).log2();
+}
+
+}  // namespace
+
+template <int C>
+void Texture::trilinear_block(const TextureLookup* in, int count, const FilterOptions& o,
+                              TextureSample* out) const {
+  constexpr int N = kLookupBlock;
+  // 2²²: beyond it floor_small is inexact (and, far beyond, its int conversion undefined);
+  // 10¹⁸ texels: beyond it the norms' float squares could overflow. Such lanes, non-finite
+  // ones and those without derivatives take the one-lookup path, which handles them all.
+  constexpr float kBigUV = 4194304.0f, kBigJ = 1e18f;
+  const Image& base = levels_[0];
+  const float width = float(base.width), height = float(base.height);
+  float u[N], v[N], a[N], b[N], c[N], d[N], fast[N];
+  for (int k = 0; k < N; ++k) {  // a short last block repeats its first lookup
+    const TextureLookup& q = in[k < count ? k : 0];
+    const Mat2<float>& j = q.j.duv_dij;
+    u[k] = q.uv(0), v[k] = q.uv(1);
+    a[k] = j(0, 0) * width, b[k] = j(0, 1) * -height;  // jacobian_in_texels
+    c[k] = j(1, 0) * width, d[k] = j(1, 1) * -height;
+    fast[k] = q.j.valid() ? 1.0f : 0.0f;
+  }
+  // Finite and in range, as selects (NaN fails every comparison), so the loop vectorises.
+  for (int k = 0; k < N; ++k) {
+    fast[k] = std::abs(u[k]) < kBigUV ? fast[k] : 0.0f;
+    fast[k] = std::abs(v[k]) < kBigUV ? fast[k] : 0.0f;
+    fast[k] = std::abs(a[k]) < kBigJ ? fast[k] : 0.0f;
+    fast[k] = std::abs(b[k]) < kBigJ ? fast[k] : 0.0f;
+    fast[k] = std::abs(c[k]) < kBigJ ? fast[k] : 0.0f;
+    fast[k] = std::abs(d[k]) < kBigJ ? fast[k] : 0.0f;
+  }
+  // Into one period (or near the texture), as sample() does.
+  switch (wrap_) {
+    case Wrap::repeat:
+      for (int k = 0; k < N; ++k)
+        u[k] -= floor_small(u[k]), v[k] -= floor_small(v[k]);
+      break;
+    case Wrap::mirror:
+      for (int k = 0; k < N; ++k)
+        u[k] -= 2 * floor_small(u[k] / 2), v[k] -= 2 * floor_small(v[k] / 2);
+      break;
+    default:
+      for (int k = 0; k < N; ++k)
+        u[k] = std::clamp(u[k], -2.0f, 3.0f), v[k] = std::clamp(v[k], -2.0f, 3.0f);
+      break;
+  }
+  float lod[N];
+  switch (o.norm) {
+    case Norm::l1:
+      lane_norms<Norm::l1>(a, b, c, d, lod);
+      break;
+    case Norm::linf:
+      lane_norms<Norm::linf>(a, b, c, d, lod);
+      break;
+    case Norm::heckbert:
+      lane_norms<Norm::heckbert>(a, b, c, d, lod);
+      break;
+    case Norm::sqrt_area:
+      lane_norms<Norm::sqrt_area>(a, b, c, d, lod);
+      break;
+    default:
+      lane_norms<Norm::sigma1>(a, b, c, d, lod);
+      break;
+  }
+  for (int k = 0; k < N; ++k)
+    lod[k] = std::max(lod[k], 1e-30f);
+  log2_block(lod, lod);
+  for (int k = 0; k < N; ++k)
+    lod[k] = std::max(0.0f, lod[k] + o.lod_bias);
+
+  // Where each lookup reads, on both levels; every row prefetched before any is read.
+  struct Level {
+    const Image* image;
+    BilinearCoords q;
+    const float* row0;  ///< nullptr: not inside the level, through bilinear()'s wrap path
+    int l;
+  };
+  Level at[N][2];
+  float frac[N];
+  const int top = levels() - 1;
+  for (int k = 0; k < count; ++k) {
+    if (!(fast[k] > 0)) continue;
+    const float l = std::clamp(lod[k], 0.0f, float(top));
+    const int l0 = int(l);  // l ≥ 0
+    frac[k] = l - float(l0);
+    for (int s = 0; s < 2; ++s) {
+      Level& e = at[k][s];
+      e.l = s == 0 ? l0 : std::min(l0 + 1, top);
+      e.image = &levels_[std::size_t(e.l)];
+      e.q = bilinear_coords(*e.image, u[k], v[k]);
+      const Image& im = *e.image;
+      const bool inside = e.q.fx0 >= 0 && e.q.fy0 >= 0 && e.q.fx0 + 1 < float(im.width) &&
+                          e.q.fy0 + 1 < float(im.height);
+      e.row0 = nullptr;
+      if (!inside) continue;
+      e.row0 = im.texels.data() + (std::size_t(e.q.fy0) * im.width + std::size_t(e.q.fx0)) * C;
+      const float* row1 = e.row0 + std::size_t(im.width) * C;
+      __builtin_prefetch(e.row0), __builtin_prefetch(e.row0 + 2 * C - 1);
+      __builtin_prefetch(row1), __builtin_prefetch(row1 + 2 * C - 1);
+    }
+  }
+  for (int k = 0; k < count; ++k) {
+    const Level(&e)[2] = at[k];
+    if (!(fast[k] > 0)) {
+      out[k] = sample(in[k].uv, in[k].j, o);
+    } else if (e[0].row0 && e[1].row0) {
+      // Channel by channel into the result, the same operations as trilinear(): assembling
+      // each level's Array4f first (GCC builds it on the stack) stalls on store-to-load
+      // forwarding when it is read back as a vector.
+      float* value = out[k].value.data();
+      const float* r0 = e[0].row0 + std::size_t(e[0].image->width) * C;
+      const float* r1 = e[1].row0 + std::size_t(e[1].image->width) * C;
+      for (int ch = 0; ch < 4; ++ch) {
+        if (ch >= C) {
+          value[ch] = 0;
+          continue;
+        }
+        const float t0 = bilinear_channel<C>(e[0].row0, r0, e[0].q.tx, e[0].q.ty, ch);
+        const float t1 = bilinear_channel<C>(e[1].row0, r1, e[1].q.tx, e[1].q.ty, ch);
+        value[ch] = t0 + frac[k] * (t1 - t0);
+      }
+    } else {  // near or beyond an edge of a level: through the wrap mode
+      Eigen::Array4f t[2];
+      for (int s = 0; s < 2; ++s)
+        t[s] = e[s].row0
+                   ? bilinear_texels<C>(e[s].row0, e[s].row0 + std::size_t(e[s].image->width) * C,
+                                        e[s].q.tx, e[s].q.ty)
+                   : bilinear(e[s].l, u[k], v[k]);
+      out[k].value = lerp(t[0], t[1], frac[k]);
+    }
+    if (fast[k] > 0) out[k].lod = lod[k], out[k].status = Status::ok;
+  }
+}
+
+void Texture::sample(std::span<const TextureLookup> lookups, std::span<TextureSample> out,
+                     const FilterOptions& o) const {
+  if (out.size() < lookups.size())
+    throw std::length_error("Texture::sample: " + std::to_string(lookups.size()) +
+                            " lookups but room for " + std::to_string(out.size()) + " results");
+  if (o.filter != Filter::trilinear || levels_.empty()) {
+    for (std::size_t k = 0; k < lookups.size(); ++k)
+      out[k] = sample(lookups[k].uv, lookups[k].j, o);
+    return;
+  }
+  with_channels(channels(), [&](auto C) {
+    for (std::size_t first = 0; first < lookups.size(); first += kLookupBlock) {
+      const int count = int(std::min<std::size_t>(kLookupBlock, lookups.size() - first));
+      trilinear_block<C>(lookups.data() + first, count, o, out.data() + first);
+    }
+  });
 }
 
 }  // namespace dgtex

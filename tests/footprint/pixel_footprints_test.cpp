@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include "dgtex/geometry/parametric_surfaces.hpp"
@@ -226,6 +227,14 @@ TYPED_TEST(PixelFootprintsTest, AnInvalidCameraMakesEveryPixelInvalid) {
     EXPECT_FALSE(p.valid());
     EXPECT_EQ(p.footprint.status, rays.status);
   }
+}
+
+TYPED_TEST(PixelFootprintsTest, AShortOutputIsAnErrorNotAnOverrun) {
+  using S = TypeParam;
+  const CameraRays<S> rays = camera_rays(make_camera<S>(Mat4<S>::Identity()));
+  const std::vector<PixelHit<S>> hits(9, {Vec2<S>(1, 1), Vec2<S>(0.5, 0.5)});
+  std::vector<PixelFootprint<S>> out(8);
+  EXPECT_THROW(pixel_footprints(rays, Sphere<S>{}, hits, std::span(out)), std::length_error);
 }
 
 TEST(PixelFootprintsTest, TheOverheadPinholeSeesTheCentreTexelScale) {

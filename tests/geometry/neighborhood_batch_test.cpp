@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 #include <vector>
 
 #include "dgtex/geometry/neighborhood.hpp"
@@ -130,6 +131,13 @@ TYPED_TEST(NeighborhoodBatchTest, TheKernelWritesExactlyCountPoints) {
       }
     }
   }
+}
+
+TYPED_TEST(NeighborhoodBatchTest, AShortOutputIsAnErrorNotAnOverrun) {
+  using S = TypeParam;
+  const std::vector<Vec2<S>> uv(9, Vec2<S>(0.3, 0.4));
+  std::vector<Neighborhood<S>> out(8);
+  EXPECT_THROW(neighborhoods(Torus<S>{}, std::span(uv), std::span(out)), std::length_error);
 }
 
 TYPED_TEST(NeighborhoodBatchTest, TheBlockKernelEqualsTheOnePointKernel) {

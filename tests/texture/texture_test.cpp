@@ -13,6 +13,7 @@
 #include <numbers>
 
 #include "support/finite_differences.hpp"
+#include "texture/jacobians.hpp"
 
 namespace dgtex {
 namespace {
@@ -29,12 +30,7 @@ Image filled(int w, int h, int c, auto&& f) {
   return im;
 }
 
-TextureJacobian<float> jacobian(float a, float b, float c, float d) {
-  TextureJacobian<float> j;
-  j.duv_dij << a, b, c, d;
-  j.status = Status::ok;
-  return j;
-}
+using test::jacobian;
 
 TextureJacobian<float> random_jacobian(std::mt19937_64& g, double scale) {
   return jacobian(float(test::uniform(g, -scale, scale)), float(test::uniform(g, -scale, scale)),

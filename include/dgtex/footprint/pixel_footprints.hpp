@@ -21,6 +21,8 @@
 
 #include <algorithm>
 #include <span>
+#include <stdexcept>
+#include <string>
 #include <type_traits>
 
 #include "dgtex/camera/ray.hpp"
@@ -83,13 +85,16 @@ void pixel_footprints_from_derivatives(const CameraRays<S>& rays,
                                        const S (&i)[block_size<S>], const S (&j)[block_size<S>],
                                        int count, PixelFootprint<S>* out);
 
-/// The footprint of every hit into out[k] (out.size() ≥ hits.size(); S is deduced from
-/// `out`), block_size<S> pixels at a time, the surface's derivatives through
+/// The footprint of every hit into out[k] (std::length_error if out is shorter than hits; S is
+/// deduced from `out`), block_size<S> pixels at a time, the surface's derivatives through
 /// fill_derivatives().
 template <class Surface, class S>
 void pixel_footprints(const CameraRays<S>& rays, const Surface& surface,
                       std::span<const PixelHit<std::type_identity_t<S>>> hits,
                       std::span<PixelFootprint<S>> out) {
+  if (out.size() < hits.size())
+    throw std::length_error("pixel_footprints: " + std::to_string(hits.size()) +
+                            " points but room for " + std::to_string(out.size()));
   constexpr int n = block_size<S>;
   S u[n], v[n], i[n], j[n];
   DerivativeBlock<S, n> d;

@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <span>
+#include <stdexcept>
+#include <string>
 #include <type_traits>
 
 #include "dgtex/geometry/surface_derivatives.hpp"
@@ -70,15 +72,18 @@ void neighborhoods_from_derivatives(const DerivativeBlock<S, block_size<S>>& d,
                                     const S (&u)[block_size<S>], const S (&v)[block_size<S>],
                                     int count, Neighborhood<S>* out);
 
-/// The neighbourhood at every uv[k] into out[k] (out.size() ≥ uv.size(); S is deduced from
-/// `out`, e.g. std::span(a_vector), and uv converts from any contiguous range), block_size<S>
-/// points at a time: the surface's derivatives through fill_derivatives() (its own block
-/// evaluation, e.g. vectorised sines and cosines, when it has one), then the batched kernel.
+/// The neighbourhood at every uv[k] into out[k] (std::length_error if out is shorter than uv; S is
+/// deduced from `out`, e.g. std::span(a_vector), and uv converts from any contiguous range),
+/// block_size<S> points at a time: the surface's derivatives through fill_derivatives() (its own
+/// block evaluation, e.g. vectorised sines and cosines, when it has one), then the batched kernel.
 /// Equal to neighborhood(surface, u, v) per point up to the surface's block evaluation (the
 /// built-ins' vectorised sin/cos differ from std::sin/cos by an ulp or two).
 template <class Surface, class S>
 void neighborhoods(const Surface& surface, std::span<const Vec2<std::type_identity_t<S>>> uv,
                    std::span<Neighborhood<S>> out) {
+  if (out.size() < uv.size())
+    throw std::length_error("neighborhoods: " + std::to_string(uv.size()) +
+                            " points but room for " + std::to_string(out.size()));
   constexpr int n = block_size<S>;
   S u[n], v[n];
   DerivativeBlock<S, n> d;

@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 #include <memory>
 #include <mutex>
+#include <span>
 #include <vector>
 
 #include "dgtex/footprint/texture_jacobian.hpp"
@@ -65,6 +66,12 @@ struct TextureSample {
   Status status = Status::ok;
 };
 
+/// One lookup of a batch: what the one-lookup sample() takes.
+struct TextureLookup {
+  Vec2<float> uv;
+  TextureJacobian<float> j;
+};
+
 class Texture {
  public:
   Texture() = default;
@@ -89,6 +96,15 @@ class Texture {
   TextureSample sample(Vec2<float> uv, const TextureJacobian<float>& j,
                        const FilterOptions& options = {}) const;
 
+  /// Many lookups with one set of options: out[k] is sample(lookups[k].uv, lookups[k].j,
+  /// options), same status and level of detail (std::length_error if out is shorter than
+  /// lookups). Trilinear lookups run 8 at a time — their levels of detail SIMD across the
+  /// lookups (vectorised log2: equal to the one-lookup call to float rounding of the LOD), then
+  /// every lookup's texel rows on both levels prefetched before any is read, so that their
+  /// cache misses overlap. Other filters: the one-lookup call per lookup.
+  void sample(std::span<const TextureLookup> lookups, std::span<TextureSample> out,
+              const FilterOptions& options = {}) const;
+
  private:
   std::vector<Image> levels_;
   /// (W+1)×(H+1)×channels exclusive prefix sums of level 0, built on the first SAT lookup
@@ -106,6 +122,9 @@ class Texture {
   double integral(const double* sat, double x, double y,
                   int c) const;  ///< ∫ over [0,x]×[0,y] of the extension
   Eigen::Array4f trilinear(float u, float v, float lod) const;
+  template <int C>
+  void trilinear_block(const TextureLookup* in, int count, const FilterOptions& o,
+                       TextureSample* out) const;
   Eigen::Array4f ewa(float u, float v, const Mat2<float>& jt, const FilterOptions& o,
                      float& lod) const;
   Eigen::Array4f ewa_level(int l, float u, float v, const Mat2<double>& cov, float cutoff) const;
