@@ -52,11 +52,17 @@ Fixture& fixture() {
   return f;
 }
 
-void dgtex_lookups(benchmark::State& state, Filter filter, bool shuffled) {
-  Fixture& f = fixture();
-  const auto& ls = shuffled ? f.random : f.coherent;
+FilterOptions options(Filter filter, float ewa_minor_texels = 1, float ewa_cutoff = 3) {
   FilterOptions o;
   o.filter = filter;
+  o.ewa_minor_texels = ewa_minor_texels;
+  o.ewa_cutoff = ewa_cutoff;
+  return o;
+}
+
+void dgtex_lookups(benchmark::State& state, FilterOptions o, bool shuffled) {
+  Fixture& f = fixture();
+  const auto& ls = shuffled ? f.random : f.coherent;
   std::size_t i = 0;
   for (auto _ : state) {
     const bench::Lookup& l = ls[i++ % ls.size()];
@@ -139,17 +145,20 @@ void oiio_batched_lookups(benchmark::State& state, OIIO::Tex::MipMode mip, bool 
 
 }  // namespace
 
-BENCHMARK_CAPTURE(dgtex_lookups, bilinear_coherent, Filter::bilinear, false);
-BENCHMARK_CAPTURE(dgtex_lookups, trilinear_coherent, Filter::trilinear, false);
-BENCHMARK_CAPTURE(dgtex_lookups, trilinear_random, Filter::trilinear, true);
+BENCHMARK_CAPTURE(dgtex_lookups, bilinear_coherent, options(Filter::bilinear), false);
+BENCHMARK_CAPTURE(dgtex_lookups, trilinear_coherent, options(Filter::trilinear), false);
+BENCHMARK_CAPTURE(dgtex_lookups, trilinear_random, options(Filter::trilinear), true);
 BENCHMARK_CAPTURE(dgtex_batched_lookups, trilinear_coherent, Filter::trilinear, false);
 BENCHMARK_CAPTURE(dgtex_batched_lookups, trilinear_random, Filter::trilinear, true);
-BENCHMARK_CAPTURE(dgtex_lookups, anisotropic_coherent, Filter::anisotropic, false);
-BENCHMARK_CAPTURE(dgtex_lookups, anisotropic_random, Filter::anisotropic, true);
-BENCHMARK_CAPTURE(dgtex_lookups, sat_coherent, Filter::sat, false);
-BENCHMARK_CAPTURE(dgtex_lookups, sat_random, Filter::sat, true);
-BENCHMARK_CAPTURE(dgtex_lookups, ewa_coherent, Filter::ewa, false);
-BENCHMARK_CAPTURE(dgtex_lookups, ewa_random, Filter::ewa, true);
+BENCHMARK_CAPTURE(dgtex_lookups, anisotropic_coherent, options(Filter::anisotropic), false);
+BENCHMARK_CAPTURE(dgtex_lookups, anisotropic_random, options(Filter::anisotropic), true);
+BENCHMARK_CAPTURE(dgtex_lookups, sat_coherent, options(Filter::sat), false);
+BENCHMARK_CAPTURE(dgtex_lookups, sat_random, options(Filter::sat), true);
+BENCHMARK_CAPTURE(dgtex_lookups, ewa_coherent, options(Filter::ewa), false);
+BENCHMARK_CAPTURE(dgtex_lookups, ewa_random, options(Filter::ewa), true);
+BENCHMARK_CAPTURE(dgtex_lookups, ewa_half_texel_coherent, options(Filter::ewa, 0.5f), false);
+BENCHMARK_CAPTURE(dgtex_lookups, ewa_half_texel_random, options(Filter::ewa, 0.5f), true);
+BENCHMARK_CAPTURE(dgtex_lookups, ewa_cut2_random, options(Filter::ewa, 1, 2), true);
 BENCHMARK_CAPTURE(oiio_lookups, trilinear_coherent, OIIO::TextureOpt::MipModeTrilinear, false);
 BENCHMARK_CAPTURE(oiio_lookups, trilinear_random, OIIO::TextureOpt::MipModeTrilinear, true);
 BENCHMARK_CAPTURE(oiio_lookups, aniso_coherent, OIIO::TextureOpt::MipModeAniso, false);

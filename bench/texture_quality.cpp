@@ -156,6 +156,8 @@ int main(int argc, char** argv) {
     add("dgtex anisotropic", Filter::anisotropic);
     add("dgtex SAT", Filter::sat);
     add("dgtex EWA", Filter::ewa);
+    add("dgtex EWA, minor σ ½ texel", Filter::ewa);
+    configs.back().options.ewa_minor_texels = 0.5f;
 
     for (const Config& c : configs) {
       Pixels img(truth.size(), Eigen::Array3f::Zero());

@@ -180,6 +180,7 @@ void read_filter(Fields& f, FilterOptions& o) {
   o.lod_bias = float(f.number("lod_bias", o.lod_bias, -16, 16));
   o.ewa_sigma = float(f.number("ewa_sigma", o.ewa_sigma, 0, 8, true));
   o.ewa_cutoff = float(f.number("ewa_cutoff", o.ewa_cutoff, 1, 3));
+  o.ewa_minor_texels = float(f.number("ewa_minor_texels", o.ewa_minor_texels, 0.25, 4));
 }
 
 Color color(Fields& f, std::string_view key, const Color& fallback) {

@@ -278,8 +278,12 @@ Eigen::Array4f Texture::ewa(float u, float v, const Mat2<float>& jt, const Filte
     if (major <= 0.25) return bl;
     return lerp(bl, ewa_level(0, u, v, cov, o.ewa_cutoff), float((major - 0.25) / 0.25));
   }
-  // The level where the minor standard deviation is at least one texel.
-  const double lod_d = std::max(0.0, 0.5 * std::log2(std::max(lambda2, 1e-300)) + o.lod_bias);
+  // The level where the minor standard deviation is at least ewa_minor_texels texels.
+  const double minor_texels = std::isfinite(o.ewa_minor_texels)
+                                  ? std::clamp(double(o.ewa_minor_texels), 0.25, 4.0)
+                                  : double(FilterOptions{}.ewa_minor_texels);
+  const double lod_d = std::max(
+      0.0, 0.5 * std::log2(std::max(lambda2, 1e-300)) - std::log2(minor_texels) + o.lod_bias);
   if (!std::isfinite(lod_d) || !all_finite<double>(cov) || lod_d >= levels() - 1) {
     lod = float(levels() - 1);  // the whole texture: the top level
     return trilinear(u, v, lod);
@@ -323,33 +327,61 @@ template <int C, bool Inside>
 float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc)[4]) {
   const Image& im = tex.level(l);
   float total = 0;
-  for (int y = e.y0; y <= e.y1; ++y) {
-    const double dy = y + 0.5 - e.cy;
-    // This row's extent of the ellipse: a dx² + b dy dx + (c dy² − cut²) < 0.
-    const double disc = e.b * e.b * dy * dy - 4 * e.a * (e.c * dy * dy - e.cut2);
-    if (disc <= 0) continue;
-    const double root = std::sqrt(disc), mid = -e.b * dy / (2 * e.a), half = root / (2 * e.a);
-    const int x0 = std::max(e.xb0, int(std::ceil(e.cx + mid - half - 0.5)));
-    const int x1 = std::min(e.xb1, int(std::floor(e.cx + mid + half - 0.5)));
-    // q along the row by forward differences: q(dx + 1) = q(dx) + (2a dx + a + b dy); in
-    // float, whose rounding over a row (≤ a few hundred steps) is far below the table's step.
-    const double dx = x0 + 0.5 - e.cx;
-    float q = float(e.a * dx * dx + e.b * dx * dy + e.c * dy * dy);
-    float dq = float(2 * e.a * dx + e.a + e.b * dy);
-    const float ddq = float(2 * e.a);
-    const float* row = Inside ? &im.texels[std::size_t(y) * im.width * C] : nullptr;
-    for (int x = x0; x <= x1; ++x, q += dq, dq += ddq) {
-      if (q >= e.cut2 || q < 0) continue;
-      const float w = kGaussian.w[int(q * GaussianTable::kScale)];
-      total += w;
+  const double inv_2a = 1 / (2 * e.a);
+  const float ddq = float(2 * e.a);
+  // Rows in chunks: first every row's extent, with a prefetch of its texels, then the sums —
+  // so that the rows' cache misses overlap instead of each row waiting for its own.
+  struct Row {
+    int y, x0, x1;
+    float q, dq;
+  };
+  constexpr int kChunk = 16;
+  Row rows[kChunk];
+  for (int first = e.y0; first <= e.y1; first += kChunk) {
+    int n = 0;
+    for (int y = first; y <= std::min(e.y1, first + kChunk - 1); ++y) {
+      const double dy = y + 0.5 - e.cy;
+      // This row's extent of the ellipse: a dx² + b dy dx + (c dy² − cut²) < 0.
+      const double disc = e.b * e.b * dy * dy - 4 * e.a * (e.c * dy * dy - e.cut2);
+      if (disc <= 0) continue;
+      const double mid = -e.b * dy * inv_2a, half = std::sqrt(disc) * inv_2a;
+      Row& r = rows[n];
+      r.y = y;
+      r.x0 = std::max(e.xb0, int(std::ceil(e.cx + mid - half - 0.5)));
+      r.x1 = std::min(e.xb1, int(std::floor(e.cx + mid + half - 0.5)));
+      if (r.x1 < r.x0) continue;
+      // q along the row by forward differences: q(dx + 1) = q(dx) + (2a dx + a + b dy); in
+      // float, whose rounding over a row (≤ a few hundred steps) is far below the table's
+      // step. The extent is only a bound: each texel is still tested against the cutoff.
+      const double dx = r.x0 + 0.5 - e.cx;
+      r.q = float(e.a * dx * dx + e.b * dx * dy + e.c * dy * dy);
+      r.dq = float(2 * e.a * dx + e.a + e.b * dy);
+      ++n;
       if constexpr (Inside) {
-        const float* t = row + std::size_t(x) * C;
-        for (int ch = 0; ch < C; ++ch)
-          acc[ch] += w * t[ch];
-      } else {
-        const Eigen::Array4f t = tex.texel(l, x, y);
-        for (int ch = 0; ch < C; ++ch)
-          acc[ch] += w * t(ch);
+        const float* t = &im.texels[(std::size_t(y) * im.width + std::size_t(r.x0)) * C];
+        const std::size_t floats = std::size_t(r.x1 - r.x0 + 1) * C;
+        for (std::size_t k = 0; k < floats; k += 64 / sizeof(float))
+          __builtin_prefetch(t + k);
+        __builtin_prefetch(t + floats - 1);
+      }
+    }
+    for (int k = 0; k < n; ++k) {
+      const Row& r = rows[k];
+      float q = r.q, dq = r.dq;
+      const float* row = Inside ? &im.texels[std::size_t(r.y) * im.width * C] : nullptr;
+      for (int x = r.x0; x <= r.x1; ++x, q += dq, dq += ddq) {
+        if (q >= e.cut2 || q < 0) continue;
+        const float w = kGaussian.w[int(q * GaussianTable::kScale)];
+        total += w;
+        if constexpr (Inside) {
+          const float* t = row + std::size_t(x) * C;
+          for (int ch = 0; ch < C; ++ch)
+            acc[ch] += w * t[ch];
+        } else {
+          const Eigen::Array4f t = tex.texel(l, x, r.y);
+          for (int ch = 0; ch < C; ++ch)
+            acc[ch] += w * t(ch);
+        }
       }
     }
   }

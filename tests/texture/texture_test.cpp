@@ -10,6 +10,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <numbers>
 
 #include "support/finite_differences.hpp"
@@ -158,51 +159,89 @@ TEST(Texture, TrilinearLodFollowsTheChosenNorm) {
               1e-5);
 }
 
+TEST(Texture, EwaLevelHasTheMinorSigmaInEwaMinorTexels) {
+  // J = s·R (a rotation) in texels, anisotropy 4 along one axis: the minor σ of the pixel's
+  // Gaussian is ewa_sigma·s/4 texels at level 0, and the level where it spans m texels is
+  // log2(ewa_sigma·s/(4m)). 64 texels per pixel keeps the LOD well inside the pyramid.
+  const Texture t(filled(1024, 1024, 1, [](int, int, int) { return 1.0; }));
+  const double s = 64, a = 0.3;
+  Mat2<float> jt;
+  jt << float(s * std::cos(a)), float(s * std::sin(a)), float(-s / 4 * std::sin(a)),
+      float(s / 4 * std::cos(a));
+  Mat2<float> j = jt;
+  j.col(0) /= 1024.0f;
+  j.col(1) /= -1024.0f;
+  for (const float m : {0.25f, 0.5f, 1.0f, 2.0f}) {
+    FilterOptions o;
+    o.ewa_minor_texels = m;
+    const double want = std::log2(o.ewa_sigma * s / 4 / m);
+    EXPECT_NEAR(
+        t.sample(Vec2<float>(0.4f, 0.6f), jacobian(j(0, 0), j(0, 1), j(1, 0), j(1, 1)), o).lod,
+        want, 1e-4)
+        << m;
+  }
+  // Out of range or NaN: clamped, or the default.
+  FilterOptions o;
+  o.ewa_minor_texels = 100;
+  const auto lod = [&] {
+    return t.sample(Vec2<float>(0.4f, 0.6f), jacobian(j(0, 0), j(0, 1), j(1, 0), j(1, 1)), o).lod;
+  };
+  EXPECT_NEAR(lod(), std::max(0.0, std::log2(o.ewa_sigma * s / 4 / 4)), 1e-4);
+  o.ewa_minor_texels = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_NEAR(lod(), std::log2(o.ewa_sigma * s / 4 / FilterOptions{}.ewa_minor_texels), 1e-4);
+}
+
 TEST(Texture, EwaConvergesToTheExactGaussianAverage) {
   // Random texels; the reference is the same Gaussian (σ = ewa_sigma·J in texels), truncated at
   // the same cutoff (3σ, the default, and 2σ), summed over level 0 by brute force. EWA reads a
-  // coarser level; its error shrinks as the footprint grows.
+  // coarser level (minor σ ≥ 1 texel, the default, or ≥ ½); its error shrinks as the footprint
+  // grows.
   auto g = test::rng(505);
   const int n = 256;
   const Texture t(filled(n, n, 1, [&](int, int, int) { return test::uniform(g, 0, 1); }));
-  for (const float cutoff : {3.0f, 2.0f}) {
-    SCOPED_TRACE(cutoff);
-    FilterOptions o;
-    o.ewa_cutoff = cutoff;
-    double previous = 1;
-    for (double scale : {4.0, 16.0, 64.0}) {
-      double worst = 0;
-      for (int k = 0; k < 20; ++k) {
-        const float u = float(test::uniform(g, 0, 1)), v = float(test::uniform(g, 0, 1));
-        const float a = float(test::uniform(g, 0, 2 * std::numbers::pi));
-        Mat2<float> jt;  // texels per pixel, anisotropy 2
-        jt << float(scale * std::cos(a)), float(scale * std::sin(a)),
-            float(-0.5 * scale * std::sin(a)), float(0.5 * scale * std::cos(a));
-        Mat2<float> j = jt;
-        j.col(0) /= float(n);
-        j.col(1) /= -float(n);
-        const TextureSample s =
-            t.sample(Vec2<float>(u, v), jacobian(j(0, 0), j(0, 1), j(1, 0), j(1, 1)), o);
-        const double sigma = FilterOptions{}.ewa_sigma;
-        const Mat2<double> cov = sigma * sigma * (jt.transpose() * jt).cast<double>();
-        const Mat2<double> inv = cov.inverse();
-        const double cx = u * n, cy = (1 - v) * n, r = 3 * std::sqrt(cov.diagonal().maxCoeff());
-        double acc = 0, total = 0;
-        for (int y = int(cy - r) - 1; y <= int(cy + r) + 1; ++y)
-          for (int x = int(cx - r) - 1; x <= int(cx + r) + 1; ++x) {
-            const Vec2<double> d(x + 0.5 - cx, y + 0.5 - cy);
-            const double q = (d * inv * d.transpose())(0);
-            if (q >= cutoff * cutoff) continue;
-            acc += std::exp(-0.5 * q) * t.texel(0, x, y)(0), total += std::exp(-0.5 * q);
-          }
-        worst = std::max(worst, std::abs(s.value(0) - acc / total));
+  for (const float minor_texels : {1.0f, 0.5f})
+    for (const float cutoff : {3.0f, 2.0f}) {
+      SCOPED_TRACE(testing::Message() << "cutoff " << cutoff << " minor texels " << minor_texels);
+      FilterOptions o;
+      o.ewa_cutoff = cutoff;
+      o.ewa_minor_texels = minor_texels;
+      double previous = 1;
+      for (double scale : {4.0, 16.0, 64.0}) {
+        double worst = 0;
+        for (int k = 0; k < 20; ++k) {
+          const float u = float(test::uniform(g, 0, 1)), v = float(test::uniform(g, 0, 1));
+          const float a = float(test::uniform(g, 0, 2 * std::numbers::pi));
+          Mat2<float> jt;  // texels per pixel, anisotropy 2
+          jt << float(scale * std::cos(a)), float(scale * std::sin(a)),
+              float(-0.5 * scale * std::sin(a)), float(0.5 * scale * std::cos(a));
+          Mat2<float> j = jt;
+          j.col(0) /= float(n);
+          j.col(1) /= -float(n);
+          const TextureSample s =
+              t.sample(Vec2<float>(u, v), jacobian(j(0, 0), j(0, 1), j(1, 0), j(1, 1)), o);
+          const double sigma = FilterOptions{}.ewa_sigma;
+          const Mat2<double> cov = sigma * sigma * (jt.transpose() * jt).cast<double>();
+          const Mat2<double> inv = cov.inverse();
+          const double cx = u * n, cy = (1 - v) * n, r = 3 * std::sqrt(cov.diagonal().maxCoeff());
+          double acc = 0, total = 0;
+          for (int y = int(cy - r) - 1; y <= int(cy + r) + 1; ++y)
+            for (int x = int(cx - r) - 1; x <= int(cx + r) + 1; ++x) {
+              const Vec2<double> d(x + 0.5 - cx, y + 0.5 - cy);
+              const double q = (d * inv * d.transpose())(0);
+              if (q >= cutoff * cutoff) continue;
+              acc += std::exp(-0.5 * q) * t.texel(0, x, y)(0), total += std::exp(-0.5 * q);
+            }
+          worst = std::max(worst, std::abs(s.value(0) - acc / total));
+        }
+        // 2σ: fewer texels, so a rougher estimate while the footprint is small; half-texel σ:
+        // a coarser level, whose prefilter shows on white noise (measured 0.045, 0.057, 0.047,
+        // 0.065 at scale 4 for 3σ and 2σ, 1 and ½ texel).
+        EXPECT_LT(worst, cutoff == 3 ? (minor_texels == 1 ? 0.05 : 0.06) : 0.08)
+            << "scale " << scale;
+        EXPECT_LT(worst, previous) << "scale " << scale;
+        previous = worst;
       }
-      // 2σ: fewer texels, so a rougher estimate while the footprint is small (measured 0.057).
-      EXPECT_LT(worst, cutoff == 3 ? 0.05 : 0.08) << "scale " << scale;
-      EXPECT_LT(worst, previous) << "scale " << scale;
-      previous = worst;
     }
-  }
 }
 
 TEST(Texture, BadInputHasDocumentedOutcomes) {

@@ -55,6 +55,11 @@ struct FilterOptions {
   /// 98.9% of its weight; 2 reads 4/9 of the texels (measured: ~1.6× faster, −2.5 to −3 dB on
   /// the quality table in bench/RESULTS.md, still above OpenImageIO's anisotropic lookup).
   float ewa_cutoff = 3;
+  /// ewa: the level is the one where the Gaussian's minor standard deviation spans at least
+  /// this many texels (clamped to [0.25, 4]). 0.5 reads ~¼ of the texels per level: measured
+  /// 1.5–1.6× faster, −0.01 to −0.2 dB on the synthetic scenes of the quality table and
+  /// −0.9 dB on the photograph (bench/RESULTS.md) — a speed knob; the default keeps quality.
+  float ewa_minor_texels = 1;
 };
 
 /// A filtered value: up to 4 channels (unused ones 0), the level of detail used, and why the
