@@ -306,22 +306,23 @@ struct BezierPatch {
       }
     return p;
   }
+  /// Contracted over u first — q_dj = Σ_i B_i⁽ᵈ⁾(u) P_ij for the derivative orders d = 0, 1, 2
+  /// — then over v: 216 multiply-adds instead of 288 (and 96 basis products) term by term.
   SurfaceDerivatives<S> derivatives(S u, S v) const {
-    S bu[3][4], bv[3][4];  // [derivative order][basis index]
-    bernstein_with_derivatives(u, bu);
-    bernstein_with_derivatives(v, bv);
-    SurfaceDerivatives<S> d;
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j) {
-        const Vec3<S>& c = control[i][j];
-        d.position += bu[0][i] * bv[0][j] * c;
-        d.dpdu += bu[1][i] * bv[0][j] * c;
-        d.dpdv += bu[0][i] * bv[1][j] * c;
-        d.d2pdu2 += bu[2][i] * bv[0][j] * c;
-        d.d2pdudv += bu[1][i] * bv[1][j] * c;
-        d.d2pdv2 += bu[0][i] * bv[2][j] * c;
-      }
-    return d;
+    S bu[3][4][1], bv[3][4][1];  // [derivative order][basis index][point]
+    bernstein_with_derivatives<1>({u}, bu);
+    bernstein_with_derivatives<1>({v}, bv);
+    DerivativeBlock<S, 1> d;
+    contract<1>(bu, bv, d);
+    return d.get(0);
+  }
+  /// The same for N points at once, SIMD across the points.
+  template <int N>
+  void derivatives(const S (&u)[N], const S (&v)[N], DerivativeBlock<S, N>& d) const {
+    S bu[3][4][N], bv[3][4][N];
+    bernstein_with_derivatives<N>(u, bu);
+    bernstein_with_derivatives<N>(v, bv);
+    contract<N>(bu, bv, d);
   }
 
  private:
@@ -330,12 +331,47 @@ struct BezierPatch {
     const T s = S(1) - t;
     return {s * s * s, S(3) * t * s * s, S(3) * t * t * s, t * t * t};
   }
-  static void bernstein_with_derivatives(S t, S (&b)[3][4]) {
-    const S s = 1 - t;
-    b[0][0] = s * s * s, b[0][1] = 3 * t * s * s, b[0][2] = 3 * t * t * s, b[0][3] = t * t * t;
-    b[1][0] = -3 * s * s, b[1][1] = 3 * s * (1 - 3 * t), b[1][2] = 3 * t * (2 - 3 * t);
-    b[1][3] = 3 * t * t;
-    b[2][0] = 6 * s, b[2][1] = 18 * t - 12, b[2][2] = 6 - 18 * t, b[2][3] = 6 * t;
+  template <int N>
+  static void bernstein_with_derivatives(const S (&t)[N], S (&b)[3][4][N]) {
+    for (int k = 0; k < N; ++k) {
+      const S x = t[k], s = 1 - x;
+      b[0][0][k] = s * s * s, b[0][1][k] = 3 * x * s * s, b[0][2][k] = 3 * x * x * s;
+      b[0][3][k] = x * x * x;
+      b[1][0][k] = -3 * s * s, b[1][1][k] = 3 * s * (1 - 3 * x), b[1][2][k] = 3 * x * (2 - 3 * x);
+      b[1][3][k] = 3 * x * x;
+      b[2][0][k] = 6 * s, b[2][1][k] = 18 * x - 12, b[2][2][k] = 6 - 18 * x, b[2][3][k] = 6 * x;
+    }
+  }
+  /// position = Σ_j B_j(v) q_0j, x_u = Σ_j B_j(v) q_1j, x_v = Σ_j B′_j(v) q_0j, x_uu = Σ_j B_j(v)
+  /// q_2j, x_uv = Σ_j B′_j(v) q_1j, x_vv = Σ_j B″_j(v) q_0j; the innermost loops run over the
+  /// N points.
+  template <int N>
+  void contract(const S (&bu)[3][4][N], const S (&bv)[3][4][N], DerivativeBlock<S, N>& d) const {
+    S q[3][4][3][N];  // [u-derivative order][j][coordinate][point]
+    for (int o = 0; o < 3; ++o)
+      for (int j = 0; j < 4; ++j)
+        for (int c = 0; c < 3; ++c)
+          for (int k = 0; k < N; ++k) {
+            S sum = bu[o][0][k] * control[0][j](c);
+            for (int i = 1; i < 4; ++i)
+              sum += bu[o][i][k] * control[i][j](c);
+            q[o][j][c][k] = sum;
+          }
+    auto along_v = [&](const S(&bvo)[4][N], const S(&qo)[4][3][N], S(&out)[3][N]) {
+      for (int c = 0; c < 3; ++c)
+        for (int k = 0; k < N; ++k) {
+          S sum = bvo[0][k] * qo[0][c][k];
+          for (int j = 1; j < 4; ++j)
+            sum += bvo[j][k] * qo[j][c][k];
+          out[c][k] = sum;
+        }
+    };
+    along_v(bv[0], q[0], d.position);
+    along_v(bv[0], q[1], d.dpdu);
+    along_v(bv[1], q[0], d.dpdv);
+    along_v(bv[0], q[2], d.d2pdu2);
+    along_v(bv[1], q[1], d.d2pdudv);
+    along_v(bv[2], q[0], d.d2pdv2);
   }
 };
 
