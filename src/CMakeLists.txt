@@ -1,6 +1,7 @@
 add_library(dgtex
   geometry/neighborhood.cpp
   geometry/implicit_neighborhood.cpp
+  geometry/sincos_doubles.cpp
   mapping/functional_maps.cpp
   camera/camera.cpp
   camera/ray.cpp
@@ -33,6 +34,25 @@ target_link_libraries(dgtex PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:dgtex
                       TinyGLTF::TinyGLTF)
 target_compile_features(dgtex PUBLIC cxx_std_20)
 set_target_properties(dgtex PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# glibc's libmvec: vector sin/cos of doubles for the surfaces' block derivatives (Eigen 3.4
+# vectorises them for float only; measured 4× faster than std::sin + std::cos). glibc declares
+# them only under -ffast-math, so geometry/sincos_doubles.cpp calls the vector-ABI entry points
+# itself; without libmvec it falls back to std::sin/cos.
+include(CheckCXXSourceCompiles)
+set(CMAKE_REQUIRED_LIBRARIES mvec)
+check_cxx_source_compiles([=[
+#include <emmintrin.h>
+extern "C" __m128d _ZGVbN2v_sin(__m128d);
+extern "C" __m128d _ZGVbN2v_cos(__m128d);
+int main() { return _mm_cvtsd_f64(_ZGVbN2v_sin(_ZGVbN2v_cos(_mm_set1_pd(0.5)))) > 2; }
+]=] DGTEX_HAVE_LIBMVEC)
+unset(CMAKE_REQUIRED_LIBRARIES)
+if(DGTEX_HAVE_LIBMVEC)
+  set_source_files_properties(geometry/sincos_doubles.cpp PROPERTIES
+                              COMPILE_DEFINITIONS DGTEX_HAVE_LIBMVEC=1)
+  target_link_libraries(dgtex PRIVATE mvec)
+endif()
 
 # The renderer: Embree 3 for meshes, oneTBB for tiles, nlohmann-json for scene files. A
 # separate library so that users who only want the differential geometry do not need them.

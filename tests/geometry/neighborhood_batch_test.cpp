@@ -31,10 +31,10 @@ bool close(const M& a, const M& b, double tol) {
 
 template <class S>
 double tolerance() {
-  // float: the vectorised sin/cos differ from std's by ~1 ulp, and κ's eigen-decomposition
-  // amplifies that where κ1 ≈ κ2, g01 = x_u·x_v cancels to ε·|x_u||x_v|; double: the same
-  // scalar sin/cos, so rounding only.
-  return std::is_same_v<S, float> ? 5e-5 : 1e-14;
+  // The block's vectorised sin/cos differ from std's by a few ulp (float: Eigen's, double:
+  // libmvec's), and κ's eigen-decomposition amplifies that where κ1 ≈ κ2, g01 = x_u·x_v
+  // cancels to ε·|x_u||x_v|: the same ~400 ulp in either precision.
+  return std::is_same_v<S, float> ? 5e-5 : 1e-13;
 }
 
 /// 1003 points of [0,1] × [v_lo, v_hi], every 37th at v = 0 (a pole on the sphere, an edge
@@ -209,6 +209,37 @@ TEST(NeighborhoodBatchTest, VectorisedSinCosAgreeWithTheStandardLibrary) {
   EXPECT_NEAR(s[1], 1.0f, 1e-7);
   EXPECT_NEAR(s[2], -1.0f, 1e-7);
   EXPECT_NEAR(c[3], -1.0f, 1e-7);
+}
+
+TEST(NeighborhoodBatchTest, DoubleSinCosAgreeWithTheStandardLibrary) {
+  // sincos_doubles (glibc's libmvec where built with it, two at a time; std::sin/cos for an
+  // odd last one): within 4 ulp of 1, absolutely, over the built-ins' angles and large ones;
+  // NaN and ±∞ give NaN as std::sin/cos do; odd counts reach the scalar tail.
+  constexpr double kPi = std::numbers::pi;
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  auto g = test::rng(6);
+  double worst = 0;
+  for (int rep = 0; rep < 20000; ++rep) {
+    const int n = 1 + rep % 7;
+    double x[7], s[7], c[7];
+    for (int k = 0; k < n; ++k)
+      x[k] = rep < 19000 ? test::uniform(g, -4 * kPi, 6 * kPi) : test::uniform(g, -1e6, 1e6);
+    detail::sincos_doubles(x, s, c, n);
+    for (int k = 0; k < n; ++k) {
+      worst = std::max(worst, std::abs(s[k] - std::sin(x[k])));
+      worst = std::max(worst, std::abs(c[k] - std::cos(x[k])));
+    }
+  }
+  EXPECT_LE(worst, 4 * eps);
+  const double inf = std::numeric_limits<double>::infinity();
+  double x[5] = {0, std::numeric_limits<double>::quiet_NaN(), inf, -inf, 1e300}, s[5], c[5];
+  detail::sincos_doubles(x, s, c, 5);
+  EXPECT_EQ(s[0], 0.0);  // the poles' sin θ and the seams' sin φ are exact
+  EXPECT_EQ(c[0], 1.0);
+  for (int k = 1; k < 4; ++k)
+    EXPECT_TRUE(std::isnan(s[k]) && std::isnan(c[k])) << k;
+  EXPECT_NEAR(s[4], std::sin(1e300), 4 * eps);
+  EXPECT_NEAR(c[4], std::cos(1e300), 4 * eps);
 }
 
 }  // namespace
