@@ -368,20 +368,20 @@ float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc
     for (int k = 0; k < n; ++k) {
       const Row& r = rows[k];
       float q = r.q, dq = r.dq;
-      const float* row = Inside ? &im.texels[std::size_t(r.y) * im.width * C] : nullptr;
+      // Across an edge: the row wrapped once, each column by the inline wrap_index (a black
+      // border's texels weigh in with value 0).
+      const int yi = Inside ? r.y : wrap_index(r.y, im.height, tex.wrap());
+      const float* row = yi >= 0 ? &im.texels[std::size_t(yi) * im.width * C] : nullptr;
       for (int x = r.x0; x <= r.x1; ++x, q += dq, dq += ddq) {
         if (q >= e.cut2 || q < 0) continue;
         const float w = kGaussian.w[int(q * GaussianTable::kScale)];
         total += w;
-        if constexpr (Inside) {
-          const float* t = row + std::size_t(x) * C;
-          for (int ch = 0; ch < C; ++ch)
-            acc[ch] += w * t[ch];
-        } else {
-          const Eigen::Array4f t = tex.texel(l, x, r.y);
-          for (int ch = 0; ch < C; ++ch)
-            acc[ch] += w * t(ch);
-        }
+        const int xi = Inside ? x : wrap_index(x, im.width, tex.wrap());
+        if constexpr (!Inside)
+          if (!row || xi < 0) continue;
+        const float* t = row + std::size_t(xi) * C;
+        for (int ch = 0; ch < C; ++ch)
+          acc[ch] += w * t[ch];
       }
     }
   }
