@@ -128,6 +128,32 @@ void BM_PixelNeighborhoodAndFootprintTorusBatch(benchmark::State& state) {
                              make_camera<float>(cam.screen_from_world.cast<float>()));
 }
 
+/// The same work through the one call that shares the derivatives between the two.
+template <class Surface>
+void batched_fused(benchmark::State& state, const Surface& surface,
+                   const std::vector<ScreenHit>& px, const Camera<float>& cam) {
+  std::vector<dgtex::PixelHit<float>> hits;
+  for (const ScreenHit& p : px)
+    hits.push_back({p.ij, Vec2<float>(p.u, p.v)});
+  std::vector<PixelFootprint<float>> out(hits.size());
+  std::vector<Neighborhood<float>> nbs(hits.size());
+  const CameraRays<float> rays = camera_rays(cam);
+  for (auto _ : state) {
+    pixel_footprints(rays, surface, hits, std::span(out), std::span(nbs));
+    benchmark::DoNotOptimize(out.data());
+    benchmark::DoNotOptimize(nbs.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * std::int64_t(hits.size()));
+}
+
+void BM_PixelFootprintWithNeighborhoodTorusBatch(benchmark::State& state) {
+  const Camera<double> cam = view_of(Vec3<double>(6, 2, 4));
+  static const auto px = hits(Torus<double>{2, 0.7}, cam);
+  batched_fused(state, Torus<float>{2, 0.7f}, px,
+                make_camera<float>(cam.screen_from_world.cast<float>()));
+}
+
 void BM_PixelFootprintSphereBatch(benchmark::State& state) {
   const Camera<double> cam = view_of(Vec3<double>(3, 1, 1.5));
   static const auto px = hits(Sphere<double>{1}, cam);
@@ -160,3 +186,4 @@ BENCHMARK(BM_PixelFootprintTorus);
 BENCHMARK(BM_PixelFootprintSphereBatch);
 BENCHMARK(BM_PixelFootprintTorusBatch);
 BENCHMARK(BM_PixelNeighborhoodAndFootprintTorusBatch);
+BENCHMARK(BM_PixelFootprintWithNeighborhoodTorusBatch);

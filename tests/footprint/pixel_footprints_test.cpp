@@ -68,6 +68,29 @@ void expect_batch_matches(const SurfaceS& surface_s, const SurfaceD& surface, do
                 kind == CameraKind::perspective ? RayCase::perspective : RayCase::parallel);
       std::vector<PixelFootprint<S>> out(hits.size());
       pixel_footprints(rays, surface_s, hits, std::span(out));
+      // With the neighbourhoods too: the same footprints, and neighborhoods() of the same (u, v)
+      // (one derivative evaluation serves both, so both are equal exactly).
+      {
+        std::vector<PixelFootprint<S>> both(hits.size());
+        std::vector<Neighborhood<S>> nb(hits.size()), nb_ref(hits.size());
+        pixel_footprints(rays, surface_s, hits, std::span(both), std::span(nb));
+        std::vector<Vec2<S>> uvs;
+        for (const PixelHit<S>& h : hits)
+          uvs.push_back(h.uv);
+        neighborhoods(surface_s, std::span<const Vec2<S>>(uvs), std::span(nb_ref));
+        for (std::size_t k = 0; k < hits.size(); ++k) {
+          ASSERT_EQ(both[k].footprint.status, out[k].footprint.status);
+          ASSERT_TRUE(both[k].footprint.duv_dij == out[k].footprint.duv_dij);
+          ASSERT_EQ(both[k].ellipse.major_diameter, out[k].ellipse.major_diameter);
+          ASSERT_EQ(both[k].ellipse.minor_diameter, out[k].ellipse.minor_diameter);
+          ASSERT_EQ(nb[k].status, nb_ref[k].status);
+          ASSERT_TRUE(nb[k].position == nb_ref[k].position);
+          ASSERT_TRUE(nb[k].normal == nb_ref[k].normal);
+          ASSERT_TRUE(nb[k].curvature == nb_ref[k].curvature);
+          ASSERT_EQ(nb[k].kappa1, nb_ref[k].kappa1);
+          ASSERT_TRUE(nb[k].direction1 == nb_ref[k].direction1);
+        }
+      }
       // The arbiter, at the camera's own point.
       ASSERT_TRUE(out[0].valid()) << to_string(out[0].footprint.status);
       const double e = relative(out[0].footprint.duv_dij.template cast<double>(), view->jfd);
@@ -233,8 +256,11 @@ TYPED_TEST(PixelFootprintsTest, AShortOutputIsAnErrorNotAnOverrun) {
   using S = TypeParam;
   const CameraRays<S> rays = camera_rays(make_camera<S>(Mat4<S>::Identity()));
   const std::vector<PixelHit<S>> hits(9, {Vec2<S>(1, 1), Vec2<S>(0.5, 0.5)});
-  std::vector<PixelFootprint<S>> out(8);
+  std::vector<PixelFootprint<S>> out(8), enough(9);
+  std::vector<Neighborhood<S>> nb(8);
   EXPECT_THROW(pixel_footprints(rays, Sphere<S>{}, hits, std::span(out)), std::length_error);
+  EXPECT_THROW(pixel_footprints(rays, Sphere<S>{}, hits, std::span(enough), std::span(nb)),
+               std::length_error);
 }
 
 TEST(PixelFootprintsTest, TheOverheadPinholeSeesTheCentreTexelScale) {

@@ -27,6 +27,7 @@
 
 #include "dgtex/camera/ray.hpp"
 #include "dgtex/footprint/footprint.hpp"
+#include "dgtex/geometry/neighborhood.hpp"
 #include "dgtex/geometry/surface_derivatives.hpp"
 
 namespace dgtex {
@@ -85,6 +86,32 @@ void pixel_footprints_from_derivatives(const CameraRays<S>& rays,
                                        const S (&i)[block_size<S>], const S (&j)[block_size<S>],
                                        int count, PixelFootprint<S>* out);
 
+namespace detail {
+/// Calls f(derivatives, i, j, u, v, first, count) for each block of block_size<S> hits, the
+/// surface's derivatives through fill_derivatives(); a short last block repeats its first hit.
+template <class Surface, class S, class F>
+void for_each_hit_block(const Surface& surface, std::span<const PixelHit<S>> hits, F&& f) {
+  constexpr int n = block_size<S>;
+  S u[n], v[n], i[n], j[n];
+  DerivativeBlock<S, n> d;
+  for (std::size_t first = 0; first < hits.size(); first += n) {
+    const int count = int(std::min<std::size_t>(n, hits.size() - first));
+    for (int k = 0; k < n; ++k) {
+      const PixelHit<S>& h = hits[first + std::size_t(k < count ? k : 0)];
+      i[k] = h.ij(0), j[k] = h.ij(1), u[k] = h.uv(0), v[k] = h.uv(1);
+    }
+    fill_derivatives(surface, u, v, d);
+    f(d, i, j, u, v, first, count);
+  }
+}
+
+inline void check_room(const char* what, std::size_t need, std::size_t room) {
+  if (room < need)
+    throw std::length_error(std::string(what) + ": " + std::to_string(need) +
+                            " points but room for " + std::to_string(room));
+}
+}  // namespace detail
+
 /// The footprint of every hit into out[k] (std::length_error if out is shorter than hits; S is
 /// deduced from `out`), block_size<S> pixels at a time, the surface's derivatives through
 /// fill_derivatives().
@@ -92,21 +119,32 @@ template <class Surface, class S>
 void pixel_footprints(const CameraRays<S>& rays, const Surface& surface,
                       std::span<const PixelHit<std::type_identity_t<S>>> hits,
                       std::span<PixelFootprint<S>> out) {
-  if (out.size() < hits.size())
-    throw std::length_error("pixel_footprints: " + std::to_string(hits.size()) +
-                            " points but room for " + std::to_string(out.size()));
-  constexpr int n = block_size<S>;
-  S u[n], v[n], i[n], j[n];
-  DerivativeBlock<S, n> d;
-  for (std::size_t first = 0; first < hits.size(); first += n) {
-    const int count = int(std::min<std::size_t>(n, hits.size() - first));
-    for (int k = 0; k < n; ++k) {  // a short last block repeats its first pixel
-      const PixelHit<S>& h = hits[first + std::size_t(k < count ? k : 0)];
-      i[k] = h.ij(0), j[k] = h.ij(1), u[k] = h.uv(0), v[k] = h.uv(1);
-    }
-    fill_derivatives(surface, u, v, d);
-    pixel_footprints_from_derivatives(rays, d, i, j, count, out.data() + first);
-  }
+  detail::check_room("pixel_footprints", hits.size(), out.size());
+  detail::for_each_hit_block(surface, hits,
+                             [&](const auto& d, const auto& i, const auto& j, const auto&,
+                                 const auto&, std::size_t first, int count) {
+                               pixel_footprints_from_derivatives(rays, d, i, j, count,
+                                                                 out.data() + first);
+                             });
+}
+
+/// The same, and the whole neighbourhood at every hit into nb[k] (what shading needs besides
+/// the footprint: curvature, principal directions), from one evaluation of the surface's
+/// derivatives per block: equal to neighborhoods() of the hits' (u, v) and to the
+/// footprint-only call (tested), and cheaper than the two (bench/RESULTS.md).
+template <class Surface, class S>
+void pixel_footprints(const CameraRays<S>& rays, const Surface& surface,
+                      std::span<const PixelHit<std::type_identity_t<S>>> hits,
+                      std::span<PixelFootprint<S>> out, std::span<Neighborhood<S>> nb) {
+  detail::check_room("pixel_footprints", hits.size(), out.size());
+  detail::check_room("pixel_footprints (neighbourhoods)", hits.size(), nb.size());
+  detail::for_each_hit_block(surface, hits,
+                             [&](const auto& d, const auto& i, const auto& j, const auto& u,
+                                 const auto& v, std::size_t first, int count) {
+                               neighborhoods_from_derivatives(d, u, v, count, nb.data() + first);
+                               pixel_footprints_from_derivatives(rays, d, i, j, count,
+                                                                 out.data() + first);
+                             });
 }
 
 }  // namespace dgtex
