@@ -128,6 +128,33 @@ void BM_PixelNeighborhoodAndFootprintTorusBatch(benchmark::State& state) {
                              make_camera<float>(cam.screen_from_world.cast<float>()));
 }
 
+/// One pixel per call through pixel_footprint() (the batch's arithmetic, one lane), with the
+/// surface's one-point derivatives: what a renderer that shades pixel by pixel would call.
+template <class Surface>
+void one_pixel(benchmark::State& state, const Surface& surface, const std::vector<ScreenHit>& px,
+               const Camera<float>& cam) {
+  const CameraRays<float> rays = camera_rays(cam);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const ScreenHit& p = px[i++ % px.size()];
+    benchmark::DoNotOptimize(pixel_footprint(rays, surface.derivatives(p.u, p.v), p.ij));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_PixelFootprintSphereOne(benchmark::State& state) {
+  const Camera<double> cam = view_of(Vec3<double>(3, 1, 1.5));
+  static const auto px = hits(Sphere<double>{1}, cam);
+  one_pixel(state, Sphere<float>{1}, px, make_camera<float>(cam.screen_from_world.cast<float>()));
+}
+
+void BM_PixelFootprintTorusOne(benchmark::State& state) {
+  const Camera<double> cam = view_of(Vec3<double>(6, 2, 4));
+  static const auto px = hits(Torus<double>{2, 0.7}, cam);
+  one_pixel(state, Torus<float>{2, 0.7f}, px,
+            make_camera<float>(cam.screen_from_world.cast<float>()));
+}
+
 /// The same work through the one call that shares the derivatives between the two.
 template <class Surface>
 void batched_fused(benchmark::State& state, const Surface& surface,
@@ -183,6 +210,8 @@ void BM_PixelFootprintTorus(benchmark::State& state) {
 
 BENCHMARK(BM_PixelFootprintSphere);
 BENCHMARK(BM_PixelFootprintTorus);
+BENCHMARK(BM_PixelFootprintSphereOne);
+BENCHMARK(BM_PixelFootprintTorusOne);
 BENCHMARK(BM_PixelFootprintSphereBatch);
 BENCHMARK(BM_PixelFootprintTorusBatch);
 BENCHMARK(BM_PixelNeighborhoodAndFootprintTorusBatch);

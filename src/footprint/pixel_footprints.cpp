@@ -37,8 +37,8 @@ CameraRays<S> camera_rays(const Camera<S>& camera) {
 }
 
 template <class S>
-PixelFootprint<S> pixel_footprint(const CameraRays<S>& rays, const SurfaceDerivatives<S>& d,
-                                  Vec2<S> ij) {
+PixelFootprint<S> reference_pixel_footprint(const CameraRays<S>& rays,
+                                            const SurfaceDerivatives<S>& d, Vec2<S> ij) {
   PixelFootprint<S> p;
   const auto fail = [&p](Status why) {
     p.footprint.status = why;
@@ -149,16 +149,13 @@ void lanes(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, const S (&
   }
 }
 
-}  // namespace
-
-template <class S>
-void pixel_footprints_from_derivatives(const CameraRays<S>& rays,
-                                       const DerivativeBlock<S, block_size<S>>& d,
-                                       const S (&i)[block_size<S>], const S (&j)[block_size<S>],
-                                       int count, PixelFootprint<S>* out) {
-  constexpr int n = block_size<S>;
-  count = std::clamp(count, 0, n);
-  S jac[4][n], ell[4][n], ok[n] = {};
+/// The lanes for the camera's ray family, then each of the first `count` pixels: its fast
+/// result where lane k vouches for it, else the reference's.
+template <class S, int N>
+void footprints(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, const S (&i)[N],
+                const S (&j)[N], int count, PixelFootprint<S>* out) {
+  count = std::clamp(count, 0, N);
+  S jac[4][N], ell[4][N], ok[N] = {};
   if (rays.ray_case == RayCase::perspective)
     lanes<true>(rays, d, i, j, jac, ell, ok);
   else if (rays.ray_case == RayCase::parallel)
@@ -166,7 +163,7 @@ void pixel_footprints_from_derivatives(const CameraRays<S>& rays,
   for (int k = 0; k < count; ++k) {
     PixelFootprint<S>& p = out[k];
     if (!(ok[k] == S(1))) {  // the rare path: the reference decides, and says why
-      p = pixel_footprint(rays, d.get(k), Vec2<S>(i[k], j[k]));
+      p = reference_pixel_footprint(rays, d.get(k), Vec2<S>(i[k], j[k]));
       continue;
     }
     p.footprint.duv_dij << jac[0][k], jac[1][k], jac[2][k], jac[3][k];
@@ -178,8 +175,31 @@ void pixel_footprints_from_derivatives(const CameraRays<S>& rays,
   }
 }
 
+}  // namespace
+
+template <class S>
+PixelFootprint<S> pixel_footprint(const CameraRays<S>& rays, const SurfaceDerivatives<S>& d,
+                                  Vec2<S> ij) {
+  DerivativeBlock<S, 1> b;
+  b.set(0, d);
+  const S i[1] = {ij(0)}, j[1] = {ij(1)};
+  PixelFootprint<S> p;
+  footprints(rays, b, i, j, 1, &p);
+  return p;
+}
+
+template <class S>
+void pixel_footprints_from_derivatives(const CameraRays<S>& rays,
+                                       const DerivativeBlock<S, block_size<S>>& d,
+                                       const S (&i)[block_size<S>], const S (&j)[block_size<S>],
+                                       int count, PixelFootprint<S>* out) {
+  footprints(rays, d, i, j, count, out);
+}
+
 #define DGTEX_INSTANTIATE(S)                                                                     \
   template CameraRays<S> camera_rays(const Camera<S>&);                                          \
+  template PixelFootprint<S> reference_pixel_footprint(const CameraRays<S>&,                     \
+                                                       const SurfaceDerivatives<S>&, Vec2<S>);   \
   template PixelFootprint<S> pixel_footprint(const CameraRays<S>&, const SurfaceDerivatives<S>&, \
                                              Vec2<S>);                                           \
   template void pixel_footprints_from_derivatives(                                               \

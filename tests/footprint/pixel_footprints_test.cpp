@@ -1,6 +1,7 @@
 // The batched per-pixel footprints, pixel_footprints(): its Jacobian against the arbiter —
 // central differences of (u, v) ray-cast through neighbouring pixels — and every field
-// against the one-pixel reference chain pixel_footprint(), on a sphere, a torus and a Bézier
+// against the one-pixel reference chain reference_pixel_footprint() (as is the one-pixel
+// pixel_footprint()), on a sphere, a torus and a Bézier
 // patch, under perspective, orthographic and oblique cameras at seeded random poses, float
 // and double; then every kind of bad pixel, which must come out with the reference's status.
 #include "dgtex/footprint/pixel_footprints.hpp"
@@ -101,13 +102,22 @@ void expect_batch_matches(const SurfaceS& surface_s, const SurfaceD& surface, do
       // The reference chain, everywhere.
       for (std::size_t k = 0; k < hits.size(); ++k) {
         SCOPED_TRACE(testing::Message() << "pixel " << k << " ij " << hits[k].ij);
-        const PixelFootprint<S> ref =
-            pixel_footprint(rays, surface_s.derivatives(hits[k].uv(0), hits[k].uv(1)), hits[k].ij);
+        const SurfaceDerivatives<S> dk = surface_s.derivatives(hits[k].uv(0), hits[k].uv(1));
+        const PixelFootprint<S> ref = reference_pixel_footprint(rays, dk, hits[k].ij);
+        // The one-pixel call (the batch's arithmetic with one lane) against the reference too,
+        // from the same one-point derivatives.
+        const PixelFootprint<S> one = pixel_footprint(rays, dk, hits[k].ij);
+        ASSERT_EQ(one.footprint.status, ref.footprint.status);
         ASSERT_EQ(out[k].footprint.status, ref.footprint.status);
         if (!ref.valid()) continue;
         ++checked_ref;
         const Mat2<double> jr = ref.footprint.duv_dij.template cast<double>();
         EXPECT_LE(relative(out[k].footprint.duv_dij.template cast<double>(), jr), ref_tol);
+        EXPECT_LE(relative(one.footprint.duv_dij.template cast<double>(), jr), ref_tol);
+        EXPECT_NEAR(one.ellipse.major_diameter, ref.ellipse.major_diameter,
+                    ref_tol * double(ref.ellipse.major_diameter));
+        EXPECT_NEAR(one.ellipse.minor_diameter, ref.ellipse.minor_diameter,
+                    ref_tol * double(ref.ellipse.major_diameter));
         const Ellipse<S>& a = out[k].ellipse;
         const Ellipse<S>& b = ref.ellipse;
         const double s1 = double(b.major_diameter);
@@ -189,6 +199,11 @@ TYPED_TEST(PixelFootprintsTest, BadPixelsGetTheReferenceStatusAndNoNaN) {
       EXPECT_EQ(out[k].footprint.duv_dij, Mat2<S>::Zero());
       EXPECT_EQ(out[k].ellipse.major_diameter, S(0));
     }
+    // and the one-pixel call says the same
+    const PixelFootprint<S> one = pixel_footprint(
+        rays, cone.derivatives(cases[k].hit.uv(0), cases[k].hit.uv(1)), cases[k].hit.ij);
+    EXPECT_EQ(one.footprint.status, cases[k].expected);
+    EXPECT_TRUE(one.footprint.duv_dij.allFinite());
   }
 }
 

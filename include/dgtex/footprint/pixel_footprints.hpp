@@ -6,8 +6,9 @@
 // X_h = X − (X nᵀ)/(d·n) d), the texture Jacobian J = ∂(u,v)/∂(i,j) = X_h Tᵀ G⁻¹ and the
 // footprint ellipse (§1.10). It is the chain of camera_ray_differentials(), transfer(),
 // slide_onto_surface(), jacobian_from_surface_differentials() and Footprint::ellipse() —
-// pixel_footprint() below is exactly that, one pixel at a time, and the reference the batched
-// call is tested against — rearranged so that it needs no square root before the ellipse:
+// reference_pixel_footprint() below is exactly that, one pixel at a time, and the reference the
+// batched and one-pixel calls are tested against — rearranged so that it needs no square root
+// before the ellipse:
 //   - the camera's rays form an affine family, x = o(i,j) + s·d(i,j) with o and d affine in
 //     (i, j) (pinhole: o = the eye, d = c_xyz − c_w e; parallel: o = c_xyz/c_w, d = b_2), so
 //     ∂d/∂(i,j) is a constant of the image;
@@ -40,7 +41,7 @@ namespace dgtex {
 /// and in front of the eye where w_s = [x 1]·A_{:,3} > 0.
 template <class S>
 struct CameraRays {
-  Camera<S> camera;                        ///< the camera itself, for pixel_footprint()
+  Camera<S> camera;                        ///< the camera itself, for the reference chain
   RayCase ray_case = RayCase::none;        ///< perspective, parallel, or none (status says why)
   Vec3<S> eye = Vec3<S>::Zero();           ///< pinhole: e = b_2/b23
   Mat23<S> ddirection = Mat23<S>::Zero();  ///< pinhole: rows d_i, d_j = b_r,xyz − b_r3 e
@@ -74,6 +75,14 @@ struct PixelFootprint {
 /// to the hit, slide_onto_surface(), jacobian_from_surface_differentials(), ellipse()) with
 /// the first-order derivatives `d` of the surface at the hit. behind_eye / at_infinity when
 /// the hit is not in front of the eye, edge_on when the ray grazes the tangent plane.
+template <class S>
+PixelFootprint<S> reference_pixel_footprint(const CameraRays<S>& rays,
+                                            const SurfaceDerivatives<S>& d, Vec2<S> ij);
+
+/// One pixel through the batched arithmetic (the block kernel with a single lane): equal to
+/// what pixel_footprints() gives that pixel, and several times cheaper than the reference
+/// chain (bench/RESULTS.md); a pixel the fast path cannot vouch for goes to the reference, so
+/// statuses are the reference's.
 template <class S>
 PixelFootprint<S> pixel_footprint(const CameraRays<S>& rays, const SurfaceDerivatives<S>& d,
                                   Vec2<S> ij);
