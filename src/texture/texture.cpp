@@ -423,84 +423,6 @@ Eigen::Array4f Texture::ewa_level(int l, float u, float v, const Mat2<double>& c
   return out;
 }
 
-TextureSample Texture::sample(Vec2<float> uv, const TextureJacobian<float>& j,
-                              const FilterOptions& o) const {
-  TextureSample s;
-  if (levels_.empty() || !all_finite<float>(uv)) {
-    s.status = Status::non_finite_input;
-    return s;
-  }
-  // Into one period (repeat: exact, x − ⌊x⌋ has no rounding; mirror: two), or near the texture
-  // (clamp, black: everything farther out reads the edge or black anyway), so that texel
-  // coordinates stay far inside int range whatever (u, v) a renderer passes.
-  auto reduce = [this](float x) {
-    switch (wrap_) {
-      case Wrap::repeat:
-        return x - std::floor(x);
-      case Wrap::mirror:
-        return x - 2 * std::floor(x / 2);
-      default:
-        return std::clamp(x, -2.0f, 3.0f);
-    }
-  };
-  const float u = reduce(uv(0)), v = reduce(uv(1));
-  const Image& b = levels_[0];
-  if (o.filter == Filter::nearest) {
-    s.value = texel(0, int(std::floor(u * b.width)), int(std::floor((1 - v) * b.height)));
-    return s;
-  }
-  if (o.filter == Filter::bilinear) {
-    s.value = bilinear(0, u, v);
-    return s;
-  }
-  if (!j.valid() || !all_finite<float>(j.duv_dij)) {  // explicit fallback, never a zero footprint
-    s.status = Status::no_derivatives;
-    s.value = bilinear(0, u, v);
-    return s;
-  }
-  const Mat2<float> jt = jacobian_in_texels(j.duv_dij, b.width, b.height);
-  switch (o.filter) {
-    case Filter::trilinear: {
-      s.lod = std::max(0.0f, std::log2(std::max(norm(jt, o.norm), 1e-30f)) + o.lod_bias);
-      s.value = trilinear(u, v, s.lod);
-      break;
-    }
-    case Filter::anisotropic: {
-      Footprint<float> f;
-      f.duv_dij = jt;
-      f.status = Status::ok;
-      const Ellipse<float> e = f.ellipse();  // diameters in texels
-      const float minor = std::max(e.minor_diameter, e.major_diameter / o.max_anisotropy);
-      const int probes = std::max(1, int(std::ceil(e.major_diameter / std::max(minor, 1e-30f))));
-      s.lod = std::max(0.0f, std::log2(std::max(minor, 1e-30f)) + o.lod_bias);
-      // Probes spread over the major diameter, converted back to (u, v).
-      const Vec2<float> axis(e.major_axis(0) / b.width, -e.major_axis(1) / b.height);
-      Eigen::Array4f acc = Eigen::Array4f::Zero();
-      for (int k = 0; k < probes; ++k) {
-        const float t = ((k + 0.5f) / probes - 0.5f) * e.major_diameter;
-        acc += trilinear(u + t * axis(0), v + t * axis(1), s.lod);
-      }
-      s.value = acc / float(probes);
-      break;
-    }
-    case Filter::sat: {
-      // §1.11's rectangle, at least one texel wide, centred on (u, v).
-      const float dx = std::max(1.0f, std::abs(jt(0, 0)) + std::abs(jt(1, 0)));
-      const float dy = std::max(1.0f, std::abs(jt(0, 1)) + std::abs(jt(1, 1)));
-      const double cx = double(u) * b.width, cy = (1 - double(v)) * b.height;
-      s.value = box_average(cx - dx / 2, cy - dy / 2, cx + dx / 2, cy + dy / 2);
-      s.lod = std::log2(std::max(dx, dy));
-      break;
-    }
-    case Filter::ewa:
-      s.value = ewa(u, v, jt, o, s.lod);
-      break;
-    default:
-      break;
-  }
-  return s;
-}
-
 namespace {
 
 constexpr int kLookupBlock = 8;
@@ -545,7 +467,104 @@ template <int N>
       Eigen::Map<const Eigen::Array<float, N, 1>>(x).log2();
 }
 
+/// norm(jt, which) by the batch's float closed forms where their squares cannot overflow
+/// (|entries| < 10¹⁸ texels), else norm() itself.
+float texel_norm(const Mat2<float>& jt, Norm which) {
+  if (!(jt.cwiseAbs().maxCoeff() < 1e18f)) return norm(jt, which);
+  const float a = jt(0, 0), b = jt(0, 1), c = jt(1, 0), d = jt(1, 1);
+  switch (which) {
+    case Norm::l1:
+      return lane_norm<Norm::l1>(a, b, c, d);
+    case Norm::linf:
+      return lane_norm<Norm::linf>(a, b, c, d);
+    case Norm::heckbert:
+      return lane_norm<Norm::heckbert>(a, b, c, d);
+    case Norm::sqrt_area:
+      return lane_norm<Norm::sqrt_area>(a, b, c, d);
+    default:
+      return lane_norm<Norm::sigma1>(a, b, c, d);
+  }
+}
+
 }  // namespace
+
+TextureSample Texture::sample(Vec2<float> uv, const TextureJacobian<float>& j,
+                              const FilterOptions& o) const {
+  TextureSample s;
+  if (levels_.empty() || !all_finite<float>(uv)) {
+    s.status = Status::non_finite_input;
+    return s;
+  }
+  // Into one period (repeat: exact, x − ⌊x⌋ has no rounding; mirror: two), or near the texture
+  // (clamp, black: everything farther out reads the edge or black anyway), so that texel
+  // coordinates stay far inside int range whatever (u, v) a renderer passes.
+  auto reduce = [this](float x) {
+    switch (wrap_) {
+      case Wrap::repeat:
+        return x - std::floor(x);
+      case Wrap::mirror:
+        return x - 2 * std::floor(x / 2);
+      default:
+        return std::clamp(x, -2.0f, 3.0f);
+    }
+  };
+  const float u = reduce(uv(0)), v = reduce(uv(1));
+  const Image& b = levels_[0];
+  if (o.filter == Filter::nearest) {
+    s.value = texel(0, int(std::floor(u * b.width)), int(std::floor((1 - v) * b.height)));
+    return s;
+  }
+  if (o.filter == Filter::bilinear) {
+    s.value = bilinear(0, u, v);
+    return s;
+  }
+  if (!j.valid() || !all_finite<float>(j.duv_dij)) {  // explicit fallback, never a zero footprint
+    s.status = Status::no_derivatives;
+    s.value = bilinear(0, u, v);
+    return s;
+  }
+  const Mat2<float> jt = jacobian_in_texels(j.duv_dij, b.width, b.height);
+  switch (o.filter) {
+    case Filter::trilinear: {
+      s.lod = std::max(0.0f, std::log2(std::max(texel_norm(jt, o.norm), 1e-30f)) + o.lod_bias);
+      s.value = trilinear(u, v, s.lod);
+      break;
+    }
+    case Filter::anisotropic: {
+      Footprint<float> f;
+      f.duv_dij = jt;
+      f.status = Status::ok;
+      const Ellipse<float> e = f.ellipse();  // diameters in texels
+      const float minor = std::max(e.minor_diameter, e.major_diameter / o.max_anisotropy);
+      const int probes = std::max(1, int(std::ceil(e.major_diameter / std::max(minor, 1e-30f))));
+      s.lod = std::max(0.0f, std::log2(std::max(minor, 1e-30f)) + o.lod_bias);
+      // Probes spread over the major diameter, converted back to (u, v).
+      const Vec2<float> axis(e.major_axis(0) / b.width, -e.major_axis(1) / b.height);
+      Eigen::Array4f acc = Eigen::Array4f::Zero();
+      for (int k = 0; k < probes; ++k) {
+        const float t = ((k + 0.5f) / probes - 0.5f) * e.major_diameter;
+        acc += trilinear(u + t * axis(0), v + t * axis(1), s.lod);
+      }
+      s.value = acc / float(probes);
+      break;
+    }
+    case Filter::sat: {
+      // §1.11's rectangle, at least one texel wide, centred on (u, v).
+      const float dx = std::max(1.0f, std::abs(jt(0, 0)) + std::abs(jt(1, 0)));
+      const float dy = std::max(1.0f, std::abs(jt(0, 1)) + std::abs(jt(1, 1)));
+      const double cx = double(u) * b.width, cy = (1 - double(v)) * b.height;
+      s.value = box_average(cx - dx / 2, cy - dy / 2, cx + dx / 2, cy + dy / 2);
+      s.lod = std::log2(std::max(dx, dy));
+      break;
+    }
+    case Filter::ewa:
+      s.value = ewa(u, v, jt, o, s.lod);
+      break;
+    default:
+      break;
+  }
+  return s;
+}
 
 template <int C>
 void Texture::trilinear_block(const TextureLookup* in, int count, const FilterOptions& o,

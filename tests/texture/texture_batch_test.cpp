@@ -95,8 +95,9 @@ TEST(TextureBatch, TrilinearEqualsTheOneLookupCall) {
             for (std::size_t k = 0; k < in.size(); ++k) {
               const TextureSample want = t.sample(in[k].uv, in[k].j, o);
               // The LOD differs only by float rounding: the batch takes log2 by Eigen's
-              // vectorised log2 and σ₁ in float, the one-lookup call std::log2 and σ₁ through
-              // double. Trilinear is continuous in the LOD, so values differ as little.
+              // vectorised log2, the one-lookup call std::log2 (both take the norm by the same
+              // float closed forms). Trilinear is continuous in the LOD, so values differ as
+              // little.
               // (An infinite LOD: Heckbert's squares overflow for J ~ 10³⁰, in both.)
               const bool lod_ok = std::isinf(want.lod)
                                       ? out[k].lod == want.lod
