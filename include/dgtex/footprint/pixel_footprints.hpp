@@ -22,8 +22,6 @@
 
 #include <algorithm>
 #include <span>
-#include <stdexcept>
-#include <string>
 #include <type_traits>
 
 #include "dgtex/camera/ray.hpp"
@@ -112,12 +110,6 @@ void for_each_hit_block(const Surface& surface, std::span<const PixelHit<S>> hit
     fill_derivatives(surface, u, v, d);
     f(d, i, j, u, v, first, count);
   }
-}
-
-inline void check_room(const char* what, std::size_t need, std::size_t room) {
-  if (room < need)
-    throw std::length_error(std::string(what) + ": " + std::to_string(need) +
-                            " points but room for " + std::to_string(room));
 }
 }  // namespace detail
 

@@ -72,6 +72,15 @@ void neighborhoods_from_derivatives(const DerivativeBlock<S, block_size<S>>& d,
                                     const S (&u)[block_size<S>], const S (&v)[block_size<S>],
                                     int count, Neighborhood<S>* out);
 
+namespace detail {
+/// The batched calls' output check: std::length_error, never an overrun.
+inline void check_room(const char* what, std::size_t need, std::size_t room) {
+  if (room < need)
+    throw std::length_error(std::string(what) + ": " + std::to_string(need) +
+                            " points but room for " + std::to_string(room));
+}
+}  // namespace detail
+
 /// The neighbourhood at every uv[k] into out[k] (std::length_error if out is shorter than uv; S is
 /// deduced from `out`, e.g. std::span(a_vector), and uv converts from any contiguous range),
 /// block_size<S> points at a time: the surface's derivatives through fill_derivatives() (its own
@@ -81,9 +90,7 @@ void neighborhoods_from_derivatives(const DerivativeBlock<S, block_size<S>>& d,
 template <class Surface, class S>
 void neighborhoods(const Surface& surface, std::span<const Vec2<std::type_identity_t<S>>> uv,
                    std::span<Neighborhood<S>> out) {
-  if (out.size() < uv.size())
-    throw std::length_error("neighborhoods: " + std::to_string(uv.size()) +
-                            " points but room for " + std::to_string(out.size()));
+  detail::check_room("neighborhoods", uv.size(), out.size());
   constexpr int n = block_size<S>;
   S u[n], v[n];
   DerivativeBlock<S, n> d;
