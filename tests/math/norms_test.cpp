@@ -176,6 +176,43 @@ TEST(Norms, NamesRoundTrip) {
   EXPECT_FALSE(parse_norm("L2").has_value());
 }
 
+TEST(Norms, HugeAndTinyJacobiansKeepTheirNorms) {
+  // Entries whose squares overflow or underflow float (and double): every norm of t·J is t
+  // times the norm of J, for t = 2⁻¹⁰⁰ … 2¹⁰⁰ (float) and 2⁻⁹⁰⁰ … 2⁹⁰⁰ (double).
+  Mat2<float> jf;
+  jf << 3, -1, 0.5f, 2;
+  Mat23<double> jd;
+  jd << 3, -1, 0.5, 2, 1, -4;
+  for (Norm n : {Norm::l1, Norm::linf, Norm::heckbert, Norm::sigma1, Norm::sqrt_area}) {
+    const float base_f = norm(jf, n);
+    for (int e : {-100, -70, 70, 100}) {
+      const float t = std::ldexp(1.0f, e);
+      EXPECT_FLOAT_EQ(norm(Mat2<float>(jf * t), n), base_f * t) << to_string(n) << " 2^" << e;
+    }
+    // Subnormal entries (2⁻¹⁴⁰): finite, and right to the subnormals' own precision.
+    const float tiny = std::ldexp(1.0f, -140);
+    EXPECT_NEAR(norm(Mat2<float>(jf * tiny), n) / tiny, base_f, 1e-3f * base_f) << to_string(n);
+    const double base_d = norm(jd, n);
+    for (int e : {-900, -600, 600, 900}) {
+      const double t = std::ldexp(1.0, e);
+      EXPECT_DOUBLE_EQ(norm(Mat23<double>(jd * t), n), base_d * t) << to_string(n) << " 2^" << e;
+    }
+  }
+}
+
+TEST(Norms, AThinHugeEllipseKeepsItsMinorAxis) {
+  // σ₂ of a thin ellipse comes from |det|/σ₁, whose products overflowed float for entries
+  // ~10²⁰ (σ₂ = ∞ then) and underflowed for entries ~10⁻²⁰ (σ₂ = 0).
+  for (int e : {-70, 0, 70}) {
+    const float t = std::ldexp(1.0f, e);
+    Mat2<float> j;
+    j << t, 0, 0, 1e-3f * t;
+    const SingularValues<float> sv = singular_values(Mat2<float>(j * rotation(0.3).cast<float>()));
+    EXPECT_FLOAT_EQ(sv.sigma1, t) << e;
+    EXPECT_NEAR(sv.sigma2 / t, 1e-3f, 1e-6f) << e;
+  }
+}
+
 TEST(Norms, DegenerateJacobians) {
   const Mat2<double> zero = Mat2<double>::Zero();
   EXPECT_EQ(sigma1(zero), 0);

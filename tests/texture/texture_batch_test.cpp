@@ -97,13 +97,10 @@ TEST(TextureBatch, TrilinearEqualsTheOneLookupCall) {
               // The LOD differs only by float rounding: the batch takes log2 by Eigen's
               // vectorised log2, the one-lookup call std::log2 (both take the norm by the same
               // float closed forms). Trilinear is continuous in the LOD, so values differ as
-              // little.
-              // (An infinite LOD: Heckbert's squares overflow for J ~ 10³⁰, in both.)
-              const bool lod_ok = std::isinf(want.lod)
-                                      ? out[k].lod == want.lod
-                                      : std::abs(out[k].lod - want.lod) <=
-                                            2e-5f * std::max(1.0f, std::abs(want.lod));
-              const bool ok = out[k].status == want.status && lod_ok &&
+              // little. (Finite even for 10³⁰-texel footprints, whatever the norm.)
+              const bool lod_ok =
+                  std::abs(out[k].lod - want.lod) <= 2e-5f * std::max(1.0f, std::abs(want.lod));
+              const bool ok = out[k].status == want.status && lod_ok && std::isfinite(out[k].lod) &&
                               ((out[k].value - want.value).abs() <= 2e-5f).all() &&
                               out[k].value.isFinite().all();
               if (ok) continue;  // the message below costs more than the lookups

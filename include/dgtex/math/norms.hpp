@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string_view>
 #include <type_traits>
@@ -32,11 +33,27 @@ S norm_linf(const Eigen::Matrix<S, R, C>& j) {
   return j.cwiseAbs().colwise().sum().maxCoeff();
 }
 
+namespace detail {
+/// The exponent e of a power of two near J's largest |entry| (0 for a zero or non-finite J):
+/// the entries of J·2⁻ᵉ are below 2 in magnitude, so the squares and products that norms are
+/// built from neither overflow nor underflow, and scaling the result back by 2ᵉ is exact —
+/// bit for bit the unscaled result wherever that did not overflow or underflow.
+template <class Derived>
+int scale_exponent(const Eigen::MatrixBase<Derived>& j) {
+  using S = typename Derived::Scalar;
+  const S m = j.cwiseAbs().maxCoeff();
+  if (!(m > S(0)) || !std::isfinite(m)) return 0;
+  // Subnormal entries: no lower than 2^(1 − max_exponent), so that 2⁻ᵉ stays finite.
+  return std::max(std::ilogb(m), 1 - std::numeric_limits<S>::max_exponent);
+}
+}  // namespace detail
+
 /// Heckbert's norm: the maximum row length, max_i √(Σ_j a_ij²) (§13; §1.12's printed
 /// "max_i Σ_j √(a_ij²)" is just L1). For J = ∂(u,v)/∂(i,j) it is OpenGL's LOD scale ρ.
 template <class S, int R, int C>
 S norm_heckbert(const Eigen::Matrix<S, R, C>& j) {
-  return j.rowwise().norm().maxCoeff();
+  const int e = detail::scale_exponent(j);
+  return std::ldexp((j * std::ldexp(S(1), -e)).rowwise().norm().maxCoeff(), e);
 }
 
 /// The singular values σ₁ ≥ σ₂ ≥ 0: the semi-axes of the image of the unit circle.
@@ -72,24 +89,30 @@ template <class S, class Hypot>
 }
 }  // namespace detail
 
-/// Closed-form singular values of a 2×2 (no squaring of entries, so no overflow or
-/// cancellation in σ₁; σ₂ from |det|/σ₁ when the ellipse is thin).
+/// Closed-form singular values of a 2×2 (no squaring of entries in σ₁, so no overflow or
+/// cancellation; σ₂ from |det|/σ₁ when the ellipse is thin, its products kept in range by
+/// detail::scale_exponent).
 template <class S>
-SingularValues<S> singular_values(const Mat2<S>& m) {
-  return detail::singular_values_2x2(m(0, 0), m(0, 1), m(1, 0), m(1, 1),
-                                     [](S x, S y) { return detail::hypot(x, y); });
+SingularValues<S> singular_values(const Mat2<S>& j) {
+  const int e = detail::scale_exponent(j);
+  const Mat2<S> m = j * std::ldexp(S(1), -e);
+  const SingularValues<S> sv = detail::singular_values_2x2(
+      m(0, 0), m(0, 1), m(1, 0), m(1, 1), [](S x, S y) { return detail::hypot(x, y); });
+  return {std::ldexp(sv.sigma1, e), std::ldexp(sv.sigma2, e)};
 }
 
 /// Singular values of a 2×3 (§1.16) from the 2×2 Gram matrix M = J Jᵀ, with
 /// σ₁σ₂ = |row0 × row1| computed exactly rather than as det M = tr²-cancellation.
+/// (Scaled by detail::scale_exponent first: the Gram matrix's squares stay in range.)
 template <class S>
 SingularValues<S> singular_values(const Mat23<S>& j) {
-  const Vec3<S> r0 = j.row(0), r1 = j.row(1);
+  const int e = detail::scale_exponent(j);
+  const Vec3<S> r0 = j.row(0) * std::ldexp(S(1), -e), r1 = j.row(1) * std::ldexp(S(1), -e);
   const S m00 = r0.squaredNorm(), m11 = r1.squaredNorm(), m01 = r0.dot(r1);
   const S lambda1 = (m00 + m11) / 2 + detail::hypot((m00 - m11) / 2, m01);
   const S s1 = std::sqrt(lambda1);
   const S area = r0.cross(r1).norm();
-  return {s1, s1 > S(0) ? area / s1 : S(0)};
+  return {std::ldexp(s1, e), std::ldexp(s1 > S(0) ? area / s1 : S(0), e)};
 }
 
 /// ‖J‖₂ = σ₁, the spectral norm.
@@ -107,11 +130,13 @@ S sigma2(const Eigen::Matrix<S, 2, C>& j) {
 /// √(σ₁σ₂): the radius of the circle with the ellipse's area (√|det J| for a 2×2).
 template <class S, int C>
 S sqrt_area_scale(const Eigen::Matrix<S, 2, C>& j) {
+  const int e = detail::scale_exponent(j);
+  const Eigen::Matrix<S, 2, C> m = j * std::ldexp(S(1), -e);
   if constexpr (C == 2) {
-    return std::sqrt(std::abs(j(0, 0) * j(1, 1) - j(0, 1) * j(1, 0)));
+    return std::ldexp(std::sqrt(std::abs(m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0))), e);
   } else {
-    const Vec3<S> r0 = j.row(0), r1 = j.row(1);
-    return std::sqrt(r0.cross(r1).norm());
+    const Vec3<S> r0 = m.row(0), r1 = m.row(1);
+    return std::ldexp(std::sqrt(r0.cross(r1).norm()), e);
   }
 }
 
