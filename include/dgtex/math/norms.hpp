@@ -11,7 +11,10 @@
 //    only max(L1, L∞) ≥ σ₁ always.
 #pragma once
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <string_view>
@@ -34,17 +37,29 @@ S norm_linf(const Eigen::Matrix<S, R, C>& j) {
 }
 
 namespace detail {
-/// The exponent e of a power of two near J's largest |entry| (0 for a zero or non-finite J):
-/// the entries of J·2⁻ᵉ are below 2 in magnitude, so the squares and products that norms are
-/// built from neither overflow nor underflow, and scaling the result back by 2ᵉ is exact —
-/// bit for bit the unscaled result wherever that did not overflow or underflow.
+/// 2ᵉ for e in S's normal range, from its exponent bits (ldexp is a library call).
+template <class S>
+S pow2(int e) {
+  if constexpr (std::is_same_v<S, float>)
+    return std::bit_cast<float>(std::uint32_t(e + 127) << 23);
+  else
+    return std::bit_cast<double>(std::uint64_t(e + 1023) << 52);
+}
+
+/// The exponent e of a power of two near J's largest |entry|, or 0 where no scaling is needed
+/// (entries within 2^±(max_exponent/4), whose squares and pairwise products are in range, and
+/// zero or non-finite J): the entries of J·2⁻ᵉ are below 4 in magnitude, so the squares and
+/// products norms are built from neither overflow nor underflow, and scaling the result back
+/// by 2ᵉ is exact — bit for bit the unscaled result wherever that was in range.
 template <class Derived>
 int scale_exponent(const Eigen::MatrixBase<Derived>& j) {
   using S = typename Derived::Scalar;
+  constexpr int kSafe = std::numeric_limits<S>::max_exponent / 4;
   const S m = j.cwiseAbs().maxCoeff();
-  if (!(m > S(0)) || !std::isfinite(m)) return 0;
-  // Subnormal entries: no lower than 2^(1 − max_exponent), so that 2⁻ᵉ stays finite.
-  return std::max(std::ilogb(m), 1 - std::numeric_limits<S>::max_exponent);
+  if (!(m > S(0)) || !std::isfinite(m) || (m >= pow2<S>(-kSafe) && m <= pow2<S>(kSafe))) return 0;
+  // Within the normal range both ways, so that 2^±e are normal numbers.
+  const int limit = std::numeric_limits<S>::max_exponent - 2;
+  return std::clamp(std::ilogb(m), -limit, limit);
 }
 }  // namespace detail
 
@@ -53,7 +68,7 @@ int scale_exponent(const Eigen::MatrixBase<Derived>& j) {
 template <class S, int R, int C>
 S norm_heckbert(const Eigen::Matrix<S, R, C>& j) {
   const int e = detail::scale_exponent(j);
-  return std::ldexp((j * std::ldexp(S(1), -e)).rowwise().norm().maxCoeff(), e);
+  return (j * detail::pow2<S>(-e)).rowwise().norm().maxCoeff() * detail::pow2<S>(e);
 }
 
 /// The singular values σ₁ ≥ σ₂ ≥ 0: the semi-axes of the image of the unit circle.
@@ -95,10 +110,10 @@ template <class S, class Hypot>
 template <class S>
 SingularValues<S> singular_values(const Mat2<S>& j) {
   const int e = detail::scale_exponent(j);
-  const Mat2<S> m = j * std::ldexp(S(1), -e);
+  const Mat2<S> m = j * detail::pow2<S>(-e);
   const SingularValues<S> sv = detail::singular_values_2x2(
       m(0, 0), m(0, 1), m(1, 0), m(1, 1), [](S x, S y) { return detail::hypot(x, y); });
-  return {std::ldexp(sv.sigma1, e), std::ldexp(sv.sigma2, e)};
+  return {sv.sigma1 * detail::pow2<S>(e), sv.sigma2 * detail::pow2<S>(e)};
 }
 
 /// Singular values of a 2×3 (§1.16) from the 2×2 Gram matrix M = J Jᵀ, with
@@ -107,12 +122,12 @@ SingularValues<S> singular_values(const Mat2<S>& j) {
 template <class S>
 SingularValues<S> singular_values(const Mat23<S>& j) {
   const int e = detail::scale_exponent(j);
-  const Vec3<S> r0 = j.row(0) * std::ldexp(S(1), -e), r1 = j.row(1) * std::ldexp(S(1), -e);
+  const Vec3<S> r0 = j.row(0) * detail::pow2<S>(-e), r1 = j.row(1) * detail::pow2<S>(-e);
   const S m00 = r0.squaredNorm(), m11 = r1.squaredNorm(), m01 = r0.dot(r1);
   const S lambda1 = (m00 + m11) / 2 + detail::hypot((m00 - m11) / 2, m01);
   const S s1 = std::sqrt(lambda1);
   const S area = r0.cross(r1).norm();
-  return {std::ldexp(s1, e), std::ldexp(s1 > S(0) ? area / s1 : S(0), e)};
+  return {s1 * detail::pow2<S>(e), (s1 > S(0) ? area / s1 : S(0)) * detail::pow2<S>(e)};
 }
 
 /// ‖J‖₂ = σ₁, the spectral norm.
@@ -131,12 +146,12 @@ S sigma2(const Eigen::Matrix<S, 2, C>& j) {
 template <class S, int C>
 S sqrt_area_scale(const Eigen::Matrix<S, 2, C>& j) {
   const int e = detail::scale_exponent(j);
-  const Eigen::Matrix<S, 2, C> m = j * std::ldexp(S(1), -e);
+  const Eigen::Matrix<S, 2, C> m = j * detail::pow2<S>(-e);
   if constexpr (C == 2) {
-    return std::ldexp(std::sqrt(std::abs(m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0))), e);
+    return std::sqrt(std::abs(m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0))) * detail::pow2<S>(e);
   } else {
     const Vec3<S> r0 = m.row(0), r1 = m.row(1);
-    return std::ldexp(std::sqrt(r0.cross(r1).norm()), e);
+    return std::sqrt(r0.cross(r1).norm()) * detail::pow2<S>(e);
   }
 }
 
