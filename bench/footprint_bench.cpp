@@ -78,15 +78,21 @@ void chain(benchmark::State& state, const Surface& surface, const std::vector<Sc
   state.SetItemsProcessed(state.iterations());
 }
 
+/// The benchmark's hits as the batched calls take them.
+std::vector<dgtex::PixelHit<float>> pixel_hits(const std::vector<ScreenHit>& px) {
+  std::vector<dgtex::PixelHit<float>> hits;
+  for (const ScreenHit& p : px)
+    hits.push_back({p.ij, Vec2<float>(p.u, p.v)});
+  return hits;
+}
+
 /// The same chain through the batched API, pixel_footprints(): the camera's rays prepared
 /// once (camera_rays(), outside the loop: once per image), block_size<float> pixels per
 /// kernel call, counted per pixel.
 template <class Surface>
 void batched(benchmark::State& state, const Surface& surface, const std::vector<ScreenHit>& px,
              const Camera<float>& cam) {
-  std::vector<dgtex::PixelHit<float>> hits;
-  for (const ScreenHit& p : px)
-    hits.push_back({p.ij, Vec2<float>(p.u, p.v)});
+  const std::vector<dgtex::PixelHit<float>> hits = pixel_hits(px);
   std::vector<PixelFootprint<float>> out(hits.size());
   const CameraRays<float> rays = camera_rays(cam);
   for (auto _ : state) {
@@ -102,12 +108,10 @@ void batched(benchmark::State& state, const Surface& surface, const std::vector<
 template <class Surface>
 void batched_with_neighborhoods(benchmark::State& state, const Surface& surface,
                                 const std::vector<ScreenHit>& px, const Camera<float>& cam) {
-  std::vector<dgtex::PixelHit<float>> hits;
+  const std::vector<dgtex::PixelHit<float>> hits = pixel_hits(px);
   std::vector<Vec2<float>> uv;
-  for (const ScreenHit& p : px) {
-    hits.push_back({p.ij, Vec2<float>(p.u, p.v)});
-    uv.push_back(Vec2<float>(p.u, p.v));
-  }
+  for (const auto& h : hits)
+    uv.push_back(h.uv);
   std::vector<PixelFootprint<float>> out(hits.size());
   std::vector<Neighborhood<float>> nbs(hits.size());
   const CameraRays<float> rays = camera_rays(cam);
@@ -159,9 +163,7 @@ void BM_PixelFootprintTorusOne(benchmark::State& state) {
 template <class Surface>
 void batched_fused(benchmark::State& state, const Surface& surface,
                    const std::vector<ScreenHit>& px, const Camera<float>& cam) {
-  std::vector<dgtex::PixelHit<float>> hits;
-  for (const ScreenHit& p : px)
-    hits.push_back({p.ij, Vec2<float>(p.u, p.v)});
+  const std::vector<dgtex::PixelHit<float>> hits = pixel_hits(px);
   std::vector<PixelFootprint<float>> out(hits.size());
   std::vector<Neighborhood<float>> nbs(hits.size());
   const CameraRays<float> rays = camera_rays(cam);

@@ -436,8 +436,9 @@ inline float floor_small(float x) {
   return t > x ? t - 1 : t;
 }
 
-/// A lane's norm of J = [[a, b], [c, d]] in texels, the same closed forms as norm() (float
-/// squares: the lane has |entries| < 10¹⁸).
+/// A lane's norm of J = [[a, b], [c, d]] in texels, the same closed forms as norm() — σ₁
+/// through the shared detail::singular_values_2x2 — with float squares: the lane has
+/// |entries| < 10¹⁸.
 template <Norm Which>
 inline float lane_norm(float a, float b, float c, float d) {
   if constexpr (Which == Norm::l1)
@@ -445,19 +446,30 @@ inline float lane_norm(float a, float b, float c, float d) {
   if constexpr (Which == Norm::linf)
     return std::max(std::abs(a) + std::abs(c), std::abs(b) + std::abs(d));
   if constexpr (Which == Norm::heckbert) return std::sqrt(std::max(a * a + b * b, c * c + d * d));
-  if constexpr (Which == Norm::sigma1) {
-    const float e = (a + d) / 2, f = (a - d) / 2, g = (c + b) / 2, h = (c - b) / 2;
-    return std::sqrt(e * e + h * h) + std::sqrt(f * f + g * g);
-  }
+  if constexpr (Which == Norm::sigma1)
+    return detail::singular_values_2x2(a, b, c, d,
+                                       [](float x, float y) { return std::sqrt(x * x + y * y); })
+        .sigma1;
   if constexpr (Which == Norm::sqrt_area) return std::sqrt(std::abs(a * d - b * c));
   return 0;
 }
 
-template <Norm Which, int N>
-void lane_norms(const float (&a)[N], const float (&b)[N], const float (&c)[N], const float (&d)[N],
-                float (&out)[N]) {
-  for (int k = 0; k < N; ++k)
-    out[k] = lane_norm<Which>(a[k], b[k], c[k], d[k]);
+/// Calls f(std::integral_constant<Norm, N>{}) for the runtime norm `which`, so that lane loops
+/// see the norm as a compile-time constant (as with_channels does for channel counts).
+template <class F>
+[[gnu::always_inline]] inline decltype(auto) with_norm(Norm which, F&& f) {
+  switch (which) {
+    case Norm::l1:
+      return f(std::integral_constant<Norm, Norm::l1>{});
+    case Norm::linf:
+      return f(std::integral_constant<Norm, Norm::linf>{});
+    case Norm::heckbert:
+      return f(std::integral_constant<Norm, Norm::heckbert>{});
+    case Norm::sqrt_area:
+      return f(std::integral_constant<Norm, Norm::sqrt_area>{});
+    default:
+      return f(std::integral_constant<Norm, Norm::sigma1>{});
+  }
 }
 
 /// log2 of N positive values at once: Eigen's vectorised log2. Flattened, as sincos_block.
@@ -471,19 +483,9 @@ template <int N>
 /// (|entries| < 10¹⁸ texels), else norm() itself.
 float texel_norm(const Mat2<float>& jt, Norm which) {
   if (!(jt.cwiseAbs().maxCoeff() < 1e18f)) return norm(jt, which);
-  const float a = jt(0, 0), b = jt(0, 1), c = jt(1, 0), d = jt(1, 1);
-  switch (which) {
-    case Norm::l1:
-      return lane_norm<Norm::l1>(a, b, c, d);
-    case Norm::linf:
-      return lane_norm<Norm::linf>(a, b, c, d);
-    case Norm::heckbert:
-      return lane_norm<Norm::heckbert>(a, b, c, d);
-    case Norm::sqrt_area:
-      return lane_norm<Norm::sqrt_area>(a, b, c, d);
-    default:
-      return lane_norm<Norm::sigma1>(a, b, c, d);
-  }
+  return with_norm(which, [&](auto n) {
+    return lane_norm<decltype(n)::value>(jt(0, 0), jt(0, 1), jt(1, 0), jt(1, 1));
+  });
 }
 
 }  // namespace
@@ -610,23 +612,10 @@ void Texture::trilinear_block(const TextureLookup* in, int count, const FilterOp
       break;
   }
   float lod[N];
-  switch (o.norm) {
-    case Norm::l1:
-      lane_norms<Norm::l1>(a, b, c, d, lod);
-      break;
-    case Norm::linf:
-      lane_norms<Norm::linf>(a, b, c, d, lod);
-      break;
-    case Norm::heckbert:
-      lane_norms<Norm::heckbert>(a, b, c, d, lod);
-      break;
-    case Norm::sqrt_area:
-      lane_norms<Norm::sqrt_area>(a, b, c, d, lod);
-      break;
-    default:
-      lane_norms<Norm::sigma1>(a, b, c, d, lod);
-      break;
-  }
+  with_norm(o.norm, [&](auto n) {
+    for (int k = 0; k < N; ++k)
+      lod[k] = lane_norm<decltype(n)::value>(a[k], b[k], c[k], d[k]);
+  });
   for (int k = 0; k < N; ++k)
     lod[k] = std::max(lod[k], 1e-30f);
   log2_block(lod, lod);
