@@ -22,6 +22,11 @@ struct Fixture {
   Texture texture{scene.texture, Wrap::repeat};
   std::vector<bench::Lookup> coherent = scene.lookups();
   std::vector<bench::Lookup> random;
+  /// The random lookups split by EWA's LOD: > 0, the minified ones (the texture's own
+  /// filtering; 2.5 % of the scene's lookups, but ~1450 texels each), and 0, the magnified ones
+  /// (the bilinear reconstruction, blended with EWA at level 0 as the footprint grows).
+  std::vector<bench::Lookup> random_minified, random_magnified;
+  std::vector<bench::Lookup> coherent_minified;             ///< the minified ones in scanline order
   std::vector<TextureLookup> coherent_batch, random_batch;  ///< the same lookups, for sample(span)
   OIIO::TextureSystem* ts = nullptr;
   OIIO::TextureSystem::TextureHandle* handle = nullptr;
@@ -33,6 +38,12 @@ struct Fixture {
       coherent_batch.push_back({l.uv, l.j});
     for (const auto& l : random)
       random_batch.push_back({l.uv, l.j});
+    FilterOptions ewa;
+    ewa.filter = Filter::ewa;
+    for (const auto& l : random)
+      (texture.sample(l.uv, l.j, ewa).lod > 0 ? random_minified : random_magnified).push_back(l);
+    for (const auto& l : coherent)
+      if (texture.sample(l.uv, l.j, ewa).lod > 0) coherent_minified.push_back(l);
     const std::string tx =
         (std::filesystem::temp_directory_path() / "dgtex_bench_checker.exr").string();
     OIIO::ImageBuf buf(
@@ -60,9 +71,27 @@ FilterOptions options(Filter filter, float ewa_minor_texels = 1, float ewa_cutof
   return o;
 }
 
-void dgtex_lookups(benchmark::State& state, FilterOptions o, bool shuffled) {
+/// Which of the fixture's lookups a benchmark reads.
+enum class Order { coherent, random, coherent_minified, random_minified, random_magnified };
+
+const std::vector<bench::Lookup>& lookups(const Fixture& f, Order order) {
+  switch (order) {
+    case Order::coherent:
+      return f.coherent;
+    case Order::random:
+      return f.random;
+    case Order::coherent_minified:
+      return f.coherent_minified;
+    case Order::random_minified:
+      return f.random_minified;
+    default:
+      return f.random_magnified;
+  }
+}
+
+void dgtex_lookups(benchmark::State& state, FilterOptions o, Order order) {
   Fixture& f = fixture();
-  const auto& ls = shuffled ? f.random : f.coherent;
+  const auto& ls = lookups(f, order);
   std::size_t i = 0;
   for (auto _ : state) {
     const bench::Lookup& l = ls[i++ % ls.size()];
@@ -90,9 +119,9 @@ void dgtex_batched_lookups(benchmark::State& state, Filter filter, bool shuffled
   state.SetItemsProcessed(std::int64_t(state.iterations() * chunk));
 }
 
-void oiio_lookups(benchmark::State& state, OIIO::TextureOpt::MipMode mip, bool shuffled) {
+void oiio_lookups(benchmark::State& state, OIIO::TextureOpt::MipMode mip, Order order) {
   Fixture& f = fixture();
-  const auto& ls = shuffled ? f.random : f.coherent;
+  const auto& ls = lookups(f, order);
   OIIO::TextureSystem::Perthread* thread = f.ts->get_perthread_info();
   OIIO::TextureOpt opt;
   opt.mipmode = mip;
@@ -145,23 +174,40 @@ void oiio_batched_lookups(benchmark::State& state, OIIO::Tex::MipMode mip, bool 
 
 }  // namespace
 
-BENCHMARK_CAPTURE(dgtex_lookups, bilinear_coherent, options(Filter::bilinear), false);
-BENCHMARK_CAPTURE(dgtex_lookups, trilinear_coherent, options(Filter::trilinear), false);
-BENCHMARK_CAPTURE(dgtex_lookups, trilinear_random, options(Filter::trilinear), true);
+BENCHMARK_CAPTURE(dgtex_lookups, bilinear_coherent, options(Filter::bilinear), Order::coherent);
+BENCHMARK_CAPTURE(dgtex_lookups, trilinear_coherent, options(Filter::trilinear), Order::coherent);
+BENCHMARK_CAPTURE(dgtex_lookups, trilinear_random, options(Filter::trilinear), Order::random);
 BENCHMARK_CAPTURE(dgtex_batched_lookups, trilinear_coherent, Filter::trilinear, false);
 BENCHMARK_CAPTURE(dgtex_batched_lookups, trilinear_random, Filter::trilinear, true);
-BENCHMARK_CAPTURE(dgtex_lookups, anisotropic_coherent, options(Filter::anisotropic), false);
-BENCHMARK_CAPTURE(dgtex_lookups, anisotropic_random, options(Filter::anisotropic), true);
-BENCHMARK_CAPTURE(dgtex_lookups, sat_coherent, options(Filter::sat), false);
-BENCHMARK_CAPTURE(dgtex_lookups, sat_random, options(Filter::sat), true);
-BENCHMARK_CAPTURE(dgtex_lookups, ewa_coherent, options(Filter::ewa), false);
-BENCHMARK_CAPTURE(dgtex_lookups, ewa_random, options(Filter::ewa), true);
-BENCHMARK_CAPTURE(dgtex_lookups, ewa_half_texel_coherent, options(Filter::ewa, 0.5f), false);
-BENCHMARK_CAPTURE(dgtex_lookups, ewa_half_texel_random, options(Filter::ewa, 0.5f), true);
-BENCHMARK_CAPTURE(dgtex_lookups, ewa_cut2_random, options(Filter::ewa, 1, 2), true);
-BENCHMARK_CAPTURE(oiio_lookups, trilinear_coherent, OIIO::TextureOpt::MipModeTrilinear, false);
-BENCHMARK_CAPTURE(oiio_lookups, trilinear_random, OIIO::TextureOpt::MipModeTrilinear, true);
-BENCHMARK_CAPTURE(oiio_lookups, aniso_coherent, OIIO::TextureOpt::MipModeAniso, false);
-BENCHMARK_CAPTURE(oiio_lookups, aniso_random, OIIO::TextureOpt::MipModeAniso, true);
+BENCHMARK_CAPTURE(dgtex_lookups, anisotropic_coherent, options(Filter::anisotropic),
+                  Order::coherent);
+BENCHMARK_CAPTURE(dgtex_lookups, anisotropic_random, options(Filter::anisotropic), Order::random);
+BENCHMARK_CAPTURE(dgtex_lookups, sat_coherent, options(Filter::sat), Order::coherent);
+BENCHMARK_CAPTURE(dgtex_lookups, sat_random, options(Filter::sat), Order::random);
+BENCHMARK_CAPTURE(dgtex_lookups, ewa_coherent, options(Filter::ewa), Order::coherent);
+BENCHMARK_CAPTURE(dgtex_lookups, ewa_random, options(Filter::ewa), Order::random);
+BENCHMARK_CAPTURE(dgtex_lookups, ewa_half_texel_coherent, options(Filter::ewa, 0.5f),
+                  Order::coherent);
+BENCHMARK_CAPTURE(dgtex_lookups, ewa_half_texel_random, options(Filter::ewa, 0.5f), Order::random);
+BENCHMARK_CAPTURE(dgtex_lookups, ewa_cut2_random, options(Filter::ewa, 1, 2), Order::random);
+BENCHMARK_CAPTURE(dgtex_lookups, ewa_coherent_minified, options(Filter::ewa),
+                  Order::coherent_minified);
+BENCHMARK_CAPTURE(dgtex_lookups, ewa_random_minified, options(Filter::ewa), Order::random_minified);
+BENCHMARK_CAPTURE(dgtex_lookups, ewa_half_texel_random_minified, options(Filter::ewa, 0.5f),
+                  Order::random_minified);
+BENCHMARK_CAPTURE(dgtex_lookups, ewa_random_magnified, options(Filter::ewa),
+                  Order::random_magnified);
+BENCHMARK_CAPTURE(oiio_lookups, trilinear_coherent, OIIO::TextureOpt::MipModeTrilinear,
+                  Order::coherent);
+BENCHMARK_CAPTURE(oiio_lookups, trilinear_random, OIIO::TextureOpt::MipModeTrilinear,
+                  Order::random);
+BENCHMARK_CAPTURE(oiio_lookups, aniso_coherent, OIIO::TextureOpt::MipModeAniso, Order::coherent);
+BENCHMARK_CAPTURE(oiio_lookups, aniso_random, OIIO::TextureOpt::MipModeAniso, Order::random);
+BENCHMARK_CAPTURE(oiio_lookups, aniso_coherent_minified, OIIO::TextureOpt::MipModeAniso,
+                  Order::coherent_minified);
+BENCHMARK_CAPTURE(oiio_lookups, aniso_random_minified, OIIO::TextureOpt::MipModeAniso,
+                  Order::random_minified);
+BENCHMARK_CAPTURE(oiio_lookups, aniso_random_magnified, OIIO::TextureOpt::MipModeAniso,
+                  Order::random_magnified);
 BENCHMARK_CAPTURE(oiio_batched_lookups, trilinear_coherent, OIIO::Tex::MipMode::Trilinear, false);
 BENCHMARK_CAPTURE(oiio_batched_lookups, trilinear_random, OIIO::Tex::MipMode::Trilinear, true);

@@ -293,8 +293,11 @@ Eigen::Array4f Texture::ewa(float u, float v, const Mat2<float>& jt, const Filte
   // bands along edges where the LOD crosses an integer.
   const int l0 = int(std::floor(lod));
   const int l1 = std::min(l0 + 1, levels() - 1);
+  // (Not when the LOD is a whole number — at 0 for every footprint whose minor axis is under
+  // ewa_minor_texels — where the coarser level would weigh 0.)
   const Eigen::Array4f a0 = ewa_level(l0, u, v, cov, o.ewa_cutoff);
-  return l1 == l0 ? a0 : lerp(a0, ewa_level(l1, u, v, cov, o.ewa_cutoff), lod - float(l0));
+  const float t = lod - float(l0);
+  return l1 == l0 || t == 0 ? a0 : lerp(a0, ewa_level(l1, u, v, cov, o.ewa_cutoff), t);
 }
 
 namespace {
