@@ -363,8 +363,10 @@ float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc
       if constexpr (Inside) {
         const float* t = &im.texels[(std::size_t(y) * im.width + std::size_t(r.x0)) * C];
         const std::size_t floats = std::size_t(r.x1 - r.x0 + 1) * C;
-        for (std::size_t k = 0; k < floats; k += 64 / sizeof(float))
-          __builtin_prefetch(t + k);
+        // Its first, middle and last lines, unconditionally (a loop over the lines costs a
+        // mispredicted exit a row; the hardware prefetcher follows a longer row).
+        __builtin_prefetch(t);
+        __builtin_prefetch(t + floats / 2);
         __builtin_prefetch(t + floats - 1);
       }
     }
