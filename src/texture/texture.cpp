@@ -330,7 +330,6 @@ template <int C, bool Inside>
 float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc)[4]) {
   const Image& im = tex.level(l);
   float total = 0;
-  const double inv_2a = 1 / (2 * e.a);
   const float ddq = float(2 * e.a);
   // Rows in chunks: first every row's extent, with a prefetch of its texels, then the sums —
   // so that the rows' cache misses overlap instead of each row waiting for its own.
@@ -340,28 +339,44 @@ float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc
   };
   constexpr int kChunk = 16;
   Row rows[kChunk];
+  // The extents in float, for sixteen rows at once, straight-line so that it vectorises (a
+  // scalar row set-up cost as much as its ~7 texels): offsets from the texel the centre is in,
+  // (cxi, cyi), so that they are small and exact, and the centre's fraction (fx, fy) in [0, 1).
+  const int cxi = int(std::floor(e.cx)), cyi = int(std::floor(e.cy));
+  const float fx = float(e.cx - cxi), fy = float(e.cy - cyi);
+  // This row's extent of the ellipse: a dx² + b dy dx + (c dy² − cut²) < 0, i.e.
+  // dx = −b dy/2a ± √((b² − 4ac) dy² + 4a cut²)/2a.
+  const float k1 = float(e.b * e.b - 4 * e.a * e.c), k2 = float(4 * e.a * e.cut2);
+  const float inv_2a = float(1 / (2 * e.a)), slope = float(-e.b / (2 * e.a));
+  const int rx0 = e.xb0 - cxi, rx1 = e.xb1 - cxi;  // the bounding box, relative
   for (int first = e.y0; first <= e.y1; first += kChunk) {
+    int x0s[kChunk], x1s[kChunk];
+    for (int k = 0; k < kChunk; ++k) {
+      const float dy = float(first + k - cyi) + 0.5f - fy, disc = k1 * dy * dy + k2;
+      const float half = std::sqrt(std::max(disc, 0.0f)) * inv_2a, mid = slope * dy + fx - 0.5f;
+      // Texels xr with xr + ½ − fx within the roots, in the box (±1, so that the conversions
+      // stay in int range).
+      const float lo = std::clamp(mid - half, float(rx0 - 1), float(rx1 + 1));
+      const float hi = std::clamp(mid + half, float(rx0 - 1), float(rx1 + 1));
+      const int tl = int(lo), th = int(hi);
+      const int x0 = std::max(rx0, tl + (float(tl) < lo ? 1 : 0));  // ⌈lo⌉
+      const int x1 = std::min(rx1, th - (float(th) > hi ? 1 : 0));  // ⌊hi⌋
+      x0s[k] = x0;
+      x1s[k] = disc > 0 ? x1 : x0 - 1;
+    }
     int n = 0;
-    for (int y = first; y <= std::min(e.y1, first + kChunk - 1); ++y) {
-      const double dy = y + 0.5 - e.cy;
-      // This row's extent of the ellipse: a dx² + b dy dx + (c dy² − cut²) < 0.
-      const double disc = e.b * e.b * dy * dy - 4 * e.a * (e.c * dy * dy - e.cut2);
-      if (disc <= 0) continue;
-      const double mid = -e.b * dy * inv_2a, half = std::sqrt(disc) * inv_2a;
-      Row& r = rows[n];
-      r.y = y;
-      r.x0 = std::max(e.xb0, int(std::ceil(e.cx + mid - half - 0.5)));
-      r.x1 = std::min(e.xb1, int(std::floor(e.cx + mid + half - 0.5)));
-      if (r.x1 < r.x0) continue;
-      // q along the row by forward differences: q(dx + 1) = q(dx) + (2a dx + a + b dy); in
-      // float, whose rounding over a row (≤ a few hundred steps) is far below the table's
-      // step. The extent is only a bound: each texel is still tested against the cutoff.
-      const double dx = r.x0 + 0.5 - e.cx;
-      r.q = float(e.a * dx * dx + e.b * dx * dy + e.c * dy * dy);
-      r.dq = float(2 * e.a * dx + e.a + e.b * dy);
-      ++n;
+    for (int k = 0; k < std::min(kChunk, e.y1 - first + 1); ++k) {
+      if (x1s[k] < x0s[k]) continue;
+      // q at the row's first texel and its first difference along the row, in double: its
+      // terms grow with the ellipse and cancel (a thin, tilted one), and along the row it
+      // advances in float, whose rounding over a row is far below the table's step. The
+      // extent is only a bound: each texel is still tested against the cutoff.
+      Row& r = rows[n++];
+      const double dy = first + k + 0.5 - e.cy, dx = x0s[k] + cxi + 0.5 - e.cx;
+      r = {first + k, x0s[k] + cxi, x1s[k] + cxi, float((e.a * dx + e.b * dy) * dx + e.c * dy * dy),
+           float(2 * e.a * dx + e.a + e.b * dy)};
       if constexpr (Inside) {
-        const float* t = &im.texels[(std::size_t(y) * im.width + std::size_t(r.x0)) * C];
+        const float* t = &im.texels[(std::size_t(r.y) * im.width + std::size_t(r.x0)) * C];
         const std::size_t floats = std::size_t(r.x1 - r.x0 + 1) * C;
         // Its first, middle and last lines, unconditionally (a loop over the lines costs a
         // mispredicted exit a row; the hardware prefetcher follows a longer row).
@@ -378,8 +393,9 @@ float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc
       const int yi = Inside ? r.y : wrap_index(r.y, im.height, tex.wrap());
       const float* row = yi >= 0 ? &im.texels[std::size_t(yi) * im.width * C] : nullptr;
       for (int x = r.x0; x <= r.x1; ++x, q += dq, dq += ddq) {
-        if (q >= e.cut2 || q < 0) continue;
-        const float w = kGaussian.w[int(q * GaussianTable::kScale)];
+        if (!(q < e.cut2)) continue;
+        // (q < 0 is rounding at the centre: the table's first entry, not a texel dropped.)
+        const float w = kGaussian.w[int(std::max(q, 0.0f) * GaussianTable::kScale)];
         total += w;
         const int xi = Inside ? x : wrap_index(x, im.width, tex.wrap());
         if constexpr (!Inside)

@@ -244,6 +244,70 @@ TEST(Texture, EwaConvergesToTheExactGaussianAverage) {
     }
 }
 
+TEST(Texture, EwaAtLevelZeroIsTheTruncatedGaussianSum) {
+  // Footprints whose minor σ is under a texel (so EWA reads level 0 alone) and whose major σ is
+  // past the magnification blend: thin, tilted ones, up to the anisotropy bound (16, where it
+  // does not clamp), anywhere in the texture — across its edges too, under every wrap mode —
+  // for 1–4 channels and a non-power-of-two size. The reference sums exp(−q/2) over the
+  // truncated Gaussian (covariance σ² JᵀJ plus the bilinear tent's 1/6 texel², cut at 3σ)
+  // texel by texel, through texel(), which applies the wrap mode. EWA's weights come from
+  // Heckbert's 512-step table (±0.44 % a weight), hence the tolerance (measured ≤ 7.3e-4); every
+  // row cut short by one texel costs 0.036–0.47 here.
+  auto g = test::rng(507);
+  const int w = 61, h = 47;
+  const double sigma = FilterOptions{}.ewa_sigma;
+  for (const Wrap wrap : {Wrap::repeat, Wrap::clamp, Wrap::mirror, Wrap::black})
+    for (int c = 1; c <= 4; ++c) {
+      SCOPED_TRACE(testing::Message() << "wrap " << int(wrap) << " channels " << c);
+      const Texture t(filled(w, h, c, [&](int, int, int) { return test::uniform(g, 0, 1); }), wrap);
+      double worst = 0;
+      for (int k = 0; k < 60; ++k) {
+        const double major = test::uniform(g, 0.6, 12), minor = major / test::uniform(g, 1, 15);
+        if (minor >= 0.95) continue;  // level 0 only
+        const double a = test::uniform(g, 0, std::numbers::pi);
+        Mat2<double> jt;  // rows: the pixel's i and j steps in texels
+        jt << major / sigma * std::cos(a), major / sigma * std::sin(a),
+            -minor / sigma * std::sin(a), minor / sigma * std::cos(a);
+        float u = float(test::uniform(g, -0.1, 1.1)), v = float(test::uniform(g, -0.1, 1.1));
+        if (k % 2) {  // on a texel's centre, where q = 0 up to rounding, of either sign
+          // (until this test, EWA dropped the texel when the rounding was below 0: errors to 0.1)
+          u = (std::floor(u * w) + 0.5f) / float(w);
+          v = 1 - (std::floor((1 - v) * h) + 0.5f) / float(h);
+        }
+        const TextureSample s = t.sample(Vec2<float>(u, v),
+                                         jacobian(float(jt(0, 0) / w), float(-jt(0, 1) / h),
+                                                  float(jt(1, 0) / w), float(-jt(1, 1) / h)),
+                                         FilterOptions{});
+        ASSERT_EQ(s.status, Status::ok);
+        ASSERT_EQ(s.lod, 0.0f);
+        const Mat2<double> cov =
+            sigma * sigma * (jt.transpose() * jt) + (1.0 / 6) * Mat2<double>::Identity();
+        const Mat2<double> inv = cov.inverse();
+        // (u, v) as sample() reduces it: into one period, or to the texture's neighbourhood.
+        const auto reduced = [&](double x) {
+          return wrap == Wrap::repeat   ? x - std::floor(x)
+                 : wrap == Wrap::mirror ? x - 2 * std::floor(x / 2)
+                                        : std::clamp(x, -2.0, 3.0);
+        };
+        const double cx = reduced(u) * w, cy = (1 - reduced(v)) * h;
+        const int r = int(3 * std::sqrt(cov.diagonal().maxCoeff())) + 2;
+        Eigen::Array4d acc = Eigen::Array4d::Zero();
+        double total = 0;
+        for (int y = int(std::floor(cy)) - r; y <= int(std::floor(cy)) + r; ++y)
+          for (int x = int(std::floor(cx)) - r; x <= int(std::floor(cx)) + r; ++x) {
+            const Vec2<double> d(x + 0.5 - cx, y + 0.5 - cy);
+            const double q = (d * inv * d.transpose())(0);
+            if (q >= 9) continue;
+            acc += std::exp(-0.5 * q) * t.texel(0, x, y).cast<double>();
+            total += std::exp(-0.5 * q);
+          }
+        for (int ch = 0; ch < c; ++ch)
+          worst = std::max(worst, std::abs(s.value(ch) - acc(ch) / total));
+      }
+      EXPECT_LT(worst, 0.002);
+    }
+}
+
 TEST(Texture, BadInputHasDocumentedOutcomes) {
   const Texture t(filled(64, 64, 1, [](int x, int, int) { return x % 2; }));
   const float nan = std::numeric_limits<float>::quiet_NaN();
