@@ -263,6 +263,12 @@ Eigen::Array4f Texture::ewa(float u, float v, const Mat2<float>& jt, const Filte
   const Mat2<double> jd = jt.cast<double>();
   const double sigma = o.ewa_sigma;
   const Mat2<double> c0 = sigma * sigma * (jd.transpose() * jd);
+  // Most magnified lookups end here, before the eigen-decomposition: the major variance is at
+  // most the trace, and a major σ ≤ ¼ texel is the bilinear reconstruction (as below).
+  if (c0.trace() <= 0.0625) {
+    lod = 0;
+    return bilinear(0, u, v);
+  }
   const SymmetricEigen2<double> e = symmetric_eigen2(c0(0, 0), (c0(0, 1) + c0(1, 0)) / 2, c0(1, 1));
   const double aniso2 = double(o.max_anisotropy) * o.max_anisotropy;
   const double lambda2 = std::max(e.lambda2, e.lambda1 / aniso2);  // blur rather than alias

@@ -308,6 +308,42 @@ TEST(Texture, EwaAtLevelZeroIsTheTruncatedGaussianSum) {
     }
 }
 
+TEST(Texture, EwaMagnificationIsBilinearThenBlendsIn) {
+  // A footprint whose major σ is at most ¼ texel is the bilinear reconstruction itself, exactly
+  // (σ² JᵀJ's trace bounds the major variance, so most such lookups never reach the
+  // eigen-decomposition); from ¼ to ½ texel EWA blends in, continuously.
+  auto g = test::rng(511);
+  const int n = 64;
+  const Texture t(filled(n, n, 3, [&](int, int, int) { return test::uniform(g, 0, 1); }));
+  const double sigma = FilterOptions{}.ewa_sigma;
+  FilterOptions bilinear;
+  bilinear.filter = Filter::bilinear;
+  for (int k = 0; k < 200; ++k) {
+    const float u = float(test::uniform(g, 0, 1)), v = float(test::uniform(g, 0, 1));
+    const double a = test::uniform(g, 0, std::numbers::pi), ratio = test::uniform(g, 0, 1);
+    const auto at = [&](double major) {  // major σ in texels; the minor, a fraction of it
+      const double s = major / sigma, m = ratio * s;
+      return t.sample(Vec2<float>(u, v),
+                      jacobian(float(s * std::cos(a) / n), float(-s * std::sin(a) / n),
+                               float(-m * std::sin(a) / n), float(-m * std::cos(a) / n)),
+                      FilterOptions{});
+    };
+    const TextureSample b = t.sample(Vec2<float>(u, v), jacobian(0, 0, 0, 0), bilinear);
+    for (const double major : {0.0, 0.1, 0.2, 0.2499}) {
+      const TextureSample s = at(major);
+      EXPECT_EQ(s.lod, 0.0f);
+      for (int c = 0; c < 3; ++c)
+        EXPECT_EQ(s.value(c), b.value(c)) << "major σ " << major;
+    }
+    const TextureSample just_past = at(0.2501), past = at(0.3), blended = at(0.45);
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(just_past.value(c), b.value(c), 1e-3);
+      EXPECT_NE(past.value(c), b.value(c));
+      EXPECT_NE(blended.value(c), b.value(c));
+    }
+  }
+}
+
 TEST(Texture, BadInputHasDocumentedOutcomes) {
   const Texture t(filled(64, 64, 1, [](int x, int, int) { return x % 2; }));
   const float nan = std::numeric_limits<float>::quiet_NaN();
