@@ -252,8 +252,10 @@ Eigen::Array4f Texture::trilinear(float u, float v, float lod) const {
   Eigen::Array4f a, b;
   const Image &i0 = levels_[std::size_t(l0)], &i1 = levels_[std::size_t(l1)];
   if (!bilinear_inside(i0, bilinear_coords(i0, u, v), a)) a = bilinear(l0, u, v);
+  const float t = lod - float(l0);
+  if (!(t > 0)) return a;  // a whole-number LOD (0: magnified) reads one level
   if (!bilinear_inside(i1, bilinear_coords(i1, u, v), b)) b = bilinear(l1, u, v);
-  return lerp(a, b, lod - float(l0));
+  return lerp(a, b, t);
 }
 
 Eigen::Array4f Texture::ewa(float u, float v, const Mat2<float>& jt, const FilterOptions& o,
@@ -664,7 +666,9 @@ void Texture::trilinear_block(const TextureLookup* in, int count, const FilterOp
     const float l = std::clamp(lod[k], 0.0f, float(top));
     const int l0 = int(l);  // l ≥ 0
     frac[k] = l - float(l0);
-    for (int s = 0; s < 2; ++s) {
+    // A whole-number LOD (0: a magnified lookup, the common case up close) reads one level.
+    const int levels_read = frac[k] > 0 ? 2 : 1;
+    for (int s = 0; s < levels_read; ++s) {
       Level& e = at[k][s];
       e.l = s == 0 ? l0 : std::min(l0 + 1, top);
       e.image = &levels_[std::size_t(e.l)];
@@ -679,6 +683,7 @@ void Texture::trilinear_block(const TextureLookup* in, int count, const FilterOp
       __builtin_prefetch(e.row0), __builtin_prefetch(e.row0 + 2 * C - 1);
       __builtin_prefetch(row1), __builtin_prefetch(row1 + 2 * C - 1);
     }
+    if (levels_read == 1) at[k][1] = at[k][0];
   }
   for (int k = 0; k < count; ++k) {
     const Level(&e)[2] = at[k];
@@ -697,17 +702,21 @@ void Texture::trilinear_block(const TextureLookup* in, int count, const FilterOp
           continue;
         }
         const float t0 = bilinear_channel<C>(e[0].row0, r0, e[0].q.tx, e[0].q.ty, ch);
+        if (!(frac[k] > 0)) {
+          value[ch] = t0;
+          continue;
+        }
         const float t1 = bilinear_channel<C>(e[1].row0, r1, e[1].q.tx, e[1].q.ty, ch);
         value[ch] = t0 + frac[k] * (t1 - t0);
       }
     } else {  // near or beyond an edge of a level: through the wrap mode
       Eigen::Array4f t[2];
-      for (int s = 0; s < 2; ++s)
+      for (int s = 0; s < (frac[k] > 0 ? 2 : 1); ++s)
         t[s] = e[s].row0
                    ? bilinear_texels<C>(e[s].row0, e[s].row0 + std::size_t(e[s].image->width) * C,
                                         e[s].q.tx, e[s].q.ty)
                    : bilinear(e[s].l, u[k], v[k]);
-      out[k].value = lerp(t[0], t[1], frac[k]);
+      out[k].value = frac[k] > 0 ? lerp(t[0], t[1], frac[k]) : t[0];
     }
     if (fast[k] > 0) out[k].lod = lod[k], out[k].status = Status::ok;
   }
