@@ -142,8 +142,8 @@ void lanes(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, const S (&
     const S dd = dx * dx + dy * dy + dz * dz;
     // 0 exactly when all finite (JᵀJ can overflow where J does not: the axes are in it too)
     const S z = (ui + vi + uj + vj + s1 + ell[1][k] + eig.v0 + eig.v1) * S(0);
-    ok[k] = (ws > S(0)) & (nn > kEps * g00 * g11) & (dn * dn > kEps * kEps * dd * nn) &
-                    (s1 > kTiny) & (z == S(0))
+    ok[k] = ((ws > S(0)) & (nn > kEps * g00 * g11) & (dn * dn > kEps * kEps * dd * nn) &
+             (s1 > kTiny) & (z == S(0)))
                 ? S(1)
                 : S(0);
   }

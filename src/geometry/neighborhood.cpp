@@ -120,7 +120,7 @@ void kernel(const In& in, const S (&u)[N], const S (&v)[N], int count, Neighborh
                  (dir1[0][k] + dir1[1][k] + dir1[2][k]) * S(0));
     // Degenerate when |x_u × x_v| is rounding noise against the longer tangent: this catches
     // poles (one tangent → 0) as well as collapsed or parallel tangents.
-    ok[k] = (cross_len > S(16) * kEps * scale) & (scale < kInf) & (z == S(0)) ? S(1) : S(0);
+    ok[k] = ((cross_len > S(16) * kEps * scale) & (scale < kInf) & (z == S(0))) ? S(1) : S(0);
   }
   for (int k = 0; k < count; ++k) {
     Neighborhood<S>& nb = out[k];

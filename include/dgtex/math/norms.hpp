@@ -100,7 +100,7 @@ template <class S, class Hypot>
   const S q = hyp(e, h), r = hyp(f, g);
   const S s1 = q + r, s2 = std::abs(q - r);
   // σ₂ from |det|/σ₁ when the ellipse is thin: avoids the cancellation in |q − r|.
-  return {s1, (s1 > S(0)) & (s2 < S(1e-2) * s1) ? std::abs(a * d - b * c) / s1 : s2};
+  return {s1, ((s1 > S(0)) & (s2 < S(1e-2) * s1)) ? std::abs(a * d - b * c) / s1 : s2};
 }
 }  // namespace detail
 
