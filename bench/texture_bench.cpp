@@ -190,6 +190,10 @@ BENCHMARK_CAPTURE(dgtex_lookups, ewa_half_texel_coherent, options(Filter::ewa, 0
                   Order::coherent);
 BENCHMARK_CAPTURE(dgtex_lookups, ewa_half_texel_random, options(Filter::ewa, 0.5f), Order::random);
 BENCHMARK_CAPTURE(dgtex_lookups, ewa_cut2_random, options(Filter::ewa, 1, 2), Order::random);
+BENCHMARK_CAPTURE(dgtex_lookups, ewa_cut2_half_texel_coherent, options(Filter::ewa, 0.5f, 2),
+                  Order::coherent);
+BENCHMARK_CAPTURE(dgtex_lookups, ewa_cut2_half_texel_random, options(Filter::ewa, 0.5f, 2),
+                  Order::random);
 BENCHMARK_CAPTURE(dgtex_lookups, ewa_coherent_minified, options(Filter::ewa),
                   Order::coherent_minified);
 BENCHMARK_CAPTURE(dgtex_lookups, ewa_random_minified, options(Filter::ewa), Order::random_minified);

@@ -158,6 +158,11 @@ int main(int argc, char** argv) {
     add("dgtex EWA", Filter::ewa);
     add("dgtex EWA, minor σ ½ texel", Filter::ewa);
     configs.back().options.ewa_minor_texels = 0.5f;
+    add("dgtex EWA, 2σ cutoff", Filter::ewa);
+    configs.back().options.ewa_cutoff = 2;
+    add("dgtex EWA, 2σ cutoff, minor σ ½ texel", Filter::ewa);  // the speed knobs together
+    configs.back().options.ewa_cutoff = 2;
+    configs.back().options.ewa_minor_texels = 0.5f;
 
     for (const Config& c : configs) {
       Pixels img(truth.size(), Eigen::Array3f::Zero());
@@ -166,7 +171,8 @@ int main(int argc, char** argv) {
       const Score s = score(img, truth, lookups, far), sg = score(img, gauss, lookups, far);
       std::printf("| %s | %s | %.2f | %.2f | %.2f | %.2f |\n", name.c_str(), c.label.c_str(),
                   s.psnr_all, s.psnr_far, sg.psnr_all, sg.psnr_far);
-      if (c.options.filter == Filter::ewa || c.options.filter == Filter::bilinear)
+      // The error images of the defaults only (the EWA variants wrote over EWA's before).
+      if (c.label == "dgtex EWA" || c.label == "dgtex bilinear")
         save_error(img, truth, scene,
                    dir + "/" + name + "-error-" +
                        (c.options.filter == Filter::ewa ? "ewa" : "bilinear") + ".png");
