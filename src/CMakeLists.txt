@@ -23,6 +23,7 @@ add_library(dgtex
   wavefront/specular_footprint.cpp
   wavefront/wavefront_tracing.cpp
   math/projective_map.cpp
+  math/simd_level.cpp
   math/status.cpp
 )
 add_library(dgtex::dgtex ALIAS dgtex)

@@ -11,7 +11,12 @@ endfunction()
 
 dgtex_test(math_test
   math/norms_test.cpp
-  math/small_matrix_test.cpp)
+  math/small_matrix_test.cpp
+  math/simd_level_test.cpp)
+# The environment's say over the SIMD level (dgtex/math/simd_level.hpp), in a process of its own.
+add_test(NAME math_test_simd_baseline
+  COMMAND math_test --gtest_filter=SimdLevelTest.TheEnvironmentCanAskForTheBaseline)
+set_tests_properties(math_test_simd_baseline PROPERTIES ENVIRONMENT DGTEX_SIMD=baseline)
 dgtex_test(geometry_test
   geometry/parametric_surfaces_test.cpp
   geometry/autodiff_surface_test.cpp

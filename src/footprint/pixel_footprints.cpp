@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "../math/dispatch.hpp"
 #include "dgtex/camera/wavefront.hpp"
 #include "dgtex/math/finite.hpp"
 #include "dgtex/math/symmetric_eigen2.hpp"
@@ -73,7 +74,8 @@ namespace {
 /// reference makes (in front, tangents independent, not grazing, everything finite).
 template <bool Pinhole, class S, int N>
 void lanes(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, const S (&pi)[N],
-           const S (&pj)[N], S (&jac)[4][N], S (&ell)[4][N], S (&ok)[N]) {
+           const S (&pj)[N], S (&__restrict jac)[4][N], S (&__restrict ell)[4][N],
+           S (&__restrict ok)[N]) {
   constexpr S kEps = S(64) * std::numeric_limits<S>::epsilon();
   // σ₁ below which the squares in the ellipse may have underflowed: √(min normal)/ε.
   const S kTiny = std::sqrt(std::numeric_limits<S>::min()) / std::numeric_limits<S>::epsilon();
@@ -149,6 +151,24 @@ void lanes(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, const S (&
   }
 }
 
+/// lanes() again, compiled for AVX2 (dispatch.hpp): the same operations, eight floats or four
+/// doubles a register.
+template <bool Pinhole, class S, int N>
+DGTEX_AVX2_KERNEL void lanes_avx2(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d,
+                                  const S (&pi)[N], const S (&pj)[N], S (&__restrict jac)[4][N],
+                                  S (&__restrict ell)[4][N], S (&__restrict ok)[N]) {
+  lanes<Pinhole>(rays, d, pi, pj, jac, ell, ok);
+}
+
+template <bool Pinhole, class S, int N>
+void dispatch_lanes(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, const S (&pi)[N],
+                    const S (&pj)[N], S (&jac)[4][N], S (&ell)[4][N], S (&ok)[N]) {
+  if constexpr (N > 1) {
+    if (detail::use_avx2()) return lanes_avx2<Pinhole>(rays, d, pi, pj, jac, ell, ok);
+  }
+  lanes<Pinhole>(rays, d, pi, pj, jac, ell, ok);
+}
+
 /// The lanes for the camera's ray family, then each of the first `count` pixels: its fast
 /// result where lane k vouches for it, else the reference's.
 template <class S, int N>
@@ -157,9 +177,9 @@ void footprints(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, const
   count = std::clamp(count, 0, N);
   S jac[4][N], ell[4][N], ok[N] = {};
   if (rays.ray_case == RayCase::perspective)
-    lanes<true>(rays, d, i, j, jac, ell, ok);
+    dispatch_lanes<true>(rays, d, i, j, jac, ell, ok);
   else if (rays.ray_case == RayCase::parallel)
-    lanes<false>(rays, d, i, j, jac, ell, ok);
+    dispatch_lanes<false>(rays, d, i, j, jac, ell, ok);
   for (int k = 0; k < count; ++k) {
     PixelFootprint<S>& p = out[k];
     if (!(ok[k] == S(1))) {  // the rare path: the reference decides, and says why

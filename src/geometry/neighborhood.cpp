@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "../math/dispatch.hpp"
 #include "curvature_analysis.hpp"
 #include "dgtex/math/small_matrix.hpp"
 
@@ -56,29 +57,22 @@ struct PointInput {
   const SurfaceDerivatives<S>& get(int) const { return d; }
 };
 
-/// The kernel (§1.2–1.8), for N points in lockstep. The first loop is straight-line
-/// arithmetic over lanes — no calls, no branches, only selects — so that the compiler turns
-/// it into SIMD across the N points (N = 1 is the one-point call); the second writes the
-/// results out. Nothing is checked up front: a non-finite or degenerate input reaches
-/// |x_u × x_v| or D, fails the lane's check, and only then does the slow path find out why.
-/// The independent square roots and reciprocals are issued together (1/det G next to √det G,
-/// not 1/√det G) because one point's chain is latency-bound.
-template <int N, class S, class In>
-void kernel(const In& in, const S (&u)[N], const S (&v)[N], int count, Neighborhood<S>* out) {
-  constexpr S kEps = std::numeric_limits<S>::epsilon(), kInf = std::numeric_limits<S>::infinity();
-  // The inputs that are copied as they are go out first: they do not wait for the chain, and
-  // storing them early overlaps the stores with it (one point's kernel is latency-bound).
-  for (int k = 0; k < count; ++k) {
-    Neighborhood<S>& nb = out[k];
-    nb.position = Vec3<S>(in.position(0, k), in.position(1, k), in.position(2, k));
-    nb.uv = Vec2<S>(u[k], v[k]);
-    nb.tangents << in.dpdu(0, k), in.dpdu(1, k), in.dpdu(2, k), in.dpdv(0, k), in.dpdv(1, k),
-        in.dpdv(2, k);                                                           // §1.4
-    nb.hessian[0] = Vec3<S>(in.d2pdu2(0, k), in.d2pdu2(1, k), in.d2pdu2(2, k));  // §1.5
-    nb.hessian[1] = Vec3<S>(in.d2pdudv(0, k), in.d2pdudv(1, k), in.d2pdudv(2, k));
-    nb.hessian[2] = Vec3<S>(in.d2pdv2(0, k), in.d2pdv2(1, k), in.d2pdv2(2, k));
-  }
+/// The kernel's results per lane, before they are written out.
+template <class S, int N>
+struct Lanes {
   S n[3][N], g[3][N], dd[3][N], kg[N], hm[N], k1[N], k2[N], dir1[3][N], dir2[3][N], ok[N];
+};
+
+/// The kernel's arithmetic (§1.2–1.8), for N points in lockstep: straight-line arithmetic over
+/// lanes — no calls, no branches, only selects — so that the compiler turns it into SIMD across
+/// the N points (N = 1 is the one-point call). Nothing is checked up front: a non-finite or
+/// degenerate input reaches |x_u × x_v| or D and fails the lane's check. The independent square
+/// roots and reciprocals are issued together (1/det G next to √det G, not 1/√det G) because one
+/// point's chain is latency-bound.
+template <int N, class S, class In>
+void lanes(const In& in, const S (&u)[N], const S (&v)[N], Lanes<S, N>& __restrict r) {
+  constexpr S kEps = std::numeric_limits<S>::epsilon(), kInf = std::numeric_limits<S>::infinity();
+  auto& [n, g, dd, kg, hm, k1, k2, dir1, dir2, ok] = r;
   for (int k = 0; k < N; ++k) {
     const S xu0 = in.dpdu(0, k), xu1 = in.dpdu(1, k), xu2 = in.dpdu(2, k);
     const S xv0 = in.dpdv(0, k), xv1 = in.dpdv(1, k), xv2 = in.dpdv(2, k);
@@ -122,6 +116,42 @@ void kernel(const In& in, const S (&u)[N], const S (&v)[N], int count, Neighborh
     // poles (one tangent → 0) as well as collapsed or parallel tangents.
     ok[k] = ((cross_len > S(16) * kEps * scale) & (scale < kInf) & (z == S(0))) ? S(1) : S(0);
   }
+}
+
+/// lanes() again, compiled for AVX2 (dispatch.hpp): the same operations, eight floats or four
+/// doubles a register.
+template <int N, class S, class In>
+DGTEX_AVX2_KERNEL void lanes_avx2(const In& in, const S (&u)[N], const S (&v)[N],
+                                  Lanes<S, N>& __restrict r) {
+  lanes<N>(in, u, v, r);
+}
+
+/// The kernel (§1.2–1.8), for N points in lockstep: the inputs copied out, lanes(), then the
+/// results written out; a lane that failed goes to the slow path, which finds out why.
+template <int N, class S, class In>
+void kernel(const In& in, const S (&u)[N], const S (&v)[N], int count, Neighborhood<S>* out) {
+  // The inputs that are copied as they are go out first: they do not wait for the chain, and
+  // storing them early overlaps the stores with it (one point's kernel is latency-bound).
+  for (int k = 0; k < count; ++k) {
+    Neighborhood<S>& nb = out[k];
+    nb.position = Vec3<S>(in.position(0, k), in.position(1, k), in.position(2, k));
+    nb.uv = Vec2<S>(u[k], v[k]);
+    nb.tangents << in.dpdu(0, k), in.dpdu(1, k), in.dpdu(2, k), in.dpdv(0, k), in.dpdv(1, k),
+        in.dpdv(2, k);                                                           // §1.4
+    nb.hessian[0] = Vec3<S>(in.d2pdu2(0, k), in.d2pdu2(1, k), in.d2pdu2(2, k));  // §1.5
+    nb.hessian[1] = Vec3<S>(in.d2pdudv(0, k), in.d2pdudv(1, k), in.d2pdudv(2, k));
+    nb.hessian[2] = Vec3<S>(in.d2pdv2(0, k), in.d2pdv2(1, k), in.d2pdv2(2, k));
+  }
+  Lanes<S, N> r;
+  if constexpr (N > 1) {
+    if (detail::use_avx2())
+      lanes_avx2<N>(in, u, v, r);
+    else
+      lanes<N>(in, u, v, r);
+  } else {
+    lanes<N>(in, u, v, r);
+  }
+  const auto& [n, g, dd, kg, hm, k1, k2, dir1, dir2, ok] = r;
   for (int k = 0; k < count; ++k) {
     Neighborhood<S>& nb = out[k];
     if (!(ok[k] == S(1))) {

@@ -14,6 +14,7 @@
 
 #include "dgtex/geometry/parametric_surfaces.hpp"
 #include "footprint/ray_cast.hpp"
+#include "support/simd_levels.hpp"
 
 namespace dgtex {
 namespace {
@@ -34,6 +35,36 @@ TYPED_TEST_SUITE(PixelFootprintsTest, test::Scalars);
 
 double relative(const Mat2<double>& a, const Mat2<double>& ref) {
   return (a - ref).norm() / ref.norm();
+}
+
+/// Every field of two pixel footprints, bit for bit.
+template <class S>
+bool same_footprint(const PixelFootprint<S>& a, const PixelFootprint<S>& b) {
+  return a.footprint.status == b.footprint.status &&
+         test::same_coefficients(a.footprint.duv_dij, b.footprint.duv_dij) &&
+         test::same_bits(a.ellipse.major_diameter, b.ellipse.major_diameter) &&
+         test::same_bits(a.ellipse.minor_diameter, b.ellipse.minor_diameter) &&
+         test::same_coefficients(a.ellipse.major_axis, b.ellipse.major_axis) &&
+         test::same_coefficients(a.ellipse.minor_axis, b.ellipse.minor_axis);
+}
+
+/// The batch under every SIMD level this CPU has (dgtex/math/simd_level.hpp), footprints and
+/// neighbourhoods: the AVX2 instance of the lanes must equal the baseline bit for bit.
+template <class S, class Surface>
+void expect_same_under_every_simd_level(const CameraRays<S>& rays, const Surface& surface,
+                                        const std::vector<PixelHit<S>>& hits) {
+  std::vector<std::vector<PixelFootprint<S>>> fp;
+  std::vector<std::vector<Neighborhood<S>>> nb;
+  test::for_each_simd_level([&](SimdLevel) {
+    fp.emplace_back(hits.size());
+    nb.emplace_back(hits.size());
+    pixel_footprints(rays, surface, hits, std::span(fp.back()), std::span(nb.back()));
+  });
+  for (std::size_t l = 1; l < fp.size(); ++l)
+    for (std::size_t k = 0; k < hits.size(); ++k) {
+      ASSERT_TRUE(same_footprint(fp[l][k], fp[0][k])) << "pixel " << k;
+      ASSERT_TRUE(test::same_neighborhood(nb[l][k], nb[0][k])) << "pixel " << k;
+    }
 }
 
 /// 60 cameras per kind, each looking at a random surface point; per camera 11 pixels — that
@@ -69,6 +100,7 @@ void expect_batch_matches(const SurfaceS& surface_s, const SurfaceD& surface, do
                 kind == CameraKind::perspective ? RayCase::perspective : RayCase::parallel);
       std::vector<PixelFootprint<S>> out(hits.size());
       pixel_footprints(rays, surface_s, hits, std::span(out));
+      expect_same_under_every_simd_level(rays, surface_s, hits);
       // With the neighbourhoods too: the same footprints, and neighborhoods() of the same (u, v)
       // (one derivative evaluation serves both, so both are equal exactly).
       {
@@ -190,6 +222,7 @@ TYPED_TEST(PixelFootprintsTest, BadPixelsGetTheReferenceStatusAndNoNaN) {
     hits.push_back(c.hit);
   std::vector<PixelFootprint<S>> out(hits.size());
   pixel_footprints(rays, cone, hits, std::span(out));
+  expect_same_under_every_simd_level(rays, cone, hits);
   for (std::size_t k = 0; k < cases.size(); ++k) {
     SCOPED_TRACE(testing::Message() << "case " << k);
     EXPECT_EQ(out[k].footprint.status, cases[k].expected) << to_string(out[k].footprint.status);

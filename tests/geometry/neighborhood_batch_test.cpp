@@ -15,6 +15,7 @@
 #include "dgtex/geometry/neighborhood.hpp"
 #include "geometry/all_surfaces.hpp"
 #include "support/finite_differences.hpp"
+#include "support/simd_levels.hpp"
 
 namespace dgtex {
 namespace {
@@ -173,6 +174,29 @@ TYPED_TEST(NeighborhoodBatchTest, TheBlockKernelEqualsTheOnePointKernel) {
       }
     }
   });
+}
+
+TYPED_TEST(NeighborhoodBatchTest, TheAvx2InstanceEqualsTheBaselineBitForBit) {
+  // neighborhoods() under every SIMD level this CPU has (dgtex/math/simd_level.hpp), on every
+  // surface, invalid points included: the same operations at another width, so the same bits.
+  using S = TypeParam;
+  int compared = 0;
+  test::for_each_surface<S>(
+      [&](const char* name, const auto& surface, const auto&, double v_lo, double v_hi) {
+        const std::vector<Vec2<S>> uv = points<S>(v_lo, v_hi);
+        std::vector<std::vector<Neighborhood<S>>> out;
+        const auto levels = test::for_each_simd_level([&](SimdLevel) {
+          out.emplace_back(uv.size());
+          neighborhoods(surface, std::span<const Vec2<S>>(uv), std::span(out.back()));
+        });
+        for (std::size_t l = 1; l < levels.size(); ++l)
+          for (std::size_t k = 0; k < uv.size(); ++k) {
+            ASSERT_TRUE(test::same_neighborhood(out[l][k], out[0][k]))
+                << name << " point " << k << " under " << to_string(levels[l]);
+            ++compared;
+          }
+      });
+  if (compared == 0) GTEST_SKIP() << "this CPU has no AVX2: nothing to compare";
 }
 
 TEST(NeighborhoodBatchTest, AnEmptyInputWritesNothing) {
