@@ -2,8 +2,8 @@
 // trilinear (its own SIMD kernel) for every wrap mode, channel count, norm and LOD bias, over
 // sizes that include non-powers of two and a 1×1 texture, with bad lookups (NaN, Inf, far-out
 // (u, v), missing, non-finite, zero and enormous Jacobians) mixed in and a count that is not a
-// multiple of the block; the other filters (the one-lookup call per lookup) exactly; a constant
-// texture exactly; and the span contract.
+// multiple of the block, and a texture too wide for the kernel's lanes; the other filters (the
+// one-lookup call per lookup) exactly; a constant texture exactly; and the span contract.
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -115,6 +115,24 @@ TEST(TextureBatch, TrilinearEqualsTheOneLookupCall) {
             }
           }
       }
+}
+
+TEST(TextureBatch, TrilinearBeyondTheLanesRangeIsTheOneLookupCall) {
+  // 2²³ texels wide: the batch's lanes (int texel indices, floor_small) do not reach,
+  // and every lookup must go through the one-lookup call — the same results, bit for bit.
+  auto g = test::rng(902);
+  const Texture t(random_image(g, (1 << 23) + 9, 2, 1), Wrap::repeat);
+  const std::vector<TextureLookup> in = lookups(g, 203);
+  FilterOptions o;
+  o.filter = Filter::trilinear;
+  std::vector<TextureSample> out(in.size());
+  t.sample(std::span(in), std::span(out), o);
+  for (std::size_t k = 0; k < in.size(); ++k) {
+    const TextureSample want = t.sample(in[k].uv, in[k].j, o);
+    ASSERT_EQ(out[k].status, want.status) << k;
+    ASSERT_EQ(out[k].lod, want.lod) << k;
+    ASSERT_TRUE((out[k].value == want.value).all()) << k;
+  }
 }
 
 TEST(TextureBatch, TrilinearReproducesAConstantExactly) {

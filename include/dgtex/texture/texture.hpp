@@ -112,6 +112,7 @@ class Texture {
 
  private:
   std::vector<Image> levels_;
+  std::vector<float> level_width_, level_height_;  ///< each level's size, for the batch's lanes
   /// (W+1)×(H+1)×channels exclusive prefix sums of level 0, built on the first SAT lookup
   /// (thread-safe): only the sat filter and box_average need it, and it is 2× the image in
   /// doubles. Shared between copies, which have the same level 0.
