@@ -456,7 +456,12 @@ Eigen::Array4f Texture::ewa_level(int l, float u, float v, const Mat2<double>& c
 
 namespace {
 
-constexpr int kLookupBlock = 8;
+/// The batch's lanes: 16 lookups, so that the lane loops' chains interleave (8: coherent
+/// lookups 15 % slower). Their texels are prefetched and read in runs of 8: prefetching all 16
+/// lookups' rows before reading any made random access 10 % slower (more misses outstanding
+/// than the core tracks). Measured interleaved, bench/RESULTS.md.
+constexpr int kLookupBlock = 16;
+constexpr int kPrefetchRun = 8;
 
 /// ⌊x⌋ by an int conversion, which vectorises on SSE2 (std::floor does not without SSE4.1);
 /// exact for |x| < 2²², the lanes that use it. Others (NaN included: max(−b, NaN) = −b) are
@@ -723,61 +728,65 @@ void Texture::trilinear_block(const TextureLookup* in, int count, const FilterOp
   });
   const auto& [u, v, lod, fast, frac, level, offset, inside, tx, ty] = r;
 
-  // Every row prefetched before any is read. A whole-number LOD (0: a magnified lookup, the
-  // common case up close) reads one level.
+  // In runs of kPrefetchRun lookups, every row of the run prefetched before any is read. A
+  // whole-number LOD (0: a magnified lookup, the common case up close) reads one level.
   const float* row0[2][N];
-  for (int k = 0; k < count; ++k) {
-    if (!(fast[k] > 0)) continue;
-    for (int s = 0; s < (frac[k] > 0 ? 2 : 1); ++s) {
-      const Image& im = levels_[std::size_t(level[s][k])];
-      row0[s][k] = im.texels.data() + offset[s][k];
-      if (!(inside[s][k] > 0)) continue;
-      const float* row1 = row0[s][k] + std::size_t(im.width) * C;
-      __builtin_prefetch(row0[s][k]), __builtin_prefetch(row0[s][k] + 2 * C - 1);
-      __builtin_prefetch(row1), __builtin_prefetch(row1 + 2 * C - 1);
-    }
-  }
-  for (int k = 0; k < count; ++k) {
-    if (!(fast[k] > 0)) {
-      out[k] = sample(in[k].uv, in[k].j, o);
-      continue;
-    }
-    const bool two = frac[k] > 0;
-    if (inside[0][k] > 0 && (!two || inside[1][k] > 0)) {
-      // Channel by channel into the result, the same operations as trilinear(): assembling
-      // each level's Array4f first (GCC builds it on the stack) stalls on store-to-load
-      // forwarding when it is read back as a vector.
-      float* value = out[k].value.data();
-      const float* r00 = row0[0][k];
-      const float* r01 = r00 + std::size_t(levels_[std::size_t(level[0][k])].width) * C;
-      const float* r10 = two ? row0[1][k] : r00;
-      const float* r11 = two ? r10 + std::size_t(levels_[std::size_t(level[1][k])].width) * C : r01;
-      for (int ch = 0; ch < 4; ++ch) {
-        if (ch >= C) {
-          value[ch] = 0;
-          continue;
-        }
-        const float t0 = bilinear_channel<C>(r00, r01, tx[0][k], ty[0][k], ch);
-        if (!two) {
-          value[ch] = t0;
-          continue;
-        }
-        const float t1 = bilinear_channel<C>(r10, r11, tx[1][k], ty[1][k], ch);
-        value[ch] = t0 + frac[k] * (t1 - t0);
+  for (int half = 0; half < N; half += kPrefetchRun) {
+    const int run_end = std::min(count, half + kPrefetchRun);
+    for (int k = half; k < run_end; ++k) {
+      if (!(fast[k] > 0)) continue;
+      for (int s = 0; s < (frac[k] > 0 ? 2 : 1); ++s) {
+        const Image& im = levels_[std::size_t(level[s][k])];
+        row0[s][k] = im.texels.data() + offset[s][k];
+        if (!(inside[s][k] > 0)) continue;
+        const float* row1 = row0[s][k] + std::size_t(im.width) * C;
+        __builtin_prefetch(row0[s][k]), __builtin_prefetch(row0[s][k] + 2 * C - 1);
+        __builtin_prefetch(row1), __builtin_prefetch(row1 + 2 * C - 1);
       }
-    } else {  // near or beyond an edge of a level: through the wrap mode
-      Eigen::Array4f t[2];
-      for (int s = 0; s < (two ? 2 : 1); ++s) {
-        const float* r0 = row0[s][k];
-        t[s] = inside[s][k] > 0
-                   ? bilinear_texels<C>(
-                         r0, r0 + std::size_t(levels_[std::size_t(level[s][k])].width) * C,
-                         tx[s][k], ty[s][k])
-                   : bilinear(level[s][k], u[k], v[k]);
-      }
-      out[k].value = two ? lerp(t[0], t[1], frac[k]) : t[0];
     }
-    out[k].lod = lod[k], out[k].status = Status::ok;
+    for (int k = half; k < run_end; ++k) {
+      if (!(fast[k] > 0)) {
+        out[k] = sample(in[k].uv, in[k].j, o);
+        continue;
+      }
+      const bool two = frac[k] > 0;
+      if (inside[0][k] > 0 && (!two || inside[1][k] > 0)) {
+        // Channel by channel into the result, the same operations as trilinear(): assembling
+        // each level's Array4f first (GCC builds it on the stack) stalls on store-to-load
+        // forwarding when it is read back as a vector.
+        float* value = out[k].value.data();
+        const float* r00 = row0[0][k];
+        const float* r01 = r00 + std::size_t(levels_[std::size_t(level[0][k])].width) * C;
+        const float* r10 = two ? row0[1][k] : r00;
+        const float* r11 =
+            two ? r10 + std::size_t(levels_[std::size_t(level[1][k])].width) * C : r01;
+        for (int ch = 0; ch < 4; ++ch) {
+          if (ch >= C) {
+            value[ch] = 0;
+            continue;
+          }
+          const float t0 = bilinear_channel<C>(r00, r01, tx[0][k], ty[0][k], ch);
+          if (!two) {
+            value[ch] = t0;
+            continue;
+          }
+          const float t1 = bilinear_channel<C>(r10, r11, tx[1][k], ty[1][k], ch);
+          value[ch] = t0 + frac[k] * (t1 - t0);
+        }
+      } else {  // near or beyond an edge of a level: through the wrap mode
+        Eigen::Array4f t[2];
+        for (int s = 0; s < (two ? 2 : 1); ++s) {
+          const float* r0 = row0[s][k];
+          t[s] = inside[s][k] > 0
+                     ? bilinear_texels<C>(
+                           r0, r0 + std::size_t(levels_[std::size_t(level[s][k])].width) * C,
+                           tx[s][k], ty[s][k])
+                     : bilinear(level[s][k], u[k], v[k]);
+        }
+        out[k].value = two ? lerp(t[0], t[1], frac[k]) : t[0];
+      }
+      out[k].lod = lod[k], out[k].status = Status::ok;
+    }
   }
 }
 

@@ -79,7 +79,7 @@ TEST(TextureBatch, TrilinearEqualsTheOneLookupCall) {
   struct Size {
     int w, h;
   };
-  const std::vector<TextureLookup> in = lookups(g, 1003);  // 125 blocks of 8 and 3
+  const std::vector<TextureLookup> in = lookups(g, 1003);  // 62 blocks of 16 and 11
   for (Size size : {Size{64, 64}, Size{37, 53}, Size{300, 7}, Size{1, 1}})
     for (int channels = 1; channels <= 4; ++channels)
       for (Wrap wrap : {Wrap::repeat, Wrap::clamp, Wrap::mirror, Wrap::black}) {

@@ -103,10 +103,11 @@ class Texture {
 
   /// Many lookups with one set of options: out[k] is sample(lookups[k].uv, lookups[k].j,
   /// options), same status and level of detail (std::length_error if out is shorter than
-  /// lookups). Trilinear lookups run 8 at a time — their levels of detail SIMD across the
-  /// lookups (vectorised log2: equal to the one-lookup call to float rounding of the LOD), then
-  /// every lookup's texel rows on both levels prefetched before any is read, so that their
-  /// cache misses overlap. Other filters: the one-lookup call per lookup.
+  /// lookups). Trilinear lookups run 16 at a time — their levels of detail and texel
+  /// addresses SIMD across the lookups (vectorised log2: equal to the one-lookup call to float
+  /// rounding of the LOD), then, 8 lookups at a time, every texel row on both levels
+  /// prefetched before any is read, so that their cache misses overlap. Other filters: the
+  /// one-lookup call per lookup.
   void sample(std::span<const TextureLookup> lookups, std::span<TextureSample> out,
               const FilterOptions& options = {}) const;
 
