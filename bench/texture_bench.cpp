@@ -101,9 +101,11 @@ void dgtex_lookups(benchmark::State& state, FilterOptions o, Order order) {
 }
 
 /// The batched API, `chunk` lookups per call (a renderer's tile row, say), counted per lookup.
-void dgtex_batched_lookups(benchmark::State& state, FilterOptions o, bool shuffled) {
+void dgtex_batched_lookups(benchmark::State& state, Filter filter, bool shuffled) {
   Fixture& f = fixture();
   const auto& ls = shuffled ? f.random_batch : f.coherent_batch;
+  FilterOptions o;
+  o.filter = filter;
   constexpr std::size_t chunk = 64;
   std::vector<TextureSample> out(chunk);
   std::size_t first = 0;
@@ -175,8 +177,8 @@ void oiio_batched_lookups(benchmark::State& state, OIIO::Tex::MipMode mip, bool 
 BENCHMARK_CAPTURE(dgtex_lookups, bilinear_coherent, options(Filter::bilinear), Order::coherent);
 BENCHMARK_CAPTURE(dgtex_lookups, trilinear_coherent, options(Filter::trilinear), Order::coherent);
 BENCHMARK_CAPTURE(dgtex_lookups, trilinear_random, options(Filter::trilinear), Order::random);
-BENCHMARK_CAPTURE(dgtex_batched_lookups, trilinear_coherent, options(Filter::trilinear), false);
-BENCHMARK_CAPTURE(dgtex_batched_lookups, trilinear_random, options(Filter::trilinear), true);
+BENCHMARK_CAPTURE(dgtex_batched_lookups, trilinear_coherent, Filter::trilinear, false);
+BENCHMARK_CAPTURE(dgtex_batched_lookups, trilinear_random, Filter::trilinear, true);
 BENCHMARK_CAPTURE(dgtex_lookups, anisotropic_coherent, options(Filter::anisotropic),
                   Order::coherent);
 BENCHMARK_CAPTURE(dgtex_lookups, anisotropic_random, options(Filter::anisotropic), Order::random);
@@ -184,12 +186,6 @@ BENCHMARK_CAPTURE(dgtex_lookups, sat_coherent, options(Filter::sat), Order::cohe
 BENCHMARK_CAPTURE(dgtex_lookups, sat_random, options(Filter::sat), Order::random);
 BENCHMARK_CAPTURE(dgtex_lookups, ewa_coherent, options(Filter::ewa), Order::coherent);
 BENCHMARK_CAPTURE(dgtex_lookups, ewa_random, options(Filter::ewa), Order::random);
-BENCHMARK_CAPTURE(dgtex_batched_lookups, ewa_coherent, options(Filter::ewa), false);
-BENCHMARK_CAPTURE(dgtex_batched_lookups, ewa_random, options(Filter::ewa), true);
-BENCHMARK_CAPTURE(dgtex_batched_lookups, ewa_cut2_half_texel_coherent,
-                  options(Filter::ewa, 0.5f, 2), false);
-BENCHMARK_CAPTURE(dgtex_batched_lookups, ewa_cut2_half_texel_random, options(Filter::ewa, 0.5f, 2),
-                  true);
 BENCHMARK_CAPTURE(dgtex_lookups, ewa_half_texel_coherent, options(Filter::ewa, 0.5f),
                   Order::coherent);
 BENCHMARK_CAPTURE(dgtex_lookups, ewa_half_texel_random, options(Filter::ewa, 0.5f), Order::random);

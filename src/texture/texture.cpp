@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -524,7 +523,6 @@ template <int N>
 struct LookupLanes {
   static constexpr int N = kLookupBlock;
   float u[N], v[N], lod[N], fast[N], frac[N];
-  float jt[4][N];  ///< J in texels of level 0, row by row: a = jt[0], b = jt[1], c, d
   int level[2][N], offset[2][N];
   float inside[2][N], tx[2][N], ty[2][N];  ///< inside: 1 or 0
 };
@@ -548,11 +546,8 @@ void lookup_lanes(const TextureLookup* in, int count, const LevelSizes& sizes, W
   constexpr int N = kLookupBlock;
   constexpr float kBigUV = 4194304.0f, kBigJ = 1e18f;
   const float width = sizes.width[0], height = sizes.height[0];
-  auto& [u, v, lod, fast, frac, jt, level, offset, inside, tx, ty] = r;
-  float(&a)[N] = jt[0];
-  float(&b)[N] = jt[1];
-  float(&c)[N] = jt[2];
-  float(&d)[N] = jt[3];
+  float a[N], b[N], c[N], d[N];
+  auto& [u, v, lod, fast, frac, level, offset, inside, tx, ty] = r;
   for (int k = 0; k < N; ++k) {
     const TextureLookup& q = in[k < count ? k : 0];
     const Mat2<float>& j = q.j.duv_dij;
@@ -731,7 +726,7 @@ void Texture::trilinear_block(const TextureLookup* in, int count, const FilterOp
   with_norm(o.norm, [&](auto n) {
     lookup_lanes<decltype(n)::value>(in, count, sizes, wrap_, o.lod_bias, r);
   });
-  const auto& [u, v, lod, fast, frac, jt, level, offset, inside, tx, ty] = r;
+  const auto& [u, v, lod, fast, frac, level, offset, inside, tx, ty] = r;
 
   // In runs of kPrefetchRun lookups, every row of the run prefetched before any is read. A
   // whole-number LOD (0: a magnified lookup, the common case up close) reads one level.
@@ -795,64 +790,12 @@ void Texture::trilinear_block(const TextureLookup* in, int count, const FilterOp
   }
 }
 
-template <int C>
-void Texture::ewa_block(const TextureLookup* in, int count, const FilterOptions& o,
-                        TextureSample* out) const {
-  constexpr int N = kLookupBlock;
-  const Image& base = levels_[0];
-  const bool lanes_fit = base.width <= (1 << 20) && base.height <= (1 << 20) &&
-                         std::size_t(base.width) * std::size_t(base.height) * C < (1u << 31);
-  if (!lanes_fit) {
-    for (int k = 0; k < count; ++k)
-      out[k] = sample(in[k].uv, in[k].j, o);
-    return;
-  }
-  // The lanes at level 0 (a bias of −∞ makes every LOD 0): where the bilinear reconstruction
-  // reads, for the lookups that end there.
-  LookupLanes r;
-  const LevelSizes sizes{level_width_.data(), level_height_.data(), levels() - 1, C};
-  lookup_lanes<Norm::sigma1>(in, count, sizes, wrap_, -std::numeric_limits<float>::infinity(), r);
-  const auto& [u, v, lod, fast, frac, jt, level, offset, inside, tx, ty] = r;
-  // ewa()'s first test, in the same double operations: the trace of σ² JᵀJ at most 1/16 (a
-  // major σ ≤ ¼ texel) is the bilinear reconstruction. Most magnified lookups end here.
-  const double s2 = double(o.ewa_sigma) * double(o.ewa_sigma);
-  bool bilinear_only[N];
-  for (int k = 0; k < N; ++k) {
-    const double a = jt[0][k], b = jt[1][k], c = jt[2][k], d = jt[3][k];
-    bilinear_only[k] = fast[k] > 0 && s2 * (a * a + c * c) + s2 * (b * b + d * d) <= 0.0625;
-  }
-  for (int run = 0; run < N; run += kPrefetchRun) {
-    const int run_end = std::min(count, run + kPrefetchRun);
-    for (int k = run; k < run_end; ++k) {
-      if (!bilinear_only[k] || !(inside[0][k] > 0)) continue;
-      const float* row0 = levels_[0].texels.data() + offset[0][k];
-      const float* row1 = row0 + std::size_t(base.width) * C;
-      __builtin_prefetch(row0), __builtin_prefetch(row0 + 2 * C - 1);
-      __builtin_prefetch(row1), __builtin_prefetch(row1 + 2 * C - 1);
-    }
-    for (int k = run; k < run_end; ++k) {
-      if (!bilinear_only[k]) {  // the rest of EWA, or a lookup the lanes cannot vouch for
-        out[k] = sample(in[k].uv, in[k].j, o);
-        continue;
-      }
-      if (inside[0][k] > 0) {
-        const float* row0 = levels_[0].texels.data() + offset[0][k];
-        out[k].value =
-            bilinear_texels<C>(row0, row0 + std::size_t(base.width) * C, tx[0][k], ty[0][k]);
-      } else {
-        out[k].value = bilinear(0, u[k], v[k]);  // near or beyond an edge: the wrap mode
-      }
-      out[k].lod = 0, out[k].status = Status::ok;
-    }
-  }
-}
-
 void Texture::sample(std::span<const TextureLookup> lookups, std::span<TextureSample> out,
                      const FilterOptions& o) const {
   if (out.size() < lookups.size())
     throw std::length_error("Texture::sample: " + std::to_string(lookups.size()) +
                             " lookups but room for " + std::to_string(out.size()) + " results");
-  if ((o.filter != Filter::trilinear && o.filter != Filter::ewa) || levels_.empty()) {
+  if (o.filter != Filter::trilinear || levels_.empty()) {
     for (std::size_t k = 0; k < lookups.size(); ++k)
       out[k] = sample(lookups[k].uv, lookups[k].j, o);
     return;
@@ -860,10 +803,7 @@ void Texture::sample(std::span<const TextureLookup> lookups, std::span<TextureSa
   with_channels(channels(), [&](auto C) {
     for (std::size_t first = 0; first < lookups.size(); first += kLookupBlock) {
       const int count = int(std::min<std::size_t>(kLookupBlock, lookups.size() - first));
-      if (o.filter == Filter::trilinear)
-        trilinear_block<C>(lookups.data() + first, count, o, out.data() + first);
-      else
-        ewa_block<C>(lookups.data() + first, count, o, out.data() + first);
+      trilinear_block<C>(lookups.data() + first, count, o, out.data() + first);
     }
   });
 }

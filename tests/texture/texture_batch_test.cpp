@@ -2,8 +2,7 @@
 // trilinear (its own SIMD kernel) for every wrap mode, channel count, norm and LOD bias, over
 // sizes that include non-powers of two and a 1×1 texture, with bad lookups (NaN, Inf, far-out
 // (u, v), missing, non-finite, zero and enormous Jacobians) mixed in and a count that is not a
-// multiple of the block, and a texture too wide for the kernel's lanes; EWA (its bilinear early
-// exit in lanes) exactly; the other filters (the
+// multiple of the block, and a texture too wide for the kernel's lanes; the other filters (the
 // one-lookup call per lookup) exactly; a constant texture exactly; and the span contract.
 #include <gtest/gtest.h>
 
@@ -116,45 +115,6 @@ TEST(TextureBatch, TrilinearEqualsTheOneLookupCall) {
             }
           }
       }
-}
-
-TEST(TextureBatch, EwaEqualsTheOneLookupCallExactly) {
-  // The batch decides ewa()'s bilinear early exit in lanes, in the same double operations,
-  // and reads the bilinear reconstruction from the lanes' coordinates: the same bits as the
-  // one-lookup call, for the lookups that end there and (through it) for the rest. Footprints
-  // from 10⁻⁵ to 10 in (u, v) put lookups on both sides of the early exit; the σ values move
-  // its threshold (NaN: no lookup ends there).
-  auto g = test::rng(904);
-  struct Size {
-    int w, h;
-  };
-  const std::vector<TextureLookup> in = lookups(g, 403);
-  int early = 0;
-  for (Size size : {Size{64, 64}, Size{37, 53}, Size{1, 1}})
-    for (int channels = 1; channels <= 4; ++channels)
-      for (Wrap wrap : {Wrap::repeat, Wrap::clamp, Wrap::mirror, Wrap::black}) {
-        const Texture t(random_image(g, size.w, size.h, channels), wrap);
-        for (float sigma :
-             {FilterOptions{}.ewa_sigma, 0.05f, 1.0f, std::numeric_limits<float>::quiet_NaN()}) {
-          FilterOptions o;
-          o.filter = Filter::ewa;
-          o.ewa_sigma = sigma;
-          o.ewa_cutoff = 2;  // cheaper, and a knob the batch must pass on
-          std::vector<TextureSample> out(in.size());
-          t.sample(std::span(in), std::span(out), o);
-          for (std::size_t k = 0; k < in.size(); ++k) {
-            const TextureSample want = t.sample(in[k].uv, in[k].j, o);
-            ASSERT_EQ(out[k].status, want.status) << k;
-            ASSERT_EQ(out[k].lod, want.lod) << k;
-            ASSERT_TRUE((out[k].value == want.value).all())
-                << size.w << "×" << size.h << " c" << channels << " wrap " << int(wrap) << " σ "
-                << sigma << " lookup " << k << ": " << out[k].value.transpose() << " vs "
-                << want.value.transpose();
-            early += want.status == Status::ok && want.lod == 0;
-          }
-        }
-      }
-  EXPECT_GT(early, 10000);  // the early exit was exercised, not just the fallback
 }
 
 TEST(TextureBatch, TrilinearBeyondTheLanesRangeIsTheOneLookupCall) {

@@ -106,9 +106,8 @@ class Texture {
   /// lookups). Trilinear lookups run 16 at a time — their levels of detail and texel
   /// addresses SIMD across the lookups (vectorised log2: equal to the one-lookup call to float
   /// rounding of the LOD), then, 8 lookups at a time, every texel row on both levels
-  /// prefetched before any is read, so that their cache misses overlap. EWA lookups: the
-  /// same lanes decide its bilinear early exit (most magnified lookups) and read it; the rest
-  /// are the one-lookup call, bit for bit. Other filters: the one-lookup call per lookup.
+  /// prefetched before any is read, so that their cache misses overlap. Other filters: the
+  /// one-lookup call per lookup.
   void sample(std::span<const TextureLookup> lookups, std::span<TextureSample> out,
               const FilterOptions& options = {}) const;
 
@@ -133,9 +132,6 @@ class Texture {
   template <int C>
   void trilinear_block(const TextureLookup* in, int count, const FilterOptions& o,
                        TextureSample* out) const;
-  template <int C>
-  void ewa_block(const TextureLookup* in, int count, const FilterOptions& o,
-                 TextureSample* out) const;
   Eigen::Array4f ewa(float u, float v, const Mat2<float>& jt, const FilterOptions& o,
                      float& lod) const;
   Eigen::Array4f ewa_level(int l, float u, float v, const Mat2<double>& cov, float cutoff) const;
