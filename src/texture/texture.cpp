@@ -731,9 +731,9 @@ void Texture::trilinear_block(const TextureLookup* in, int count, const FilterOp
   // In runs of kPrefetchRun lookups, every row of the run prefetched before any is read. A
   // whole-number LOD (0: a magnified lookup, the common case up close) reads one level.
   const float* row0[2][N];
-  for (int half = 0; half < N; half += kPrefetchRun) {
-    const int run_end = std::min(count, half + kPrefetchRun);
-    for (int k = half; k < run_end; ++k) {
+  for (int run = 0; run < N; run += kPrefetchRun) {
+    const int run_end = std::min(count, run + kPrefetchRun);
+    for (int k = run; k < run_end; ++k) {
       if (!(fast[k] > 0)) continue;
       for (int s = 0; s < (frac[k] > 0 ? 2 : 1); ++s) {
         const Image& im = levels_[std::size_t(level[s][k])];
@@ -744,7 +744,7 @@ void Texture::trilinear_block(const TextureLookup* in, int count, const FilterOp
         __builtin_prefetch(row1), __builtin_prefetch(row1 + 2 * C - 1);
       }
     }
-    for (int k = half; k < run_end; ++k) {
+    for (int k = run; k < run_end; ++k) {
       if (!(fast[k] > 0)) {
         out[k] = sample(in[k].uv, in[k].j, o);
         continue;

@@ -1,10 +1,11 @@
 // Which instruction set dgtex's batched kernels run with. The library is built for the
-// generic x86-64 baseline (SSE2) so that it runs on every x86-64 CPU; its batched kernels —
-// neighborhoods(), pixel_footprints(), batched Texture::sample() — are compiled a second time
-// for AVX2 and picked at run time when the CPU has AVX2. Both compute the same IEEE
-// operations in the same order (the AVX2 instance does not use FMA, so no multiply-adds are
-// fused that the baseline rounds twice), so their results are bit-identical; only the SIMD
-// width differs.
+// generic x86-64 baseline (SSE2) so that it runs on every x86-64 CPU; the lane loops of its
+// batched neighbourhood and pixel-footprint kernels — neighborhoods(), pixel_footprints() —
+// are compiled a second time for AVX2 and picked at run time when the CPU has AVX2 (the
+// batched Texture::sample() runs its baseline instance only: an AVX2 one measured slower). Both
+// compute the same IEEE operations in the same order (the AVX2 instance does not use FMA, so no
+// multiply-adds are fused that the baseline rounds twice), so their results are bit-identical; only
+// the SIMD width differs.
 #pragma once
 
 #include <string_view>
