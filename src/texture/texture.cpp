@@ -165,18 +165,37 @@ struct BilinearCoords {
   float fx0, fy0, tx, ty;
 };
 
-BilinearCoords bilinear_coords(const Image& im, float u, float v) {
-  const float x = u * im.width - 0.5f, y = (1 - v) * im.height - 0.5f;
-  const float fx0 = std::floor(x), fy0 = std::floor(y);
+/// The same for a level of width × height texels, with ⌊·⌋ given: std::floor here, the batch's
+/// floor_small (equal to it where the batch uses it) in its lanes — one formula for both.
+template <class Floor>
+[[gnu::always_inline]] inline BilinearCoords bilinear_coords(float u, float v, float width,
+                                                             float height, Floor floor) {
+  const float x = u * width - 0.5f, y = (1 - v) * height - 0.5f;
+  const float fx0 = floor(x), fy0 = floor(y);
   return {fx0, fy0, x - fx0, y - fy0};
+}
+
+BilinearCoords bilinear_coords(const Image& im, float u, float v) {
+  return bilinear_coords(u, v, float(im.width), float(im.height),
+                         [](float x) { return std::floor(x); });
+}
+
+/// 1 when all four texels of q lie inside a width × height level, else 0 (NaN: 0); as
+/// selects, so that the batch's lane loops vectorise with it.
+[[gnu::always_inline]] inline float inside_level(const BilinearCoords& q, float width,
+                                                 float height) {
+  float in = q.fx0 >= 0 ? 1.0f : 0.0f;
+  in = q.fy0 >= 0 ? in : 0.0f;
+  in = q.fx0 + 1 < width ? in : 0.0f;
+  in = q.fy0 + 1 < height ? in : 0.0f;
+  return in;
 }
 
 /// The common case of a bilinear lookup: all four texels inside the level, straight from
 /// memory, no wrapping. False (and `out` untouched) near or beyond an edge.
 [[gnu::always_inline]] inline bool bilinear_inside(const Image& im, const BilinearCoords& q,
                                                    Eigen::Array4f& out) {
-  if (!(q.fx0 >= 0 && q.fy0 >= 0 && q.fx0 + 1 < float(im.width) && q.fy0 + 1 < float(im.height)))
-    return false;
+  if (!(inside_level(q, float(im.width), float(im.height)) > 0)) return false;
   const int c = im.channels;
   const float* row0 = im.texels.data() + (std::size_t(q.fy0) * im.width + std::size_t(q.fx0)) * c;
   const float* row1 = row0 + std::size_t(im.width) * c;
@@ -597,21 +616,17 @@ void lookup_lanes(const TextureLookup* in, int count, const LevelSizes& sizes, W
     level[0][k] = l0;
     level[1][k] = std::min(l0 + 1, sizes.top);
   }
-  // Selects only (each test its own), and the index from coordinates clamped into the level
+  // Selects only (inside_level), and the index from coordinates clamped into the level
   // (equal to the unclamped one where the lane is inside, and no int overflow where it is
   // not), so that the loop vectorises.
   for (int s = 0; s < 2; ++s)
     for (int k = 0; k < N; ++k) {
       const float w = sizes.width[level[s][k]], h = sizes.height[level[s][k]];
-      const float x = u[k] * w - 0.5f, y = (1 - v[k]) * h - 0.5f;  // bilinear_coords()
-      const float fx0 = floor_small(x), fy0 = floor_small(y);
-      tx[s][k] = x - fx0, ty[s][k] = y - fy0;
-      float in = fx0 >= 0 ? 1.0f : 0.0f;
-      in = fy0 >= 0 ? in : 0.0f;
-      in = fx0 + 1 < w ? in : 0.0f;
-      in = fy0 + 1 < h ? in : 0.0f;
-      inside[s][k] = in;
-      const float cx = std::clamp(fx0, 0.0f, w - 1), cy = std::clamp(fy0, 0.0f, h - 1);
+      const BilinearCoords q =
+          bilinear_coords(u[k], v[k], w, h, [](float x) { return floor_small(x); });
+      tx[s][k] = q.tx, ty[s][k] = q.ty;
+      inside[s][k] = inside_level(q, w, h);
+      const float cx = std::clamp(q.fx0, 0.0f, w - 1), cy = std::clamp(q.fy0, 0.0f, h - 1);
       offset[s][k] = (int(cy) * int(w) + int(cx)) * sizes.channels;
     }
 }
