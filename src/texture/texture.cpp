@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -343,6 +344,9 @@ struct GaussianTable {
 };
 const GaussianTable kGaussian;
 
+/// Four floats in one register (GCC/Clang vector extensions: SSE2, NEON).
+using Float4 = float __attribute__((vector_size(16)));
+
 /// The ellipse's extent and quadratic form at one level, in that level's texel coordinates:
 /// q(d) = a dx² + b dx dy + c dy² about the centre (cx, cy), texel rows y0..y1 and columns
 /// xb0..xb1 (its bounding box).
@@ -360,6 +364,10 @@ float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc
   const Image& im = tex.level(l);
   float total = 0;
   const float ddq = float(2 * e.a);
+  // Two sums each, for even and odd texels: a texel's additions wait only for the one two
+  // texels back, where one chain of them was the texel loop's bound.
+  Float4 acc4 = {}, acc4_odd = {};
+  float total_odd = 0;
   // Rows in chunks: first every row's extent, with a prefetch of its texels, then the sums —
   // so that the rows' cache misses overlap instead of each row waiting for its own.
   struct Row {
@@ -417,6 +425,33 @@ float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc
     for (int k = 0; k < n; ++k) {
       const Row& r = rows[k];
       float q = r.q, dq = r.dq;
+      if constexpr (Inside && C >= 3) {
+        // A texel's channels as one four-float load and multiply-add (for three channels the
+        // fourth lane reads the next texel's first and is never used), where the scalar sums
+        // were three loads, multiplies and adds a texel — most of the row's instructions. Not
+        // for the level's very last texel, whose fourth float is past the image.
+        const std::size_t at = (std::size_t(r.y) * im.width + std::size_t(r.x0)) * C;
+        if (at + std::size_t(r.x1 - r.x0 + 1) * C + 1 <= im.texels.size()) {
+          const float* t = &im.texels[at];
+          const auto add = [&](float qx, const float* tx, float& sum, Float4& sums) {
+            if (!(qx < e.cut2)) return;
+            const float w = kGaussian.w[int(std::max(qx, 0.0f) * GaussianTable::kScale)];
+            sum += w;
+            Float4 texel;
+            std::memcpy(&texel, tx, sizeof texel);
+            sums += w * texel;
+          };
+          int x = r.x0;
+          for (; x < r.x1; x += 2, t += 2 * C) {
+            add(q, t, total, acc4);
+            q += dq, dq += ddq;
+            add(q, t + C, total_odd, acc4_odd);
+            q += dq, dq += ddq;
+          }
+          if (x == r.x1) add(q, t, total, acc4);
+          continue;
+        }
+      }
       // Across an edge: the row wrapped once, each column by the inline wrap_index (a black
       // border's texels weigh in with value 0).
       const int yi = Inside ? r.y : wrap_index(r.y, im.height, tex.wrap());
@@ -435,7 +470,10 @@ float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc
       }
     }
   }
-  return total;
+  acc4 += acc4_odd;
+  for (int ch = 0; ch < C; ++ch)
+    acc[ch] += acc4[ch];
+  return total + total_odd;
 }
 
 }  // namespace

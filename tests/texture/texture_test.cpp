@@ -308,6 +308,60 @@ TEST(Texture, EwaAtLevelZeroIsTheTruncatedGaussianSum) {
     }
 }
 
+TEST(Texture, EwaReadsNoTexelOutsideItsEllipse) {
+  // EWA at level 0 over a texture whose texels are NaN wherever the truncated Gaussian is
+  // plainly zero (q ≥ 9.5; the cut is at 9): a NaN that leaked into the sums — the texel just
+  // past a row's end, which the four-float loads of three-channel texels read and must not
+  // use, or a row cut too long — would make the result NaN. Thin, tilted footprints inside
+  // the level, for 3 and 4 channels; case 0 is an upright one whose bounding box is inside
+  // the level and whose last row ends on the level's last texel, where a four-float load
+  // would end past the image (so that row is summed one texel at a time; the sanitizer build
+  // reports the read if it is not).
+  auto g = test::rng(513);
+  const int w = 40, h = 30;
+  const double sigma = FilterOptions{}.ewa_sigma;
+  for (int c = 3; c <= 4; ++c)
+    for (int k = 0; k < 40; ++k) {
+      SCOPED_TRACE(testing::Message() << "channels " << c << " case " << k);
+      double major = test::uniform(g, 0.6, 4), minor = major / test::uniform(g, 1, 8);
+      double a = test::uniform(g, 0, std::numbers::pi);
+      double cx = test::uniform(g, 14, w - 14), cy = test::uniform(g, 14, h - 14);
+      if (k == 0)  // σ 1 texel down, 0.1 across: box x ≤ cx + 1.23, y ≤ cy + 3.24
+        major = 1, minor = 0.1, a = std::numbers::pi / 2, cx = w - 1.25, cy = h - 2.75;
+      if (minor >= 0.95) continue;  // level 0 only
+      Mat2<double> jt;
+      jt << major / sigma * std::cos(a), major / sigma * std::sin(a), -minor / sigma * std::sin(a),
+          minor / sigma * std::cos(a);
+      const Mat2<double> inv =
+          (sigma * sigma * (jt.transpose() * jt) + (1.0 / 6) * Mat2<double>::Identity()).inverse();
+      const auto q = [&](int x, int y) {
+        const Vec2<double> d(x + 0.5 - cx, y + 0.5 - cy);
+        return (d * inv * d.transpose())(0);
+      };
+      Image im = filled(w, h, c, [&](int, int, int) { return test::uniform(g, 0, 1); });
+      Eigen::Array4d acc = Eigen::Array4d::Zero();
+      double total = 0;
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          const double qx = q(x, y);
+          for (int ch = 0; ch < c && qx >= 9.5; ++ch)
+            im.at(x, y, ch) = std::numeric_limits<float>::quiet_NaN();
+          if (qx >= 9) continue;
+          for (int ch = 0; ch < c; ++ch)
+            acc(ch) += std::exp(-0.5 * qx) * im.at(x, y, ch);
+          total += std::exp(-0.5 * qx);
+        }
+      const Texture t(im, Wrap::clamp);
+      const TextureSample s = t.sample(Vec2<float>(float(cx / w), float(1 - cy / h)),
+                                       jacobian(float(jt(0, 0) / w), float(-jt(0, 1) / h),
+                                                float(jt(1, 0) / w), float(-jt(1, 1) / h)),
+                                       FilterOptions{});
+      ASSERT_EQ(s.lod, 0.0f);
+      for (int ch = 0; ch < c; ++ch)  // the weights' table: ±0.44 % (as the test above)
+        EXPECT_NEAR(s.value(ch), acc(ch) / total, 0.002) << "channel " << ch;
+    }
+}
+
 TEST(Texture, EwaMagnificationIsBilinearThenBlendsIn) {
   // A footprint whose major σ is at most ¼ texel is the bilinear reconstruction itself, exactly
   // (σ² JᵀJ's trace bounds the major variance, so most such lookups never reach the
