@@ -37,16 +37,25 @@ target_compile_features(dgtex PUBLIC cxx_std_20)
 set_target_properties(dgtex PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # glibc's libmvec: vector sin/cos of doubles for the surfaces' block derivatives (Eigen 3.4
-# vectorises them for float only; measured 4× faster than std::sin + std::cos). glibc declares
+# vectorises them for float only; measured 4× faster than std::sin + std::cos, its AVX2 entry
+# points another 3.2×: those run only where the CPU has AVX2). glibc declares
 # them only under -ffast-math, so geometry/sincos_doubles.cpp calls the vector-ABI entry points
 # itself; without libmvec it falls back to std::sin/cos.
 include(CheckCXXSourceCompiles)
 set(CMAKE_REQUIRED_LIBRARIES mvec)
 check_cxx_source_compiles([=[
-#include <emmintrin.h>
+#include <immintrin.h>
 extern "C" __m128d _ZGVbN2v_sin(__m128d);
 extern "C" __m128d _ZGVbN2v_cos(__m128d);
-int main() { return _mm_cvtsd_f64(_ZGVbN2v_sin(_ZGVbN2v_cos(_mm_set1_pd(0.5)))) > 2; }
+extern "C" __m256d _ZGVdN4v_sin(__m256d);
+extern "C" __m256d _ZGVdN4v_cos(__m256d);
+[[gnu::target("avx2")]] double four(double x) {
+  return _mm256_cvtsd_f64(_ZGVdN4v_sin(_ZGVdN4v_cos(_mm256_set1_pd(x))));
+}
+int main(int argc, char**) {
+  // (Links the AVX2 entry points; runs them only where asked, never here.)
+  return _mm_cvtsd_f64(_ZGVbN2v_sin(_ZGVbN2v_cos(_mm_set1_pd(0.5)))) > 2 || (argc > 9 && four(0.5) > 2);
+}
 ]=] DGTEX_HAVE_LIBMVEC)
 unset(CMAKE_REQUIRED_LIBRARIES)
 if(DGTEX_HAVE_LIBMVEC)

@@ -1,25 +1,54 @@
 // sin and cos of many doubles for the built-in surfaces' block derivatives. Eigen 3.4 has
 // vectorised sin/cos for float only; glibc's libmvec has them for double, but glibc declares
 // them (as `#pragma omp declare simd` variants of sin and cos) only under -ffast-math, which
-// dgtex does not use. So dgtex calls libmvec's x86-64 vector-ABI entry points for two doubles
-// in SSE registers directly, where CMake found them (DGTEX_HAVE_LIBMVEC); elsewhere, and for
-// an odd last element, std::sin/cos.
+// dgtex does not use. So dgtex calls libmvec's x86-64 vector-ABI entry points directly, where
+// CMake found them (DGTEX_HAVE_LIBMVEC): four doubles in an AVX2 register where the CPU has
+// it and the SIMD level allows (dgtex/math/simd_level.hpp; 3.2× the speed of the SSE entry
+// points per value, measured), else two in SSE registers; std::sin/cos for the rest.
+//
+// The two libmvec variants differ in the last bit for about one argument in five, so in
+// double the built-in surfaces that take sines and cosines (sphere, cylinder, cone, torus) are
+// not bit for bit the same under both SIMD levels — within a few ulp (tested); the kernels
+// after them are.
 #include <cmath>
 
+#include "../math/dispatch.hpp"
 #include "dgtex/geometry/parametric_surfaces.hpp"
 
 #if DGTEX_HAVE_LIBMVEC
-#include <emmintrin.h>
+#include <immintrin.h>
 
 extern "C" __m128d _ZGVbN2v_sin(__m128d);
 extern "C" __m128d _ZGVbN2v_cos(__m128d);
+extern "C" __m256d _ZGVdN4v_sin(__m256d);
+extern "C" __m256d _ZGVdN4v_cos(__m256d);
 #endif
 
 namespace dgtex::detail {
 
+namespace {
+
+#if DGTEX_HAVE_LIBMVEC && DGTEX_HAS_AVX2_KERNELS
+/// The first n − n % 4 values, four at a time (libmvec's AVX2 variant); returns how many.
+[[gnu::target("avx2")]] int sincos_avx2(const double* x, double* s, double* c, int n) {
+  int k = 0;
+  for (; k + 3 < n; k += 4) {
+    const __m256d v = _mm256_loadu_pd(x + k);
+    _mm256_storeu_pd(s + k, _ZGVdN4v_sin(v));
+    _mm256_storeu_pd(c + k, _ZGVdN4v_cos(v));
+  }
+  return k;
+}
+#endif
+
+}  // namespace
+
 void sincos_doubles(const double* x, double* s, double* c, int n) {
   int k = 0;
 #if DGTEX_HAVE_LIBMVEC
+#if DGTEX_HAS_AVX2_KERNELS
+  if (use_avx2()) k = sincos_avx2(x, s, c, n);
+#endif
   for (; k + 1 < n; k += 2) {
     const __m128d v = _mm_loadu_pd(x + k);
     _mm_storeu_pd(s + k, _ZGVbN2v_sin(v));

@@ -179,6 +179,8 @@ TYPED_TEST(NeighborhoodBatchTest, TheBlockKernelEqualsTheOnePointKernel) {
 TYPED_TEST(NeighborhoodBatchTest, TheAvx2InstanceEqualsTheBaselineBitForBit) {
   // neighborhoods() under every SIMD level this CPU has (dgtex/math/simd_level.hpp), on every
   // surface, invalid points included: the same operations at another width, so the same bits.
+  // (In double, from the one-point derivatives: the block evaluation's sin/cos is compared to
+  // a few ulp below.)
   using S = TypeParam;
   int compared = 0;
   test::for_each_surface<S>(
@@ -187,7 +189,9 @@ TYPED_TEST(NeighborhoodBatchTest, TheAvx2InstanceEqualsTheBaselineBitForBit) {
         std::vector<std::vector<Neighborhood<S>>> out;
         const auto levels = test::for_each_simd_level([&](SimdLevel) {
           out.emplace_back(uv.size());
-          neighborhoods(surface, std::span<const Vec2<S>>(uv), std::span(out.back()));
+          test::with_level_independent_derivatives<S>(surface, [&](const auto& s) {
+            neighborhoods(s, std::span<const Vec2<S>>(uv), std::span(out.back()));
+          });
         });
         for (std::size_t l = 1; l < levels.size(); ++l)
           for (std::size_t k = 0; k < uv.size(); ++k) {
@@ -196,6 +200,55 @@ TYPED_TEST(NeighborhoodBatchTest, TheAvx2InstanceEqualsTheBaselineBitForBit) {
             ++compared;
           }
       });
+  if (compared == 0) GTEST_SKIP() << "this CPU has no AVX2: nothing to compare";
+}
+
+TYPED_TEST(NeighborhoodBatchTest, BlockDerivativesAgreeUnderEverySimdLevel) {
+  // The surfaces' block evaluation (fill_derivatives) under every SIMD level: bit for bit in
+  // float; in double within 4 ulp of each quantity's scale (libmvec's AVX2 and SSE sin/cos
+  // differ in the last bit for about one argument in five), and NaN or the same infinity
+  // where not finite (the two variants' NaNs need not have the same bits).
+  using S = TypeParam;
+  constexpr int n = block_size<S>;
+  constexpr double eps = std::numeric_limits<S>::epsilon();
+  int compared = 0;
+  test::for_each_surface<S>([&](const char* name, const auto& surface, const auto&, double v_lo,
+                                double v_hi) {
+    const std::vector<Vec2<S>> uv = points<S>(v_lo, v_hi);
+    for (std::size_t first = 0; first + n <= uv.size(); first += n) {
+      S u[n], v[n];
+      for (int k = 0; k < n; ++k)
+        u[k] = uv[first + std::size_t(k)](0), v[k] = uv[first + std::size_t(k)](1);
+      std::vector<DerivativeBlock<S, n>> d;
+      const auto levels = test::for_each_simd_level([&](SimdLevel) {
+        d.emplace_back();
+        fill_derivatives(surface, u, v, d.back());
+      });
+      for (std::size_t l = 1; l < levels.size(); ++l)
+        for (int k = 0; k < n; ++k) {
+          const auto a = d[l].get(k), b = d[0].get(k);
+          const auto close = [&](const auto& x, const auto& y) {
+            if constexpr (std::is_same_v<S, float>) return test::same_coefficients(x, y);
+            double scale = 1;  // the largest finite magnitude (NaN lanes: u = NaN)
+            for (int c = 0; c < int(y.size()); ++c)
+              if (std::isfinite(double(y.data()[c])))
+                scale = std::max(scale, std::abs(double(y.data()[c])));
+            for (int c = 0; c < int(x.size()); ++c) {
+              const double p = double(x.data()[c]), q = double(y.data()[c]);
+              if (std::isfinite(q) ? !(std::abs(p - q) <= 4 * eps * scale)
+                                   : !(p == q || (std::isnan(p) && std::isnan(q))))
+                return false;
+            }
+            return true;
+          };
+          ASSERT_TRUE(close(a.position, b.position) && close(a.dpdu, b.dpdu) &&
+                      close(a.dpdv, b.dpdv) && close(a.d2pdu2, b.d2pdu2) &&
+                      close(a.d2pdudv, b.d2pdudv) && close(a.d2pdv2, b.d2pdv2))
+              << name << " point " << first + std::size_t(k) << " under " << to_string(levels[l]);
+          ++compared;
+        }
+    }
+  });
   if (compared == 0) GTEST_SKIP() << "this CPU has no AVX2: nothing to compare";
 }
 
@@ -235,10 +288,7 @@ TEST(NeighborhoodBatchTest, VectorisedSinCosAgreeWithTheStandardLibrary) {
   EXPECT_NEAR(c[3], -1.0f, 1e-7);
 }
 
-TEST(NeighborhoodBatchTest, DoubleSinCosAgreeWithTheStandardLibrary) {
-  // sincos_doubles (glibc's libmvec where built with it, two at a time; std::sin/cos for an
-  // odd last one): within 4 ulp of 1, absolutely, over the built-ins' angles and large ones;
-  // NaN and ±∞ give NaN as std::sin/cos do; odd counts reach the scalar tail.
+void double_sincos_agree_with_the_standard_library() {
   constexpr double kPi = std::numbers::pi;
   constexpr double eps = std::numeric_limits<double>::epsilon();
   auto g = test::rng(6);
@@ -264,6 +314,17 @@ TEST(NeighborhoodBatchTest, DoubleSinCosAgreeWithTheStandardLibrary) {
     EXPECT_TRUE(std::isnan(s[k]) && std::isnan(c[k])) << k;
   EXPECT_NEAR(s[4], std::sin(1e300), 4 * eps);
   EXPECT_NEAR(c[4], std::cos(1e300), 4 * eps);
+}
+
+TEST(NeighborhoodBatchTest, DoubleSinCosAgreeWithTheStandardLibrary) {
+  // sincos_doubles (glibc's libmvec where built with it: four at a time with AVX2, two with
+  // SSE; std::sin/cos for the rest), under every SIMD level: within 4 ulp of 1, absolutely,
+  // over the built-ins' angles and large ones; NaN and ±∞ give NaN as std::sin/cos do; counts
+  // of 1 to 7 reach every tail.
+  test::for_each_simd_level([](SimdLevel level) {
+    SCOPED_TRACE(to_string(level));
+    double_sincos_agree_with_the_standard_library();
+  });
 }
 
 }  // namespace

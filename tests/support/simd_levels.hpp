@@ -61,4 +61,28 @@ bool same_neighborhood(const Neighborhood<S>& a, const Neighborhood<S>& b) {
          a.flipped == b.flipped && a.status == b.status;
 }
 
+/// A surface seen through its one-point derivatives only, so that fill_derivatives() evaluates
+/// it point by point — with std::sin/cos, the same under every SIMD level. In double the
+/// built-ins' block evaluation is not (libmvec's AVX2 and SSE sin/cos differ in the last bit,
+/// src/geometry/sincos_doubles.cpp), so this is how the kernels after it are compared bit for
+/// bit there; the block evaluation itself is compared to a few ulp.
+template <class Surface>
+struct OnePointAtATime {
+  const Surface& surface;
+  template <class S>
+  auto derivatives(S u, S v) const {
+    return surface.derivatives(u, v);
+  }
+};
+
+/// The surface as the bit-for-bit comparisons of SIMD levels take it: itself in float, its
+/// one-point derivatives in double (see OnePointAtATime).
+template <class S, class Surface, class F>
+decltype(auto) with_level_independent_derivatives(const Surface& surface, F&& f) {
+  if constexpr (std::is_same_v<S, double>)
+    return f(OnePointAtATime<Surface>{surface});
+  else
+    return f(surface);
+}
+
 }  // namespace dgtex::test

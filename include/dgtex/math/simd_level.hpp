@@ -5,7 +5,9 @@
 // batched Texture::sample() runs its baseline instance only: an AVX2 one measured slower). Both
 // compute the same IEEE operations in the same order (the AVX2 instance does not use FMA, so no
 // multiply-adds are fused that the baseline rounds twice), so their results are bit-identical; only
-// the SIMD width differs.
+// the SIMD width differs. One exception, before the kernels: in double, the built-in surfaces'
+// block sines and cosines come from glibc's libmvec, four at a time with AVX2 and two with SSE,
+// and those two differ in the last bit for about one argument in five (within 4 ulp, tested).
 #pragma once
 
 #include <string_view>
