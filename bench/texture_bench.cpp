@@ -63,11 +63,13 @@ Fixture& fixture() {
   return f;
 }
 
-FilterOptions options(Filter filter, float ewa_minor_texels = 1, float ewa_cutoff = 3) {
+FilterOptions options(Filter filter, float ewa_minor_texels = 1, float ewa_cutoff = 3,
+                      float max_anisotropy = 16) {
   FilterOptions o;
   o.filter = filter;
   o.ewa_minor_texels = ewa_minor_texels;
   o.ewa_cutoff = ewa_cutoff;
+  o.max_anisotropy = max_anisotropy;
   return o;
 }
 
@@ -194,6 +196,11 @@ BENCHMARK_CAPTURE(dgtex_lookups, ewa_cut2_half_texel_coherent, options(Filter::e
                   Order::coherent);
 BENCHMARK_CAPTURE(dgtex_lookups, ewa_cut2_half_texel_random, options(Filter::ewa, 0.5f, 2),
                   Order::random);
+BENCHMARK_CAPTURE(dgtex_lookups, ewa_aniso8_coherent, options(Filter::ewa, 1, 3, 8),
+                  Order::coherent);
+BENCHMARK_CAPTURE(dgtex_lookups, ewa_aniso8_random, options(Filter::ewa, 1, 3, 8), Order::random);
+BENCHMARK_CAPTURE(dgtex_lookups, fast_ewa_coherent, FilterOptions::fast_ewa(), Order::coherent);
+BENCHMARK_CAPTURE(dgtex_lookups, fast_ewa_random, FilterOptions::fast_ewa(), Order::random);
 BENCHMARK_CAPTURE(dgtex_lookups, ewa_coherent_minified, options(Filter::ewa),
                   Order::coherent_minified);
 BENCHMARK_CAPTURE(dgtex_lookups, ewa_random_minified, options(Filter::ewa), Order::random_minified);

@@ -163,6 +163,10 @@ int main(int argc, char** argv) {
     add("dgtex EWA, 2σ cutoff, minor σ ½ texel", Filter::ewa);  // the speed knobs together
     configs.back().options.ewa_cutoff = 2;
     configs.back().options.ewa_minor_texels = 0.5f;
+    add("dgtex EWA, FilterOptions::fast_ewa() (2σ, minor σ ½ texel, anisotropy ≤ 8)", Filter::ewa);
+    configs.back().options = FilterOptions::fast_ewa();
+    add("dgtex EWA, anisotropy ≤ 8", Filter::ewa);
+    configs.back().options.max_anisotropy = 8;
 
     for (const Config& c : configs) {
       Pixels img(truth.size(), Eigen::Array3f::Zero());

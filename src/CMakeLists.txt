@@ -47,8 +47,8 @@ check_cxx_source_compiles([=[
 #include <immintrin.h>
 extern "C" __m128d _ZGVbN2v_sin(__m128d);
 extern "C" __m128d _ZGVbN2v_cos(__m128d);
-extern "C" __m256d _ZGVdN4v_sin(__m256d);
-extern "C" __m256d _ZGVdN4v_cos(__m256d);
+extern "C" [[gnu::target("avx2")]] __m256d _ZGVdN4v_sin(__m256d);
+extern "C" [[gnu::target("avx2")]] __m256d _ZGVdN4v_cos(__m256d);
 [[gnu::target("avx2")]] double four(double x) {
   return _mm256_cvtsd_f64(_ZGVdN4v_sin(_ZGVdN4v_cos(_mm256_set1_pd(x))));
 }

@@ -20,8 +20,10 @@
 
 extern "C" __m128d _ZGVbN2v_sin(__m128d);
 extern "C" __m128d _ZGVbN2v_cos(__m128d);
-extern "C" __m256d _ZGVdN4v_sin(__m256d);
-extern "C" __m256d _ZGVdN4v_cos(__m256d);
+// (Declared with the AVX2 target, as they are built: Clang passes __m256d only between
+// functions that both have AVX.)
+extern "C" [[gnu::target("avx2")]] __m256d _ZGVdN4v_sin(__m256d);
+extern "C" [[gnu::target("avx2")]] __m256d _ZGVdN4v_cos(__m256d);
 #endif
 
 namespace dgtex::detail {

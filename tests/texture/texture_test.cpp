@@ -362,6 +362,39 @@ TEST(Texture, EwaReadsNoTexelOutsideItsEllipse) {
     }
 }
 
+TEST(Texture, FastEwaIsTheDocumentedSpeedSettings) {
+  const FilterOptions f = FilterOptions::fast_ewa();
+  EXPECT_EQ(f.filter, Filter::ewa);
+  EXPECT_EQ(f.ewa_cutoff, 2.0f);
+  EXPECT_EQ(f.ewa_minor_texels, 0.5f);
+  EXPECT_EQ(f.max_anisotropy, 8.0f);
+  EXPECT_EQ(f.ewa_sigma, FilterOptions{}.ewa_sigma);  // the same pixel filter
+  EXPECT_EQ(f.lod_bias, 0.0f);
+  // Its anisotropy bound: a footprint 30 times longer than wide filters as the one whose minor
+  // axis is widened to ⅛ of its major (blur rather than alias), at every angle; and a constant
+  // texture comes back (to float rounding: 3/8 times a weight rounds).
+  auto g = test::rng(515);
+  const int n = 256;
+  const Texture t(filled(n, n, 3, [&](int, int, int) { return test::uniform(g, 0, 1); }));
+  const Texture constant(filled(n, n, 3, [](int, int, int) { return 0.375; }));
+  for (int k = 0; k < 50; ++k) {
+    const float u = float(test::uniform(g, 0, 1)), v = float(test::uniform(g, 0, 1));
+    const double a = test::uniform(g, 0, std::numbers::pi), major = test::uniform(g, 1, 40);
+    const auto at = [&](const Texture& tx, double minor) {
+      return tx.sample(Vec2<float>(u, v),
+                       jacobian(float(major * std::cos(a) / n), float(-major * std::sin(a) / n),
+                                float(-minor * std::sin(a) / n), float(-minor * std::cos(a) / n)),
+                       f);
+    };
+    const TextureSample thin = at(t, major / 30), widened = at(t, major / 8);
+    EXPECT_NEAR(thin.lod, widened.lod, 1e-4) << "case " << k;
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(thin.value(c), widened.value(c), 1e-4) << "case " << k;
+      EXPECT_FLOAT_EQ(at(constant, major / 30).value(c), 0.375f) << "case " << k;
+    }
+  }
+}
+
 TEST(Texture, EwaMagnificationIsBilinearThenBlendsIn) {
   // A footprint whose major σ is at most ¼ texel is the bilinear reconstruction itself, exactly
   // (σ² JᵀJ's trace bounds the major variance, so most such lookups never reach the

@@ -60,6 +60,20 @@ struct FilterOptions {
   /// 1.5–1.6× faster, −0.01 to −0.2 dB on the synthetic scenes of the quality table and
   /// −0.9 dB on the photograph (bench/RESULTS.md) — a speed knob; the default keeps quality.
   float ewa_minor_texels = 1;
+
+  /// EWA's speed settings: `ewa_cutoff` 2, `ewa_minor_texels` ½ and `max_anisotropy` 8. About
+  /// twice as fast as the defaults on the plane scene — 5.3–6.4× OpenImageIO's anisotropic
+  /// lookup's speed — at 36.09 dB on the checker plane against the defaults' 38.51 (+4.0 dB
+  /// above OIIO's anisotropic lookup; −3.0 to −3.6 dB from the defaults on the quality table's
+  /// other scenes, still above OIIO there): bench/RESULTS.md, 2026-12-17. The defaults keep
+  /// the quality.
+  static FilterOptions fast_ewa() {
+    FilterOptions o;
+    o.ewa_cutoff = 2;
+    o.ewa_minor_texels = 0.5f;
+    o.max_anisotropy = 8;
+    return o;
+  }
 };
 
 /// A filtered value: up to 4 channels (unused ones 0), the level of detail used, and why the
