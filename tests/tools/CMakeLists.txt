@@ -76,6 +76,23 @@ add_test(NAME cli_render_aovs_exr
           --filter trilinear --norm heckbert --spp 4 --threads 2 -o aovs.exr)
 set_tests_properties(cli_render_aovs_exr PROPERTIES
   PASS_REGULAR_EXPRESSION "wrote /.*/aovs\\.exr \\(64x36, 4 spp, trilinear")
+# EWA's speed settings from the command line, and the flags that override them.
+add_test(NAME cli_render_fast_ewa
+  COMMAND dgtex_cli render --width 64 --height 36 --fast-ewa -q -o fast-ewa.png)
+set_tests_properties(cli_render_fast_ewa PROPERTIES
+  PASS_REGULAR_EXPRESSION "EWA cutoff 2 sigma, minor 0\\.5 texels, max aniso 8, ")
+add_test(NAME cli_render_ewa_flags_override_fast_ewa
+  COMMAND dgtex_cli render --width 64 --height 36 --fast-ewa --ewa-cutoff 3 --max-aniso 4 -q
+          -o fast-ewa-overridden.png)
+set_tests_properties(cli_render_ewa_flags_override_fast_ewa PROPERTIES
+  PASS_REGULAR_EXPRESSION "EWA cutoff 3 sigma, minor 0\\.5 texels, max aniso 4, ")
+add_test(NAME cli_render_default_ewa_settings
+  COMMAND dgtex_cli render --width 64 --height 36 -q -o default-ewa.png)
+set_tests_properties(cli_render_default_ewa_settings PROPERTIES
+  PASS_REGULAR_EXPRESSION "EWA cutoff 3 sigma, minor 1 texels, max aniso 16, ")
+add_test(NAME cli_render_ewa_cutoff_out_of_range_is_usage_error
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli> "-DARGS=render --ewa-cutoff 5"
+          -DEXPECTED=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
 # Every example scene renders (small).
 file(GLOB example_scenes ${PROJECT_SOURCE_DIR}/scenes/*.json)
 foreach(scene ${example_scenes})

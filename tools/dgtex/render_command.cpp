@@ -35,6 +35,14 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
       ->check(CLI::Range(1.0f, 1024.0f));
   cmd->add_option("--lod-bias", o.lod_bias, "Added to every LOD (log2)")
       ->check(CLI::Range(-16.0f, 16.0f));
+  cmd->add_option("--ewa-cutoff", o.ewa_cutoff, "EWA's Gaussian truncated at this many sigma")
+      ->check(CLI::Range(1.0f, 3.0f));
+  cmd->add_option("--ewa-minor-texels", o.ewa_minor_texels,
+                  "EWA's level: where the Gaussian's minor sigma spans this many texels")
+      ->check(CLI::Range(0.25f, 4.0f));
+  cmd->add_flag("--fast-ewa", o.fast_ewa,
+                "EWA's speed settings (FilterOptions::fast_ewa(): cutoff 2, minor texels 0.5, "
+                "max anisotropy 8; texture.md)");
   cmd->add_option("--spp", o.spp, "Samples per pixel (stratified)")->check(CLI::Range(1, 65536));
   cmd->add_option("--width", o.width, "Image width (overrides the scene's)")
       ->check(CLI::Range(1, 16384));
@@ -74,8 +82,16 @@ int run_render(const RenderOptions& o) {
   const auto apply = [&](FilterOptions& f) {
     if (o.filter) f.filter = filters.at(*o.filter);
     if (o.norm) f.norm = *parse_norm(*o.norm);
+    if (o.fast_ewa) {
+      const FilterOptions fast = FilterOptions::fast_ewa();
+      f.ewa_cutoff = fast.ewa_cutoff;
+      f.ewa_minor_texels = fast.ewa_minor_texels;
+      f.max_anisotropy = fast.max_anisotropy;
+    }
     if (o.max_aniso) f.max_anisotropy = *o.max_aniso;
     if (o.lod_bias) f.lod_bias = *o.lod_bias;
+    if (o.ewa_cutoff) f.ewa_cutoff = *o.ewa_cutoff;
+    if (o.ewa_minor_texels) f.ewa_minor_texels = *o.ewa_minor_texels;
   };
   apply(scene.render.filter);
   for (MaterialDesc& m : scene.materials)
@@ -99,8 +115,11 @@ int run_render(const RenderOptions& o) {
   }
   std::cout << "dgtex render: wrote " << std::filesystem::absolute(o.output).string() << " ("
             << scene.camera.width << "x" << scene.camera.height << ", " << scene.render.spp
-            << " spp, " << (o.filter ? *o.filter : std::string("scene filters")) << ", "
-            << frame.seconds << " s)\n";
+            << " spp, " << (o.filter ? *o.filter : std::string("scene filters")) << ", ";
+  if (const FilterOptions& f = scene.render.filter; f.filter == Filter::ewa)
+    std::cout << "EWA cutoff " << f.ewa_cutoff << " sigma, minor " << f.ewa_minor_texels
+              << " texels, max aniso " << f.max_anisotropy << ", ";
+  std::cout << frame.seconds << " s)\n";
   return 0;
 }
 

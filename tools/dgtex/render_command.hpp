@@ -13,7 +13,8 @@ struct RenderOptions {
   std::string scene;  ///< empty: the built-in scene
   std::string output = "dgtex-render.png";
   std::optional<std::string> filter, norm;
-  std::optional<float> max_aniso, lod_bias;
+  std::optional<float> max_aniso, lod_bias, ewa_cutoff, ewa_minor_texels;
+  bool fast_ewa = false;  ///< FilterOptions::fast_ewa()'s knobs (the flags above override them)
   std::optional<int> spp, width, height;
   int threads = 0;
   std::vector<std::string> aovs;
