@@ -90,6 +90,11 @@ add_test(NAME cli_render_default_ewa_settings
   COMMAND dgtex_cli render --width 64 --height 36 -q -o default-ewa.png)
 set_tests_properties(cli_render_default_ewa_settings PROPERTIES
   PASS_REGULAR_EXPRESSION "EWA cutoff 3 sigma, minor 1 texels, max aniso 16, ")
+add_test(NAME cli_render_fast_ewa_leaves_other_filters_alone
+  COMMAND dgtex_cli render --width 64 --height 36 --fast-ewa --filter trilinear -q
+          -o fast-ewa-trilinear.png)
+set_tests_properties(cli_render_fast_ewa_leaves_other_filters_alone PROPERTIES
+  PASS_REGULAR_EXPRESSION "1 spp, trilinear, [0-9]" FAIL_REGULAR_EXPRESSION "EWA cutoff")
 add_test(NAME cli_render_ewa_cutoff_out_of_range_is_usage_error
   COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli> "-DARGS=render --ewa-cutoff 5"
           -DEXPECTED=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)

@@ -82,7 +82,7 @@ int run_render(const RenderOptions& o) {
   const auto apply = [&](FilterOptions& f) {
     if (o.filter) f.filter = filters.at(*o.filter);
     if (o.norm) f.norm = *parse_norm(*o.norm);
-    if (o.fast_ewa) {
+    if (o.fast_ewa && f.filter == Filter::ewa) {  // (its anisotropy bound: EWA's only)
       const FilterOptions fast = FilterOptions::fast_ewa();
       f.ewa_cutoff = fast.ewa_cutoff;
       f.ewa_minor_texels = fast.ewa_minor_texels;
