@@ -344,6 +344,12 @@ struct GaussianTable {
 };
 const GaussianTable kGaussian;
 
+/// A texel's weight at q < 9 (q < 0 is rounding at the centre: the table's first entry, not a
+/// texel dropped).
+[[gnu::always_inline]] inline float gaussian_weight(float q) {
+  return kGaussian.w[int(std::max(q, 0.0f) * GaussianTable::kScale)];
+}
+
 /// Four floats in one register (GCC/Clang vector extensions: SSE2, NEON).
 using Float4 = float __attribute__((vector_size(16)));
 
@@ -435,7 +441,7 @@ float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc
           const float* t = &im.texels[at];
           const auto add = [&](float qx, const float* tx, float& sum, Float4& sums) {
             if (!(qx < e.cut2)) return;
-            const float w = kGaussian.w[int(std::max(qx, 0.0f) * GaussianTable::kScale)];
+            const float w = gaussian_weight(qx);
             sum += w;
             Float4 texel;
             std::memcpy(&texel, tx, sizeof texel);
@@ -458,8 +464,7 @@ float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc
       const float* row = yi >= 0 ? &im.texels[std::size_t(yi) * im.width * C] : nullptr;
       for (int x = r.x0; x <= r.x1; ++x, q += dq, dq += ddq) {
         if (!(q < e.cut2)) continue;
-        // (q < 0 is rounding at the centre: the table's first entry, not a texel dropped.)
-        const float w = kGaussian.w[int(std::max(q, 0.0f) * GaussianTable::kScale)];
+        const float w = gaussian_weight(q);
         total += w;
         const int xi = Inside ? x : wrap_index(x, im.width, tex.wrap());
         if constexpr (!Inside)
