@@ -1,9 +1,11 @@
 #include "dgtex/footprint/pixel_footprints.hpp"
 
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 #include "../math/dispatch.hpp"
+#include "../math/transpose_avx2.hpp"
 #include "dgtex/camera/wavefront.hpp"
 #include "dgtex/math/finite.hpp"
 #include "dgtex/math/symmetric_eigen2.hpp"
@@ -169,6 +171,72 @@ void dispatch_lanes(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, c
   lanes<Pinhole>(rays, d, pi, pj, jac, ell, ok);
 }
 
+/// Where a PixelFootprint<S>'s ellipse begins, in scalars, if the object has the layout the
+/// transposed write-out assumes — J by column in scalars 0–3 (Eigen's order), the ellipse's
+/// six scalars consecutive, the status in neither — else -1, and the write-out goes field by
+/// field. Found once from an object's own addresses.
+template <class S>
+int ellipse_slot() {
+  static const int slot = [] {
+    const PixelFootprint<S> p;
+    const auto at = [&](const void* x) {
+      return reinterpret_cast<const char*>(x) - reinterpret_cast<const char*>(&p);
+    };
+    constexpr std::ptrdiff_t s = sizeof(S);
+    const std::ptrdiff_t e = at(&p.ellipse.major_diameter), st = at(&p.footprint.status);
+    const Mat2<S>& jac = p.footprint.duv_dij;
+    const bool matches =
+        at(&jac(0, 0)) == 0 && at(&jac(1, 0)) == s && at(&jac(0, 1)) == 2 * s &&
+        at(&jac(1, 1)) == 3 * s && e % s == 0 && e >= 4 * s &&
+        at(&p.ellipse.minor_diameter) == e + s && at(&p.ellipse.major_axis(0)) == e + 2 * s &&
+        at(&p.ellipse.major_axis(1)) == e + 3 * s && at(&p.ellipse.minor_axis(0)) == e + 4 * s &&
+        at(&p.ellipse.minor_axis(1)) == e + 5 * s &&
+        e + 6 * s <= std::ptrdiff_t(sizeof(PixelFootprint<S>)) && st >= 4 * s &&
+        (st + std::ptrdiff_t(sizeof(Status)) <= e || st >= e + 6 * s);
+    return matches ? int(e / s) : -1;
+  }();
+  return slot;
+}
+
+#if DGTEX_HAS_AVX2_KERNELS
+/// A full block's J and ellipses written out by transposed tiles (transpose_avx2.hpp): J's four
+/// scalars, then the ellipse's six as two overlapping tiles of four — σ₁, σ₂, the major axis;
+/// the major axis again and the minor axis (−a₁, a₀: a sign flip, the same bits as negation).
+/// The status is the caller's.
+DGTEX_AVX2_KERNEL void write_footprints_avx2(const double (&jac)[4][4], const double (&ell)[4][4],
+                                             int e, PixelFootprint<double>* out) {
+  double* dst[4];
+  for (int k = 0; k < 4; ++k)
+    dst[k] = reinterpret_cast<double*>(out + k);
+  const __m256d a0 = _mm256_loadu_pd(ell[2]), a1 = _mm256_loadu_pd(ell[3]);
+  const __m256d j[4] = {_mm256_loadu_pd(jac[0]), _mm256_loadu_pd(jac[2]), _mm256_loadu_pd(jac[1]),
+                        _mm256_loadu_pd(jac[3])};
+  const __m256d first[4] = {_mm256_loadu_pd(ell[0]), _mm256_loadu_pd(ell[1]), a0, a1};
+  const __m256d second[4] = {a0, a1, _mm256_xor_pd(a1, _mm256_set1_pd(-0.0)), a0};
+  detail::store_transposed(j, dst, 0);
+  detail::store_transposed(first, dst, e);
+  detail::store_transposed(second, dst, e + 2);
+}
+
+/// The same for sixteen floats, eight pixels a tile.
+DGTEX_AVX2_KERNEL void write_footprints_avx2(const float (&jac)[4][16], const float (&ell)[4][16],
+                                             int e, PixelFootprint<float>* out) {
+  for (int k0 = 0; k0 < 16; k0 += 8) {
+    float* dst[8];
+    for (int k = 0; k < 8; ++k)
+      dst[k] = reinterpret_cast<float*>(out + k0 + k);
+    const __m256 a0 = _mm256_loadu_ps(ell[2] + k0), a1 = _mm256_loadu_ps(ell[3] + k0);
+    const __m256 j[4] = {_mm256_loadu_ps(jac[0] + k0), _mm256_loadu_ps(jac[2] + k0),
+                         _mm256_loadu_ps(jac[1] + k0), _mm256_loadu_ps(jac[3] + k0)};
+    const __m256 first[4] = {_mm256_loadu_ps(ell[0] + k0), _mm256_loadu_ps(ell[1] + k0), a0, a1};
+    const __m256 second[4] = {a0, a1, _mm256_xor_ps(a1, _mm256_set1_ps(-0.0f)), a0};
+    detail::store_transposed(j, dst, 0);
+    detail::store_transposed(first, dst, e);
+    detail::store_transposed(second, dst, e + 2);
+  }
+}
+#endif
+
 /// The lanes for the camera's ray family, then each of the first `count` pixels: its fast
 /// result where lane k vouches for it, else the reference's.
 template <class S, int N>
@@ -180,14 +248,26 @@ void footprints(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, const
     dispatch_lanes<true>(rays, d, i, j, jac, ell, ok);
   else if (rays.ray_case == RayCase::parallel)
     dispatch_lanes<false>(rays, d, i, j, jac, ell, ok);
+  bool transposed = false;
+#if DGTEX_HAS_AVX2_KERNELS
+  if constexpr (N > 1) {  // (a camera of neither case ran no lanes: every pixel is the reference's)
+    if (count == N &&
+        (rays.ray_case == RayCase::perspective || rays.ray_case == RayCase::parallel) &&
+        detail::tiled_footprint_write_out<S>()) {
+      write_footprints_avx2(jac, ell, ellipse_slot<S>(), out);
+      transposed = true;
+    }
+  }
+#endif
   for (int k = 0; k < count; ++k) {
     PixelFootprint<S>& p = out[k];
     if (!(ok[k] == S(1))) {  // the rare path: the reference decides, and says why
       p = reference_pixel_footprint(rays, d.get(k), Vec2<S>(i[k], j[k]));
       continue;
     }
-    p.footprint.duv_dij << jac[0][k], jac[1][k], jac[2][k], jac[3][k];
     p.footprint.status = Status::ok;
+    if (transposed) continue;
+    p.footprint.duv_dij << jac[0][k], jac[1][k], jac[2][k], jac[3][k];
     p.ellipse.major_diameter = ell[0][k];
     p.ellipse.minor_diameter = ell[1][k];
     p.ellipse.major_axis = Vec2<S>(ell[2][k], ell[3][k]);
@@ -216,8 +296,14 @@ void pixel_footprints_from_derivatives(const CameraRays<S>& rays,
   footprints(rays, d, i, j, count, out);
 }
 
+template <class S>
+bool detail::tiled_footprint_write_out() {
+  return DGTEX_HAS_AVX2_KERNELS && detail::use_avx2() && ellipse_slot<S>() >= 0;
+}
+
 #define DGTEX_INSTANTIATE(S)                                                                     \
   template CameraRays<S> camera_rays(const Camera<S>&);                                          \
+  template bool detail::tiled_footprint_write_out<S>();                                          \
   template PixelFootprint<S> reference_pixel_footprint(const CameraRays<S>&,                     \
                                                        const SurfaceDerivatives<S>&, Vec2<S>);   \
   template PixelFootprint<S> pixel_footprint(const CameraRays<S>&, const SurfaceDerivatives<S>&, \

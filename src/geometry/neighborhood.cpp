@@ -1,9 +1,12 @@
 #include "dgtex/geometry/neighborhood.hpp"
 
 #include <algorithm>
+#include <array>
 #include <limits>
+#include <utility>
 
 #include "../math/dispatch.hpp"
+#include "../math/transpose_avx2.hpp"
 #include "curvature_analysis.hpp"
 #include "dgtex/math/small_matrix.hpp"
 
@@ -126,21 +129,178 @@ DGTEX_AVX2_KERNEL void lanes_avx2(const In& in, const S (&u)[N], const S (&v)[N]
   lanes<N>(in, u, v, r);
 }
 
+/// The scalar fields a Neighborhood<S> begins with — position to direction2, 41 of them —
+/// numbered in declaration order, matrices by row: position 0–2, normal 3–5, u 6, v 7, x_u 8–10,
+/// x_v 11–13, the Hessian rows 14–22, G 23–26, D 27–30, K 31, H 32, κ1 33, κ2 34, direction1
+/// 35–37, direction2 38–40.
+constexpr int kFields = 41;
+
+/// Where they sit in memory, scalar by scalar (-1: padding): Eigen stores matrices by column
+/// and aligns a 2×2 matrix to 16 bytes, which leaves one scalar of padding before G, in float
+/// as in double. The transposed write-out (below) is compiled for this layout and used only
+/// if layout_matches() finds it in the object itself.
+constexpr int kSlots = 42;
+constexpr std::array<int, kSlots> kSlotField = {
+    0,  1,  2,  3,  4,  5,  6,  7,  8,  11, 9,  12, 10, 13, 14, 15, 16, 17, 18, 19, 20,
+    21, 22, -1, 23, 25, 24, 26, 27, 29, 28, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40};
+
+/// Whether Neighborhood<S> has the layout kSlotField describes (found once from an object's own
+/// addresses); otherwise the write-out goes field by field.
+template <class S>
+bool layout_matches() {
+  static const bool matches = [] {
+    Neighborhood<S> nb;
+    const S* field[kFields];
+    int i = 0;
+    for (const Vec3<S>* x : {&nb.position, &nb.normal})
+      for (int c = 0; c < 3; ++c)
+        field[i++] = &(*x)(c);
+    field[i++] = &nb.uv(0);
+    field[i++] = &nb.uv(1);
+    for (int r = 0; r < 2; ++r)
+      for (int c = 0; c < 3; ++c)
+        field[i++] = &nb.tangents(r, c);
+    for (const Vec3<S>& h : nb.hessian)
+      for (int c = 0; c < 3; ++c)
+        field[i++] = &h(c);
+    for (const Mat2<S>* m : {&nb.metric, &nb.curvature})
+      for (int r = 0; r < 2; ++r)
+        for (int c = 0; c < 2; ++c)
+          field[i++] = &(*m)(r, c);
+    for (const S* x : {&nb.gaussian_curvature, &nb.mean_curvature, &nb.kappa1, &nb.kappa2})
+      field[i++] = x;
+    for (const Vec3<S>* x : {&nb.direction1, &nb.direction2})
+      for (int c = 0; c < 3; ++c)
+        field[i++] = &(*x)(c);
+    const S* base = reinterpret_cast<const S*>(&nb);
+    for (int m = 0; m < kSlots; ++m)
+      if (kSlotField[m] >= 0 && field[kSlotField[m]] != base + m) return false;
+    return sizeof(Neighborhood<S>) >= kSlots * sizeof(S);
+  }();
+  return matches;
+}
+
+/// The block's rows, by slot: slot M's N lanes are an input as it is, one of lanes()'s
+/// results, or zeros for the padding — resolved at compile time, so that a tile's loads are
+/// fixed offsets from three base addresses.
+template <class S, int N>
+struct SlotRows {
+  const DerivativeBlock<S, N>& d;
+  const S (&u)[N];
+  const S (&v)[N];
+  const Lanes<S, N>& r;
+
+  template <int M>
+  const S* row() const {
+    static constexpr S kZeros[N] = {};
+    constexpr int f = kSlotField[M];
+    if constexpr (f < 0)
+      return kZeros;
+    else if constexpr (f < 3)
+      return d.position[f];
+    else if constexpr (f < 6)
+      return r.n[f - 3];
+    else if constexpr (f == 6)
+      return u;
+    else if constexpr (f == 7)
+      return v;
+    else if constexpr (f < 11)
+      return d.dpdu[f - 8];
+    else if constexpr (f < 14)
+      return d.dpdv[f - 11];
+    else if constexpr (f < 17)
+      return d.d2pdu2[f - 14];
+    else if constexpr (f < 20)
+      return d.d2pdudv[f - 17];
+    else if constexpr (f < 23)
+      return d.d2pdv2[f - 20];
+    else if constexpr (f < 27)
+      return r.g[(f - 23 + 1) / 2];  // G = [g0 g1; g1 g2]
+    else if constexpr (f < 31)
+      return r.dd[(f - 27 + 1) / 2];
+    else if constexpr (f == 31)
+      return r.kg;
+    else if constexpr (f == 32)
+      return r.hm;
+    else if constexpr (f == 33)
+      return r.k1;
+    else if constexpr (f == 34)
+      return r.k2;
+    else if constexpr (f < 38)
+      return r.dir1[f - 35];
+    else
+      return r.dir2[f - 38];
+  }
+};
+
+#if DGTEX_HAS_AVX2_KERNELS
+/// Slots [M, M + 4) of four points, transposed into one store per point.
+template <int M>
+DGTEX_AVX2_KERNEL void write_tile(const SlotRows<double, 4>& rows, double* const (&dst)[4]) {
+  const __m256d r[4] = {_mm256_loadu_pd(rows.row<M>()), _mm256_loadu_pd(rows.row<M + 1>()),
+                        _mm256_loadu_pd(rows.row<M + 2>()), _mm256_loadu_pd(rows.row<M + 3>())};
+  detail::store_transposed(r, dst, M);
+}
+
+/// Slots [M, M + 8) of points k0 … k0 + 7, transposed into one store per point.
+template <int M>
+DGTEX_AVX2_KERNEL void write_tile(const SlotRows<float, 16>& rows, int k0,
+                                  float* const (&dst)[16]) {
+  const __m256 r[8] = {
+      _mm256_loadu_ps(rows.row<M>() + k0),     _mm256_loadu_ps(rows.row<M + 1>() + k0),
+      _mm256_loadu_ps(rows.row<M + 2>() + k0), _mm256_loadu_ps(rows.row<M + 3>() + k0),
+      _mm256_loadu_ps(rows.row<M + 4>() + k0), _mm256_loadu_ps(rows.row<M + 5>() + k0),
+      _mm256_loadu_ps(rows.row<M + 6>() + k0), _mm256_loadu_ps(rows.row<M + 7>() + k0)};
+  detail::store_transposed(r, dst + k0, M);
+}
+
+/// A full block's fields written out point by point by transposed tiles (transpose_avx2.hpp),
+/// and the slots after the last whole tile one by one.
+template <class S, int N, int... T>
+DGTEX_AVX2_KERNEL void write_fields_avx2(const SlotRows<S, N>& rows, Neighborhood<S>* out,
+                                         std::integer_sequence<int, T...>) {
+  constexpr int width = 32 / int(sizeof(S)), whole = kSlots / width * width;
+  S* dst[N];
+  for (int k = 0; k < N; ++k)
+    dst[k] = reinterpret_cast<S*>(out + k);
+  for (int k0 = 0; k0 < N; k0 += width) {
+    if constexpr (sizeof(S) == 8)
+      (write_tile<T * width>(rows, dst), ...);
+    else
+      (write_tile<T * width>(rows, k0, dst), ...);
+  }
+  for (int k = 0; k < N; ++k) {
+    [&]<int... L>(std::integer_sequence<int, L...>) {
+      ((dst[k][whole + L] = rows.template row<whole + L>()[k]), ...);
+    }
+    (std::make_integer_sequence<int, kSlots - whole>{});
+  }
+}
+#endif
+
 /// The kernel (§1.2–1.8), for N points in lockstep: the inputs copied out, lanes(), then the
 /// results written out; a lane that failed goes to the slow path, which finds out why.
 template <int N, class S, class In>
 void kernel(const In& in, const S (&u)[N], const S (&v)[N], int count, Neighborhood<S>* out) {
-  // The inputs that are copied as they are go out first: they do not wait for the chain, and
-  // storing them early overlaps the stores with it (one point's kernel is latency-bound).
-  for (int k = 0; k < count; ++k) {
-    Neighborhood<S>& nb = out[k];
-    nb.position = Vec3<S>(in.position(0, k), in.position(1, k), in.position(2, k));
-    nb.uv = Vec2<S>(u[k], v[k]);
-    nb.tangents << in.dpdu(0, k), in.dpdu(1, k), in.dpdu(2, k), in.dpdv(0, k), in.dpdv(1, k),
-        in.dpdv(2, k);                                                           // §1.4
-    nb.hessian[0] = Vec3<S>(in.d2pdu2(0, k), in.d2pdu2(1, k), in.d2pdu2(2, k));  // §1.5
-    nb.hessian[1] = Vec3<S>(in.d2pdudv(0, k), in.d2pdudv(1, k), in.d2pdudv(2, k));
-    nb.hessian[2] = Vec3<S>(in.d2pdv2(0, k), in.d2pdv2(1, k), in.d2pdv2(2, k));
+  // A full block under AVX2 is written out by transposed tiles after lanes() (see
+  // write_fields_avx2); otherwise field by field, and the inputs that are copied as they are
+  // go out first: they do not wait for the chain, and storing them early overlaps the stores
+  // with it (one point's kernel is latency-bound).
+  bool transposed = false;
+#if DGTEX_HAS_AVX2_KERNELS
+  if constexpr (N > 1) transposed = count == N && detail::tiled_write_out<S>();
+#endif
+  if (!transposed) {
+    for (int k = 0; k < count; ++k) {
+      Neighborhood<S>& nb = out[k];
+      nb.position = Vec3<S>(in.position(0, k), in.position(1, k), in.position(2, k));
+      nb.uv = Vec2<S>(u[k], v[k]);
+      nb.tangents << in.dpdu(0, k), in.dpdu(1, k), in.dpdu(2, k), in.dpdv(0, k), in.dpdv(1, k),
+          in.dpdv(2, k);                                                           // §1.4
+      nb.hessian[0] = Vec3<S>(in.d2pdu2(0, k), in.d2pdu2(1, k), in.d2pdu2(2, k));  // §1.5
+      nb.hessian[1] = Vec3<S>(in.d2pdudv(0, k), in.d2pdudv(1, k), in.d2pdudv(2, k));
+      nb.hessian[2] = Vec3<S>(in.d2pdv2(0, k), in.d2pdv2(1, k), in.d2pdv2(2, k));
+    }
   }
   Lanes<S, N> r;
   if constexpr (N > 1) {
@@ -148,19 +308,27 @@ void kernel(const In& in, const S (&u)[N], const S (&v)[N], int count, Neighborh
       lanes_avx2<N>(in, u, v, r);
     else
       lanes<N>(in, u, v, r);
+#if DGTEX_HAS_AVX2_KERNELS
+    if (transposed)
+      write_fields_avx2(SlotRows<S, N>{in.d, u, v, r}, out,
+                        std::make_integer_sequence<int, kSlots / (32 / int(sizeof(S)))>{});
+#endif
   } else {
     lanes<N>(in, u, v, r);
   }
   const auto& [n, g, dd, kg, hm, k1, k2, dir1, dir2, ok] = r;
   for (int k = 0; k < count; ++k) {
     Neighborhood<S>& nb = out[k];
+    nb.normal_source = NormalSource::tangent_cross;
     if (!(ok[k] == S(1))) {
-      nb.normal_source = NormalSource::tangent_cross;
       const Vec3<S> position = nb.position;
       const Vec2<S> uv = nb.uv;
       detail::make_invalid(nb, failure(in.get(k), uv), position, uv);
       continue;
     }
+    nb.flipped = false;
+    nb.status = Status::ok;
+    if (transposed) continue;
     nb.normal = Vec3<S>(n[0][k], n[1][k], n[2][k]);
     nb.metric << g[0][k], g[1][k], g[1][k], g[2][k];  // §1.6, G = T Tᵀ
     nb.curvature << dd[0][k], dd[1][k], dd[1][k], dd[2][k];
@@ -170,9 +338,6 @@ void kernel(const In& in, const S (&u)[N], const S (&v)[N], int count, Neighborh
     nb.kappa2 = k2[k];
     nb.direction1 = Vec3<S>(dir1[0][k], dir1[1][k], dir1[2][k]);
     nb.direction2 = Vec3<S>(dir2[0][k], dir2[1][k], dir2[2][k]);
-    nb.normal_source = NormalSource::tangent_cross;
-    nb.flipped = false;
-    nb.status = Status::ok;
   }
 }
 
@@ -192,6 +357,11 @@ void neighborhoods_from_derivatives(const DerivativeBlock<S, block_size<S>>& d,
                                     int count, Neighborhood<S>* out) {
   kernel<block_size<S>>(BlockInput<S, block_size<S>>{d}, u, v, std::clamp(count, 0, block_size<S>),
                         out);
+}
+
+template <class S>
+bool detail::tiled_write_out() {
+  return DGTEX_HAS_AVX2_KERNELS && detail::use_avx2() && layout_matches<S>();
 }
 
 template <class S>
@@ -229,6 +399,7 @@ Mat23<S> normal_derivatives(const Neighborhood<S>& nb) {
   template void neighborhoods_from_derivatives(const DerivativeBlock<S, block_size<S>>&,          \
                                                const S(&)[block_size<S>],                         \
                                                const S(&)[block_size<S>], int, Neighborhood<S>*); \
+  template bool detail::tiled_write_out<S>();                                                     \
   template Neighborhood<S> flip_orientation(const Neighborhood<S>&);                              \
   template Vec2<S> parameter_direction(const Neighborhood<S>&, const Vec3<S>&);                   \
   template Mat23<S> normal_derivatives(const Neighborhood<S>&);

@@ -70,10 +70,10 @@ void expect_same_under_every_simd_level(const CameraRays<S>& rays, const Surface
     }
 }
 
-/// 60 cameras per kind, each looking at a random surface point; per camera 11 pixels — that
-/// point's and ten around it, up to ±40 px away, ray-cast onto the surface — so that blocks
-/// are full and mixed. The centre pixel is checked against the ray-cast arbiter, every pixel
-/// against the reference chain.
+/// 60 cameras per kind, each looking at a random surface point; per camera 37 pixels — that
+/// point's and 36 around it, up to ±40 px away, ray-cast onto the surface — so that blocks
+/// are full (two of 16 floats, nine of 4 doubles, when every ray hits) and mixed. The centre pixel
+/// is checked against the ray-cast arbiter, every pixel against the reference chain.
 template <class S, class SurfaceS, class SurfaceD>
 void expect_batch_matches(const SurfaceS& surface_s, const SurfaceD& surface, double v_lo,
                           double v_hi, double fd_tol, double ref_tol, unsigned seed) {
@@ -89,7 +89,7 @@ void expect_batch_matches(const SurfaceS& surface_s, const SurfaceD& surface, do
       const Vec2<double> uv = view->nb.uv;
       const Vec3<double> uvt(uv(0), uv(1), view->t);
       std::vector<PixelHit<S>> hits{{view->ij.template cast<S>(), uv.template cast<S>()}};
-      for (int k = 0; k < 10; ++k) {
+      for (int k = 0; k < 36; ++k) {
         const Vec2<double> ij =
             view->ij + Vec2<double>(test::uniform(g, -40, 40), test::uniform(g, -40, 40));
         const auto hit = test::cast(cam, surface, ij, uvt);
@@ -312,6 +312,14 @@ TYPED_TEST(PixelFootprintsTest, AShortOutputIsAnErrorNotAnOverrun) {
   EXPECT_THROW(pixel_footprints(rays, Sphere<S>{}, hits, std::span(out)), std::length_error);
   EXPECT_THROW(pixel_footprints(rays, Sphere<S>{}, hits, std::span(enough), std::span(nb)),
                std::length_error);
+}
+
+TYPED_TEST(PixelFootprintsTest, FullBlocksAreWrittenByTilesUnderAvx2) {
+  // As for neighbourhoods: the AVX2 write-out assumes PixelFootprint's layout and falls back
+  // to field by field without it; expect_same_under_every_simd_level compares the values.
+  using S = TypeParam;
+  if (!test::expect_exactly_under_avx2([] { return detail::tiled_footprint_write_out<S>(); }))
+    GTEST_SKIP() << "this CPU has no AVX2: only the field-by-field write-out runs";
 }
 
 TEST(PixelFootprintsTest, TheOverheadPinholeSeesTheCentreTexelScale) {

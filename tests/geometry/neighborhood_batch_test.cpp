@@ -203,6 +203,16 @@ TYPED_TEST(NeighborhoodBatchTest, TheAvx2InstanceEqualsTheBaselineBitForBit) {
   if (compared == 0) GTEST_SKIP() << "this CPU has no AVX2: nothing to compare";
 }
 
+TYPED_TEST(NeighborhoodBatchTest, FullBlocksAreWrittenByTilesUnderAvx2) {
+  // The AVX2 write-out is compiled for Neighborhood's memory layout (Eigen's column-major
+  // matrices, the padding before the aligned G) and falls back to field by field if the
+  // layout differs: this says so if a new Eigen or ABI ever turns it off. The test above
+  // compares its values with the baseline's, bit for bit.
+  using S = TypeParam;
+  if (!test::expect_exactly_under_avx2([] { return detail::tiled_write_out<S>(); }))
+    GTEST_SKIP() << "this CPU has no AVX2: only the field-by-field write-out runs";
+}
+
 TYPED_TEST(NeighborhoodBatchTest, BlockDerivativesAgreeUnderEverySimdLevel) {
   // The surfaces' block evaluation (fill_derivatives) under every SIMD level: bit for bit in
   // float; in double within 4 ulp of each quantity's scale (libmvec's AVX2 and SSE sin/cos

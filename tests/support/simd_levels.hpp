@@ -29,6 +29,18 @@ std::vector<SimdLevel> for_each_simd_level(F&& f) {
   return ran;
 }
 
+/// Expects holds() — e.g. "this kernel takes its AVX2 path" — under the AVX2 level and not
+/// under the baseline; returns whether the CPU had AVX2 (if not, the caller should GTEST_SKIP).
+template <class F>
+bool expect_exactly_under_avx2(F&& holds) {
+  int avx2 = 0;
+  for_each_simd_level([&](SimdLevel level) {
+    EXPECT_EQ(holds(), level == SimdLevel::avx2) << to_string(level);
+    avx2 += level == SimdLevel::avx2;
+  });
+  return avx2 > 0;
+}
+
 /// Same bits: NaN equals the same NaN, and −0 differs from +0 (a rounding difference
 /// between the two instances would show up here where EXPECT_EQ would hide it).
 template <class T>

@@ -94,6 +94,12 @@ void pixel_footprints_from_derivatives(const CameraRays<S>& rays,
                                        int count, PixelFootprint<S>* out);
 
 namespace detail {
+/// Whether pixel_footprints_from_derivatives() writes a full block out by transposed tiles at
+/// the current SIMD level (as detail::tiled_write_out() for neighbourhoods). For tests and
+/// benchmarks.
+template <class S>
+bool tiled_footprint_write_out();
+
 /// Calls f(derivatives, i, j, u, v, first, count) for each block of block_size<S> hits, the
 /// surface's derivatives through fill_derivatives(); a short last block repeats its first hit.
 template <class Surface, class S, class F>

@@ -79,6 +79,13 @@ inline void check_room(const char* what, std::size_t need, std::size_t room) {
     throw std::length_error(std::string(what) + ": " + std::to_string(need) +
                             " points but room for " + std::to_string(room));
 }
+
+/// Whether neighborhoods_from_derivatives() writes a full block out by transposed tiles at the
+/// current SIMD level: AVX2, and Neighborhood<S> laid out as the tiles were compiled for
+/// (checked once at run time; otherwise the same values go out field by field, slower).
+/// For tests and benchmarks.
+template <class S>
+bool tiled_write_out();
 }  // namespace detail
 
 /// The neighbourhood at every uv[k] into out[k] (std::length_error if out is shorter than uv; S is
