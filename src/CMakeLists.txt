@@ -2,6 +2,7 @@ add_library(dgtex
   geometry/neighborhood.cpp
   geometry/implicit_neighborhood.cpp
   geometry/sincos_doubles.cpp
+  geometry/bezier_block.cpp
   mapping/functional_maps.cpp
   camera/camera.cpp
   camera/ray.cpp

@@ -44,6 +44,20 @@ template <class S, int N>
 }
 }  // namespace detail
 
+template <class S>
+struct BezierPatch;
+
+namespace detail {
+/// BezierPatch's derivatives for a whole block (block_size<S> points), compiled into the
+/// library (src/geometry/bezier_block.cpp) with an AVX2 instance picked at run time: inlined
+/// into the caller, its 216 multiply-adds per point ran at the baseline's two doubles (four
+/// floats) an instruction, 60 % of a batched double neighbourhood's time. The same arithmetic
+/// as BezierPatch::block_derivatives_here(), so the same bits under either level.
+template <class S>
+void bezier_block_derivatives(const BezierPatch<S>& patch, const S (&u)[block_size<S>],
+                              const S (&v)[block_size<S>], DerivativeBlock<S, block_size<S>>& d);
+}  // namespace detail
+
 /// p = origin + u·edge_u + v·edge_v.
 template <class S>
 struct Plane {
@@ -325,9 +339,19 @@ struct BezierPatch {
     contract<1>(bu, bv, d);
     return d.get(0);
   }
-  /// The same for N points at once, SIMD across the points.
+  /// The same for N points at once, SIMD across the points: a whole block of float or double
+  /// through the library's compiled instances (detail::bezier_block_derivatives), any other
+  /// block here.
   template <int N>
   void derivatives(const S (&u)[N], const S (&v)[N], DerivativeBlock<S, N>& d) const {
+    if constexpr (N == block_size<S> && (std::is_same_v<S, float> || std::is_same_v<S, double>))
+      detail::bezier_block_derivatives(*this, u, v, d);
+    else
+      block_derivatives_here(u, v, d);
+  }
+  /// derivatives() for N points, inlined where it is called.
+  template <int N>
+  void block_derivatives_here(const S (&u)[N], const S (&v)[N], DerivativeBlock<S, N>& d) const {
     S bu[3][4][N], bv[3][4][N];
     bernstein_with_derivatives<N>(u, bu);
     bernstein_with_derivatives<N>(v, bv);
