@@ -27,8 +27,8 @@ DGTEX_AVX2_KERNEL inline void store_transposed(const __m256d (&rows)[4], double*
   _mm256_storeu_pd(dst[3] + at, _mm256_permute2f128_pd(t1, t3, 0x31));
 }
 
-/// rows[s] holds slot s of points 0…7, first 4 rows of them: q[k] (k < 4) has point k's four
-/// slots in its low half and point k + 4's in its high half (unpack, then shuffle).
+/// rows[0…3] hold slots 0–3 of points 0…7: q[k] (k < 4) gets point k's four slots in its low
+/// half and point k + 4's in its high half (unpack, then shuffle).
 DGTEX_AVX2_KERNEL inline void transpose_4x8(const __m256* rows, __m256 (&q)[4]) {
   const __m256 t0 = _mm256_unpacklo_ps(rows[0], rows[1]);
   const __m256 t1 = _mm256_unpackhi_ps(rows[0], rows[1]);
