@@ -254,12 +254,23 @@ DGTEX_AVX2_KERNEL void write_tile(const SlotRows<float, 16>& rows, int k0,
   detail::store_transposed(r, dst + k0, M);
 }
 
+/// The slots after the last whole tile, one by one.
+template <int Whole, class S, int N>
+[[gnu::always_inline]] inline void write_tail(const SlotRows<S, N>& rows, S* const (&dst)[N]) {
+  for (int k = 0; k < N; ++k) {
+    [&]<int... L>(std::integer_sequence<int, L...>) {
+      ((dst[k][Whole + L] = rows.template row<Whole + L>()[k]), ...);
+    }
+    (std::make_integer_sequence<int, kSlots - Whole>{});
+  }
+}
+
 /// A full block's fields written out point by point by transposed tiles (transpose_avx2.hpp),
 /// and the slots after the last whole tile one by one.
 template <class S, int N, int... T>
 DGTEX_AVX2_KERNEL void write_fields_avx2(const SlotRows<S, N>& rows, Neighborhood<S>* out,
                                          std::integer_sequence<int, T...>) {
-  constexpr int width = 32 / int(sizeof(S)), whole = kSlots / width * width;
+  constexpr int width = 32 / int(sizeof(S));
   S* dst[N];
   for (int k = 0; k < N; ++k)
     dst[k] = reinterpret_cast<S*>(out + k);
@@ -269,12 +280,41 @@ DGTEX_AVX2_KERNEL void write_fields_avx2(const SlotRows<S, N>& rows, Neighborhoo
     else
       (write_tile<T * width>(rows, k0, dst), ...);
   }
-  for (int k = 0; k < N; ++k) {
-    [&]<int... L>(std::integer_sequence<int, L...>) {
-      ((dst[k][whole + L] = rows.template row<whole + L>()[k]), ...);
-    }
-    (std::make_integer_sequence<int, kSlots - whole>{});
-  }
+  write_tail<kSlots / width * width>(rows, dst);
+}
+
+/// The baseline's tiles (SSE2, every x86-64 CPU): slots [M, M + 2) of points k0, k0 + 1,
+/// a 2×2 transpose.
+template <int M>
+void write_tile_sse2(const SlotRows<double, 4>& rows, int k0, double* const (&dst)[4]) {
+  const __m128d a = _mm_loadu_pd(rows.row<M>() + k0), b = _mm_loadu_pd(rows.row<M + 1>() + k0);
+  _mm_storeu_pd(dst[k0] + M, _mm_unpacklo_pd(a, b));
+  _mm_storeu_pd(dst[k0 + 1] + M, _mm_unpackhi_pd(a, b));
+}
+
+/// Slots [M, M + 4) of points k0 … k0 + 3, a 4×4 transpose.
+template <int M>
+void write_tile_sse2(const SlotRows<float, 16>& rows, int k0, float* const (&dst)[16]) {
+  __m128 r0 = _mm_loadu_ps(rows.row<M>() + k0), r1 = _mm_loadu_ps(rows.row<M + 1>() + k0);
+  __m128 r2 = _mm_loadu_ps(rows.row<M + 2>() + k0), r3 = _mm_loadu_ps(rows.row<M + 3>() + k0);
+  _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+  _mm_storeu_ps(dst[k0] + M, r0);
+  _mm_storeu_ps(dst[k0 + 1] + M, r1);
+  _mm_storeu_ps(dst[k0 + 2] + M, r2);
+  _mm_storeu_ps(dst[k0 + 3] + M, r3);
+}
+
+/// write_fields_avx2() at the baseline's width.
+template <class S, int N, int... T>
+void write_fields_sse2(const SlotRows<S, N>& rows, Neighborhood<S>* out,
+                       std::integer_sequence<int, T...>) {
+  constexpr int width = 16 / int(sizeof(S));
+  S* dst[N];
+  for (int k = 0; k < N; ++k)
+    dst[k] = reinterpret_cast<S*>(out + k);
+  for (int k0 = 0; k0 < N; k0 += width)
+    (write_tile_sse2<T * width>(rows, k0, dst), ...);
+  write_tail<kSlots / width * width>(rows, dst);
 }
 #endif
 
@@ -282,10 +322,10 @@ DGTEX_AVX2_KERNEL void write_fields_avx2(const SlotRows<S, N>& rows, Neighborhoo
 /// results written out; a lane that failed goes to the slow path, which finds out why.
 template <int N, class S, class In>
 void kernel(const In& in, const S (&u)[N], const S (&v)[N], int count, Neighborhood<S>* out) {
-  // A full block under AVX2 is written out by transposed tiles after lanes() (see
-  // write_fields_avx2); otherwise field by field, and the inputs that are copied as they are
-  // go out first: they do not wait for the chain, and storing them early overlaps the stores
-  // with it (one point's kernel is latency-bound).
+  // A full block on x86-64 is written out by transposed tiles after lanes() (see
+  // write_fields_avx2, write_fields_sse2); otherwise field by field, and the inputs that are copied
+  // as they are go out first: they do not wait for the chain, and storing them early overlaps the
+  // stores with it (one point's kernel is latency-bound).
   bool transposed = false;
 #if DGTEX_HAS_AVX2_KERNELS
   if constexpr (N > 1) transposed = count == N && detail::tiled_write_out<S>();
@@ -309,9 +349,13 @@ void kernel(const In& in, const S (&u)[N], const S (&v)[N], int count, Neighborh
     else
       lanes<N>(in, u, v, r);
 #if DGTEX_HAS_AVX2_KERNELS
-    if (transposed)
-      write_fields_avx2(SlotRows<S, N>{in.d, u, v, r}, out,
-                        std::make_integer_sequence<int, kSlots / (32 / int(sizeof(S)))>{});
+    if (transposed) {
+      const SlotRows<S, N> rows{in.d, u, v, r};
+      if (detail::use_avx2())
+        write_fields_avx2(rows, out, std::make_integer_sequence<int, kSlots / (32 / sizeof(S))>{});
+      else
+        write_fields_sse2(rows, out, std::make_integer_sequence<int, kSlots / (16 / sizeof(S))>{});
+    }
 #endif
   } else {
     lanes<N>(in, u, v, r);
@@ -361,7 +405,7 @@ void neighborhoods_from_derivatives(const DerivativeBlock<S, block_size<S>>& d,
 
 template <class S>
 bool detail::tiled_write_out() {
-  return DGTEX_HAS_AVX2_KERNELS && detail::use_avx2() && layout_matches<S>();
+  return DGTEX_HAS_AVX2_KERNELS && layout_matches<S>();
 }
 
 template <class S>

@@ -203,14 +203,19 @@ TYPED_TEST(NeighborhoodBatchTest, TheAvx2InstanceEqualsTheBaselineBitForBit) {
   if (compared == 0) GTEST_SKIP() << "this CPU has no AVX2: nothing to compare";
 }
 
-TYPED_TEST(NeighborhoodBatchTest, FullBlocksAreWrittenByTilesUnderAvx2) {
-  // The AVX2 write-out is compiled for Neighborhood's memory layout (Eigen's column-major
-  // matrices, the padding before the aligned G) and falls back to field by field if the
-  // layout differs: this says so if a new Eigen or ABI ever turns it off. The test above
-  // compares its values with the baseline's, bit for bit.
+TYPED_TEST(NeighborhoodBatchTest, FullBlocksAreWrittenByTilesOnX86) {
+  // The tiled write-out (AVX2, or SSE2 at the baseline level) is compiled for Neighborhood's
+  // memory layout (Eigen's column-major matrices, the padding before the aligned G) and falls
+  // back to field by field if the layout differs: this says so if a new Eigen or ABI ever
+  // turns it off. TheAvx2InstanceEqualsTheBaselineBitForBit compares the two levels' values,
+  // EqualsTheOnePointCallOnEverySurface both with the one-point call.
   using S = TypeParam;
-  if (!test::expect_exactly_under_avx2([] { return detail::tiled_write_out<S>(); }))
-    GTEST_SKIP() << "this CPU has no AVX2: only the field-by-field write-out runs";
+#if defined(__x86_64__)
+  test::for_each_simd_level(
+      [](SimdLevel level) { EXPECT_TRUE(detail::tiled_write_out<S>()) << to_string(level); });
+#else
+  GTEST_SKIP() << "the tiles are x86-64 only";
+#endif
 }
 
 TYPED_TEST(NeighborhoodBatchTest, BlockDerivativesAgreeUnderEverySimdLevel) {

@@ -80,10 +80,10 @@ inline void check_room(const char* what, std::size_t need, std::size_t room) {
                             " points but room for " + std::to_string(room));
 }
 
-/// Whether neighborhoods_from_derivatives() writes a full block out by transposed tiles at the
-/// current SIMD level: AVX2, and Neighborhood<S> laid out as the tiles were compiled for
-/// (checked once at run time; otherwise the same values go out field by field, slower).
-/// For tests and benchmarks.
+/// Whether neighborhoods_from_derivatives() writes a full block out by transposed tiles (AVX2
+/// or SSE2, by the SIMD level): on x86-64 when Neighborhood<S> is laid out as the tiles were
+/// compiled for (checked once at run time; otherwise the same values go out field by field,
+/// slower). For tests and benchmarks.
 template <class S>
 bool tiled_write_out();
 }  // namespace detail
