@@ -199,37 +199,38 @@ int ellipse_slot() {
 }
 
 #if DGTEX_HAS_AVX2_KERNELS
-/// A full block's J and ellipses written out by transposed tiles (transpose_avx2.hpp): J's four
-/// scalars, then the ellipse's six as two overlapping tiles of four — σ₁, σ₂, the major axis;
-/// the major axis again and the minor axis (−a₁, a₀: a sign flip, the same bits as negation).
-/// The status is the caller's.
-DGTEX_AVX2_KERNEL void write_footprints_avx2(const double (&jac)[4][4], const double (&ell)[4][4],
-                                             int e, PixelFootprint<double>* out) {
-  double* dst[4];
-  for (int k = 0; k < 4; ++k)
-    dst[k] = reinterpret_cast<double*>(out + k);
-  const __m256d a0 = _mm256_loadu_pd(ell[2]), a1 = _mm256_loadu_pd(ell[3]);
-  const __m256d j[4] = {_mm256_loadu_pd(jac[0]), _mm256_loadu_pd(jac[2]), _mm256_loadu_pd(jac[1]),
-                        _mm256_loadu_pd(jac[3])};
-  const __m256d first[4] = {_mm256_loadu_pd(ell[0]), _mm256_loadu_pd(ell[1]), a0, a1};
-  const __m256d second[4] = {a0, a1, _mm256_xor_pd(a1, _mm256_set1_pd(-0.0)), a0};
-  detail::store_transposed(j, dst, 0);
-  detail::store_transposed(first, dst, e);
-  detail::store_transposed(second, dst, e + 2);
+DGTEX_AVX2_KERNEL inline __m256d load_row(const double* p) {
+  return _mm256_loadu_pd(p);
+}
+DGTEX_AVX2_KERNEL inline __m256 load_row(const float* p) {
+  return _mm256_loadu_ps(p);
+}
+DGTEX_AVX2_KERNEL inline __m256d negated(__m256d x) {
+  return _mm256_xor_pd(x, _mm256_set1_pd(-0.0));
+}
+DGTEX_AVX2_KERNEL inline __m256 negated(__m256 x) {
+  return _mm256_xor_ps(x, _mm256_set1_ps(-0.0f));
 }
 
-/// The same for sixteen floats, eight pixels a tile.
-DGTEX_AVX2_KERNEL void write_footprints_avx2(const float (&jac)[4][16], const float (&ell)[4][16],
-                                             int e, PixelFootprint<float>* out) {
-  for (int k0 = 0; k0 < 16; k0 += 8) {
-    float* dst[8];
-    for (int k = 0; k < 8; ++k)
-      dst[k] = reinterpret_cast<float*>(out + k0 + k);
-    const __m256 a0 = _mm256_loadu_ps(ell[2] + k0), a1 = _mm256_loadu_ps(ell[3] + k0);
-    const __m256 j[4] = {_mm256_loadu_ps(jac[0] + k0), _mm256_loadu_ps(jac[2] + k0),
-                         _mm256_loadu_ps(jac[1] + k0), _mm256_loadu_ps(jac[3] + k0)};
-    const __m256 first[4] = {_mm256_loadu_ps(ell[0] + k0), _mm256_loadu_ps(ell[1] + k0), a0, a1};
-    const __m256 second[4] = {a0, a1, _mm256_xor_ps(a1, _mm256_set1_ps(-0.0f)), a0};
+/// A full block's J and ellipses written out by transposed tiles (transpose_avx2.hpp), a
+/// register's worth of pixels at a time (4 doubles, 8 floats): J's four scalars, then the
+/// ellipse's six as two overlapping tiles of four — σ₁, σ₂, the major axis; the major axis
+/// again and the minor axis (−a₁, a₀: a sign flip, the same bits as negation). The status is
+/// the caller's.
+template <class S, int N>
+DGTEX_AVX2_KERNEL void write_footprints_avx2(const S (&jac)[4][N], const S (&ell)[4][N], int e,
+                                             PixelFootprint<S>* out) {
+  constexpr int width = 32 / int(sizeof(S));
+  static_assert(N % width == 0);
+  for (int k0 = 0; k0 < N; k0 += width) {
+    S* dst[width];
+    for (int k = 0; k < width; ++k)
+      dst[k] = reinterpret_cast<S*>(out + k0 + k);
+    const auto a0 = load_row(ell[2] + k0), a1 = load_row(ell[3] + k0);
+    const decltype(a0) j[4] = {load_row(jac[0] + k0), load_row(jac[2] + k0), load_row(jac[1] + k0),
+                               load_row(jac[3] + k0)};
+    const decltype(a0) first[4] = {load_row(ell[0] + k0), load_row(ell[1] + k0), a0, a1};
+    const decltype(a0) second[4] = {a0, a1, negated(a1), a0};
     detail::store_transposed(j, dst, 0);
     detail::store_transposed(first, dst, e);
     detail::store_transposed(second, dst, e + 2);
