@@ -1,4 +1,4 @@
-# libFuzzer targets (Clang only): cmake --preset fuzz && cmake --build --preset fuzz; scripts/fuzz.
+# libFuzzer targets (Clang only; the sanitize preset builds them): scripts/fuzz.
 foreach(format obj gltf ply)
   add_executable(${format}_fuzzer mesh_fuzzer.cpp)
   target_compile_definitions(${format}_fuzzer PRIVATE DGTEX_FUZZ_FORMAT=".${format}")

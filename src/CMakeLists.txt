@@ -82,3 +82,13 @@ target_link_libraries(dgtex_render PUBLIC dgtex TBB::tbb
                       PRIVATE $<BUILD_INTERFACE:dgtex_build_options> embree
                       nlohmann_json::nlohmann_json)
 set_target_properties(dgtex_render PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME render)
+
+# The fuzzers' build (the sanitize preset) gives every file cheap coverage counters; the files
+# that parse untrusted input also get comparison tracing, which lets libFuzzer find the
+# keywords and magic numbers it compares against. Not everywhere: tracing is a call at every
+# comparison, and it made the renderer's tests three times slower under the sanitizers.
+if(DGTEX_BUILD_FUZZERS)
+  set_source_files_properties(mesh/mesh.cpp mesh/gltf.cpp mesh/ply.cpp render/json_positions.cpp
+                              render/scene_json.cpp
+                              PROPERTIES COMPILE_OPTIONS -fsanitize-coverage=trace-cmp)
+endif()

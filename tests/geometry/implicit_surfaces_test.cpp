@@ -68,17 +68,20 @@ TEST(ImplicitTest, BuiltinDerivativesMatchFiniteDifferencesAndAutodiff) {
 }
 
 TEST(ImplicitTest, NormalDifferentialMatchesFiniteDifferences) {
-  // §1.9's dn holds for any displacement, tangent or not.
+  // §1.9's dn holds for any displacement, tangent or not. Step 1e-4: near the torus's centre
+  // circle the normal field turns fast (|dn| ~ 50 here), and the default 1e-3 step's truncation
+  // error reached 6e-7 there; at 1e-4 the worst case is ~1e-10.
   const ImplicitTorus<double> torus;
   auto g = test::rng(52);
   for (int i = 0; i < 1000; ++i) {
-    const Vec3<double> x(test::uniform(g, -4, 4), test::uniform(g, -4, 4), test::uniform(g, -1, 1));
-    const Vec3<double> dx(test::uniform(g, -1, 1), test::uniform(g, -1, 1),
-                          test::uniform(g, -1, 1));
+    Vec3<double> x, dx;  // drawn in order (a constructor's arguments are not sequenced)
+    x << test::uniform(g, -4, 4), test::uniform(g, -4, 4), test::uniform(g, -1, 1);
+    dx << test::uniform(g, -1, 1), test::uniform(g, -1, 1), test::uniform(g, -1, 1);
     const auto d = torus.derivatives(x);
     if (d.gradient.norm() < 1e-3) continue;
     const Vec3<double> fd = test::derivative(
-        [&](double t) { return torus.derivatives((x + t * dx).eval()).gradient.normalized(); });
+        [&](double t) { return torus.derivatives((x + t * dx).eval()).gradient.normalized(); },
+        1e-4);
     ASSERT_LE((implicit_normal_differential(d, dx) - fd).norm() / std::max(fd.norm(), 1e-6), 1e-7);
   }
 }
