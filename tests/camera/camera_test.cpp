@@ -15,12 +15,9 @@ namespace {
 TEST(Camera, LookAtIsRigidRightHandedAndLooksAlongPlusZ) {
   auto g = test::rng(201);
   for (int k = 0; k < 1000; ++k) {
-    const Vec3<double> eye(test::uniform(g, -5, 5), test::uniform(g, -5, 5),
-                           test::uniform(g, -5, 5));
-    const Vec3<double> target(test::uniform(g, -5, 5), test::uniform(g, -5, 5),
-                              test::uniform(g, -5, 5));
-    const Vec3<double> up(test::uniform(g, -1, 1), test::uniform(g, -1, 1),
-                          test::uniform(g, -1, 1));
+    const Vec3<double> eye = test::uniform_vector<3>(g, -5, 5);
+    const Vec3<double> target = test::uniform_vector<3>(g, -5, 5);
+    const Vec3<double> up = test::uniform_vector<3>(g, -1, 1);
     const auto v = look_at_view<double>(eye, target, up);
     ASSERT_TRUE(v.has_value());
     const Mat3<double> r = v->topLeftCorner<3, 3>();
@@ -98,8 +95,8 @@ TEST(Camera, PipelineOrderIsMVCSAndBIsTheInverse) {
   const Mat4<double> s = screen_map<double>(300, 200);
   const Camera<double> cam = make_camera<double>(m, *v, c, s, 300, 200);
   for (int k = 0; k < 100; ++k) {
-    const Vec4<double> p(test::uniform(g, -1, 1), test::uniform(g, -1, 1), test::uniform(g, -1, 1),
-                         1);
+    Vec4<double> p;
+    p << test::uniform_vector<3>(g, -1, 1), 1;
     const Vec4<double> stepwise = (((p * m) * *v) * c) * s;  // q = p·M·V·C·S, in that order
     EXPECT_LT((p * cam.screen_from_world - stepwise).norm(), 1e-12 * stepwise.norm());
   }

@@ -36,7 +36,7 @@ TYPED_TEST(RayTest, RayPointsProjectBackToTheirPixel) {
       const auto cd = test::random_camera(g, kind, Vec3<double>(0, 0, 0), Vec3<double>(0, 0, 1));
       if (!cd) continue;
       const Camera<S> cam = make_camera<S>(cd->screen_from_world.template cast<S>());
-      const Vec2<S> ij(S(test::uniform(g, 0, 640)), S(test::uniform(g, 0, 480)));
+      const Vec2<S> ij = test::uniform_box(g, {0, 640}, {0, 480}).template cast<S>();
       const Ray<S> ray = ray_from_screen(cam, ij);
       ASSERT_TRUE(ray.valid());
       EXPECT_EQ(ray.ray_case,
@@ -63,7 +63,7 @@ TEST(RayTest, ReverseInfiniteZIsCaseThree) {
   ASSERT_TRUE(cam.valid());
   auto g = test::rng(212);
   for (int k = 0; k < 1000; ++k) {
-    const Vec2<double> ij(test::uniform(g, 0, 300), test::uniform(g, 0, 200));
+    const Vec2<double> ij = test::uniform_box(g, {0, 300}, {0, 200});
     EXPECT_NEAR(screen_row(cam, ij)(3), 0, 1e-12);  // c_w = 0 at every pixel
     const Ray<double> ray = ray_from_screen(cam, ij);
     ASSERT_TRUE(ray.valid());
@@ -95,7 +95,7 @@ TEST(RayTest, MoebiusParametrizationsAreExact) {
     const auto cam = test::random_camera(g, CameraKind::perspective, Vec3<double>(0, 0, 0),
                                          Vec3<double>(0, 0, 1));
     if (!cam) continue;
-    const Vec2<double> ij(test::uniform(g, 0, 640), test::uniform(g, 0, 480));
+    const Vec2<double> ij = test::uniform_box(g, {0, 640}, {0, 480});
     const double depth = test::uniform(g, 0, 1);
     const Vec3<double> x = *unproject(*cam, ij, depth);
     const Vec4<double> c = screen_row(*cam, ij);
@@ -120,8 +120,7 @@ TEST(RayTest, RayThroughAWorldPointFollowsDxDk) {
     for (int k = 0; k < 300; ++k) {
       const auto cam = test::random_camera(g, kind, Vec3<double>(0, 0, 0), Vec3<double>(0, 0, 1));
       if (!cam) continue;
-      const Vec3<double> x0(test::uniform(g, -1, 1), test::uniform(g, -1, 1),
-                            test::uniform(g, -1, 1));
+      const Vec3<double> x0 = test::uniform_vector<3>(g, -1, 1);
       const ScreenPoint<double> sp = project(*cam, x0);
       if (!sp.valid()) continue;
       const Ray<double> ray = ray_through_world_point(*cam, x0);

@@ -28,7 +28,7 @@ TYPED_TEST(WavefrontTest, DifferentialsMatchFiniteDifferencesOfRays) {
       const auto cd = test::random_camera(g, kind, Vec3<double>(0, 0, 0), Vec3<double>(0, 0, 1));
       if (!cd) continue;
       const Camera<S> cam = make_camera<S>(cd->screen_from_world.template cast<S>());
-      const Vec2<double> ij(test::uniform(g, 0, 640), test::uniform(g, 0, 480));
+      const Vec2<double> ij = test::uniform_box(g, {0, 640}, {0, 480});
       const RayDifferentials<S> r = camera_ray_differentials(cam, ij.cast<S>().eval());
       ASSERT_TRUE(r.valid());
       auto origin = [&](double di, double dj) {
@@ -58,7 +58,7 @@ TEST(WavefrontTest, PinholeWavefrontIsUmbilicWithCurvatureMinusOneOverDistance) 
     const auto cam = test::random_camera(g, CameraKind::perspective, Vec3<double>(0, 0, 0),
                                          Vec3<double>(0, 0, 1));
     if (!cam) continue;
-    const Vec2<double> ij(test::uniform(g, 0, 640), test::uniform(g, 0, 480));
+    const Vec2<double> ij = test::uniform_box(g, {0, 640}, {0, 480});
     const auto r = camera_ray_differentials(*cam, ij);
     const Mat4<double>& b = cam->world_from_screen;
     const Vec3<double> e = b.block<1, 3>(2, 0) / b(2, 3);
@@ -82,7 +82,7 @@ TEST(WavefrontTest, ParallelWavefrontsAreFlat) {
     for (int k = 0; k < 300; ++k) {
       const auto cam = test::random_camera(g, kind, Vec3<double>(0, 0, 0), Vec3<double>(0, 0, 1));
       if (!cam) continue;
-      const Vec2<double> ij(test::uniform(g, 0, 640), test::uniform(g, 0, 480));
+      const Vec2<double> ij = test::uniform_box(g, {0, 640}, {0, 480});
       const auto q = wavefront_curvature(camera_ray_differentials(*cam, ij), 3.0);
       ASSERT_TRUE(q.valid());
       EXPECT_LT(q.q.norm(), 1e-12);

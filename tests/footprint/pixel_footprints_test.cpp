@@ -90,8 +90,7 @@ void expect_batch_matches(const SurfaceS& surface_s, const SurfaceD& surface, do
       const Vec3<double> uvt(uv(0), uv(1), view->t);
       std::vector<PixelHit<S>> hits{{view->ij.template cast<S>(), uv.template cast<S>()}};
       for (int k = 0; k < 36; ++k) {
-        const Vec2<double> ij =
-            view->ij + Vec2<double>(test::uniform(g, -40, 40), test::uniform(g, -40, 40));
+        const Vec2<double> ij = view->ij + test::uniform_vector<2>(g, -40, 40);
         const auto hit = test::cast(cam, surface, ij, uvt);
         if (hit && (*hit)(1) >= v_lo && (*hit)(1) <= v_hi)
           hits.push_back({ij.template cast<S>(), Vec2<S>(S((*hit)(0)), S((*hit)(1)))});

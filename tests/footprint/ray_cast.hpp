@@ -32,13 +32,12 @@ inline std::optional<Camera<double>> random_camera(std::mt19937_64& g, CameraKin
                                                    const Vec3<double>& x, const Vec3<double>& n) {
   Vec3<double> dir;
   do {
-    dir = Vec3<double>(uniform(g, -1, 1), uniform(g, -1, 1), uniform(g, -1, 1));
+    dir = uniform_vector<3>(g, -1, 1);
   } while (dir.norm() > 1 || dir.norm() < 0.1);
   dir = (n + 0.9 * dir.normalized()).normalized();  // within ~65° of n
   const Vec3<double> eye = x + uniform(g, 2, 6) * dir;
-  const Vec3<double> target =
-      x + 0.4 * Vec3<double>(uniform(g, -1, 1), uniform(g, -1, 1), uniform(g, -1, 1));
-  const Vec3<double> up(uniform(g, -1, 1), uniform(g, -1, 1), uniform(g, -1, 1));
+  const Vec3<double> target = x + 0.4 * uniform_vector<3>(g, -1, 1);
+  const Vec3<double> up = uniform_vector<3>(g, -1, 1);
   const auto view = look_at_view<double>(eye, target, up);
   if (!view) return std::nullopt;
   Mat4<double> proj;
@@ -48,8 +47,10 @@ inline std::optional<Camera<double>> random_camera(std::mt19937_64& g, CameraKin
   } else {
     const double w = uniform(g, 2, 8);
     proj = orthographic_projection<double>(w, w / aspect, 0.1, 100);
-    if (kind == CameraKind::oblique)
-      proj = oblique(proj, uniform(g, -0.5, 0.5), uniform(g, -0.5, 0.5));
+    if (kind == CameraKind::oblique) {
+      const Vec2<double> shear = uniform_vector<2>(g, -0.5, 0.5);
+      proj = oblique(proj, shear(0), shear(1));
+    }
   }
   const Mat4<double> a = *view * proj * screen_map<double>(kWidth, kHeight);
   const Camera<double> cam = make_camera<double>(a, kWidth, kHeight);

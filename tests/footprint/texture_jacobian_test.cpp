@@ -114,7 +114,8 @@ TEST(TextureJacobianTest, SeparatedScreenMapEqualsTheDirectForm) {
   auto g = test::rng(105);
   const Torus<double> torus;
   for (int k = 0; k < 1000; ++k) {
-    const auto nb = neighborhood(torus, test::uniform(g, 0, 1), test::uniform(g, 0, 1));
+    const Vec2<double> uv = test::uniform_vector<2>(g, 0, 1);
+    const auto nb = neighborhood(torus, uv(0), uv(1));
     const auto view =
         look_at_view<double>(nb.position + 4 * nb.normal, nb.position, Vec3<double>(0.3, 1, 0.2));
     if (!view) continue;

@@ -101,7 +101,8 @@ TEST(AutodiffSurfaces, EnneperIsMinimal) {
   const auto s = enneper();
   auto g = test::rng(6);
   for (int i = 0; i < 1000; ++i) {
-    const auto nb = neighborhood(s, test::uniform(g, 0, 1), test::uniform(g, 0, 1));
+    const Vec2<double> uv = test::uniform_vector<2>(g, 0, 1);
+    const auto nb = neighborhood(s, uv(0), uv(1));
     ASSERT_TRUE(nb.valid());
     EXPECT_NEAR(nb.mean_curvature, 0, 1e-12 * std::abs(nb.kappa1));
     EXPECT_LT(nb.gaussian_curvature, 0);

@@ -38,8 +38,7 @@ template <class Implicit>
 void expect_derivatives_match(const Implicit& f, double radius) {
   auto g = test::rng(51);
   for (int i = 0; i < 1000; ++i) {
-    const Vec3<double> x(test::uniform(g, -radius, radius), test::uniform(g, -radius, radius),
-                         test::uniform(g, -radius, radius));
+    const Vec3<double> x = test::uniform_vector<3>(g, -radius, radius);
     const auto d = f.derivatives(x);
     // Against central differences of the value.
     Vec3<double> grad;
@@ -135,8 +134,8 @@ TEST(ImplicitTest, EllipsoidAgreesWithTheParametricEllipsoidAndItsClosedForms) {
   const double a2 = 9, b2 = 4, c2 = 1;
   auto g = test::rng(54);
   for (int i = 0; i < 1000; ++i) {
-    const auto p = parametric_ellipsoid(axes).derivatives(test::uniform(g, 0, 1),
-                                                          test::uniform(g, 0.02, 0.98));
+    const Vec2<double> uv = test::uniform_box(g, {0, 1}, {0.02, 0.98});
+    const auto p = parametric_ellipsoid(axes).derivatives(uv(0), uv(1));
     const Vec3<double>& x = p.position;
     const double q = x(0) * x(0) / (a2 * a2) + x(1) * x(1) / (b2 * b2) + x(2) * x(2) / (c2 * c2);
     const auto nb = implicit_neighborhood(implicit, x);
@@ -153,8 +152,8 @@ TYPED_TEST(ImplicitTest, MongeFrameIsOrthonormalAndRightHanded) {
   auto g = test::rng(55);
   for (int i = 0; i < 1000; ++i) {
     // Every normal direction, including both z hemispheres and near ±z.
-    const Vec3<S> x(S(test::uniform(g, -1, 1)), S(test::uniform(g, -1, 1)),
-                    S(i % 10 == 0 ? 1e-3 : test::uniform(g, -1, 1)));
+    Vec3<S> x = test::uniform_vector<3>(g, -1, 1).template cast<S>();
+    if (i % 10 == 0) x(2) = S(1e-3);
     const auto nb = implicit_neighborhood(ImplicitSphere<S>{x.norm()}, x);
     ASSERT_TRUE(nb.valid());
     const Vec3<S> e1 = nb.tangents.row(0), e2 = nb.tangents.row(1);

@@ -45,7 +45,7 @@ std::vector<Vec2<S>> points(double v_lo, double v_hi) {
   auto g = test::rng(21);
   std::vector<Vec2<S>> uv;
   for (int k = 0; k < 1003; ++k) {
-    Vec2<S> p(S(test::uniform(g, 0, 1)), S(test::uniform(g, v_lo, v_hi)));
+    Vec2<S> p = test::uniform_box(g, {0, 1}, {v_lo, v_hi}).template cast<S>();
     if (k % 37 == 5) p(1) = S(0);
     if (k % 41 == 7) p(0) = std::numeric_limits<S>::quiet_NaN();
     if (k % 43 == 9) p(1) = std::numeric_limits<S>::infinity();

@@ -208,7 +208,8 @@ TEST(NeighborhoodTest, PrincipalCurvaturesMatchEigensGeneralizedEigenSolver) {
       [&](const char* name, const auto& surf, const auto&, double lo, double hi) {
         auto g = test::rng(31);
         for (int i = 0; i < 1000; ++i) {
-          const auto nb = neighborhood(surf, test::uniform(g, 0, 1), test::uniform(g, lo, hi));
+          const Vec2<double> uv = test::uniform_box(g, {0, 1}, {lo, hi});
+          const auto nb = neighborhood(surf, uv(0), uv(1));
           Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d> es(nb.curvature, nb.metric);
           const double scale = std::max(std::abs(nb.kappa1) + std::abs(nb.kappa2), 1e-12);
           ASSERT_NEAR(es.eigenvalues()(0), nb.kappa2, 1e-11 * scale) << name;

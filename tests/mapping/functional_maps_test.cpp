@@ -28,7 +28,7 @@ void expect_jacobian_matches_fd(MapSample<S> (*map)(const Vec3<S>&), MapFn ref, 
   auto g = test::rng(seed);
   int tested = 0;
   while (tested < 1000) {
-    const Vec3<double> x(test::uniform(g, -2, 2), test::uniform(g, -2, 2), test::uniform(g, -2, 2));
+    const Vec3<double> x = test::uniform_vector<3>(g, -2, 2);
     // Away from the atan2 seam (the −x half-plane), where FD would straddle the jump.
     if (x(0) < 0 && std::abs(x(1)) < 0.05) continue;
     const MapSample<S> m = map(x.cast<S>());
@@ -58,7 +58,7 @@ TYPED_TEST(FunctionalMaps, CubeJacobianMatchesFiniteDifferencesOnEveryFace) {
   auto g = test::rng(84);
   int per_face[6] = {};
   for (int i = 0; i < 6000; ++i) {
-    const Vec3<double> x(test::uniform(g, -2, 2), test::uniform(g, -2, 2), test::uniform(g, -2, 2));
+    const Vec3<double> x = test::uniform_vector<3>(g, -2, 2);
     const auto m = cube_map(Vec3<S>(x.cast<S>()));
     const auto a = cube_map(x);
     ASSERT_TRUE(m.valid());

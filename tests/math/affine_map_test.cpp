@@ -14,7 +14,7 @@ TEST(AffineMap, TwoDToNDFromThreePoints) {
   for (int k = 0; k < 1000; ++k) {
     std::array<Vec2<double>, 3> ij;
     for (auto& p : ij)
-      p = Vec2<double>(test::uniform(g, 0, 100), test::uniform(g, 0, 100));
+      p = test::uniform_vector<2>(g, 0, 100);
     Eigen::Matrix<double, 3, 4> values;
     for (int a = 0; a < 12; ++a)
       values(a) = test::uniform(g, -5, 5);
@@ -32,7 +32,7 @@ TEST(AffineMap, ThreeDToNDFromFourPoints) {
   for (int k = 0; k < 1000; ++k) {
     std::array<Vec3<double>, 4> ijk;
     for (auto& p : ijk)
-      p = Vec3<double>(test::uniform(g, -1, 1), test::uniform(g, -1, 1), test::uniform(g, -1, 1));
+      p = test::uniform_vector<3>(g, -1, 1);
     Eigen::Matrix<double, 4, 2> values;
     for (int a = 0; a < 8; ++a)
       values(a) = test::uniform(g, -5, 5);

@@ -32,9 +32,9 @@ Mat2<double> random_jacobian(std::mt19937_64& g, int k) {
     return j;
   }
   const double s1 = test::uniform(g, 0.1, 10), ratio = test::uniform(g, 1, 55);
-  return rotation(test::uniform(g, 0, 2 * kPi)) *
-         Mat2<double>(Eigen::Vector2d(s1, s1 / ratio).asDiagonal()) *
-         rotation(test::uniform(g, 0, 2 * kPi));
+  const double before = test::uniform(g, 0, 2 * kPi), after = test::uniform(g, 0, 2 * kPi);
+  return rotation(before) * Mat2<double>(Eigen::Vector2d(s1, s1 / ratio).asDiagonal()) *
+         rotation(after);
 }
 
 TEST(Norms, InducedNormDefinitionsMatchBruteForce) {

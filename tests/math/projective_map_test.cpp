@@ -22,10 +22,8 @@ Eigen::Matrix<double, 1, M> apply(const Eigen::Matrix<double, N + 1, M + 1>& r,
 
 std::array<Vec2<double>, 4> random_convex_quad(std::mt19937_64& g) {
   // A jittered square: convex, non-degenerate, generally not a parallelogram.
-  return {Vec2<double>(test::uniform(g, -1, -0.5), test::uniform(g, -1, -0.5)),
-          Vec2<double>(test::uniform(g, 0.5, 1), test::uniform(g, -1, -0.5)),
-          Vec2<double>(test::uniform(g, 0.5, 1), test::uniform(g, 0.5, 1)),
-          Vec2<double>(test::uniform(g, -1, -0.5), test::uniform(g, 0.5, 1))};
+  return {test::uniform_box(g, {-1, -0.5}, {-1, -0.5}), test::uniform_box(g, {0.5, 1}, {-1, -0.5}),
+          test::uniform_box(g, {0.5, 1}, {0.5, 1}), test::uniform_box(g, {-1, -0.5}, {0.5, 1})};
 }
 
 const Vec2<double> kSquare[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
@@ -62,9 +60,9 @@ TEST(ProjectiveMap, TwoDToThreeD) {
     std::array<Vec3<double>, 4> p;
     // A planar quad: corners of a random projective image of the square in a random plane.
     const auto q = random_convex_quad(g);
-    const Vec3<double> o(test::uniform(g, -1, 1), test::uniform(g, -1, 1), test::uniform(g, -1, 1));
-    const Vec3<double> a(test::uniform(g, -1, 1), test::uniform(g, -1, 1), test::uniform(g, -1, 1));
-    const Vec3<double> b(test::uniform(g, -1, 1), test::uniform(g, -1, 1), test::uniform(g, -1, 1));
+    const Vec3<double> o = test::uniform_vector<3>(g, -1, 1);
+    const Vec3<double> a = test::uniform_vector<3>(g, -1, 1);
+    const Vec3<double> b = test::uniform_vector<3>(g, -1, 1);
     for (int c = 0; c < 4; ++c)
       p[c] = o + q[c](0) * a + q[c](1) * b;
     const auto r = square_to_quad_3d(p);
@@ -90,11 +88,10 @@ TEST(ProjectiveMap, CubeToFrustumReproducesAllEightCorners) {
   auto g = test::rng(243);
   for (int k = 0; k < 2000; ++k) {
     const bool wide = k >= 1000;
-    const Vec3<double> e(test::uniform(g, -3, 3), test::uniform(g, -3, 3), test::uniform(g, -3, 3));
+    const Vec3<double> e = test::uniform_vector<3>(g, -3, 3);
     const Mat3<double> frame =
-        Eigen::Quaterniond(Eigen::Vector4d(test::uniform(g, -1, 1), test::uniform(g, -1, 1),
-                                           test::uniform(g, -1, 1), test::uniform(g, -1, 1))
-                               .normalized())
+        Eigen::Quaterniond(
+            Eigen::Vector4d(test::uniform_vector<4>(g, -1, 1).transpose()).normalized())
             .toRotationMatrix();
     const double a = test::uniform(g, 0.2, 1.5), b = test::uniform(g, 0.2, 1.5);
     const double n = test::uniform(g, 0.4, 1), f = n * test::uniform(g, 2, wide ? 200 : 20);

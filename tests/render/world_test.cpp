@@ -81,8 +81,11 @@ TEST(World, AnalyticHitsLieOnTheParametricSurface) {
     ASSERT_TRUE(w.ok()) << w.error;
     int hits = 0, inexact = 0;
     for (int k = 0; k < 2000; ++k) {
-      const Vec3<double> origin = 4 * Vec3<double>(u(g), u(g), u(g)).normalized();
-      const Vec3<double> aim = 0.8 * Vec3<double>(u(g), u(g), u(g)) + o.translation;
+      Vec3<double> origin, aim;  // drawn in order: a call's arguments are not sequenced
+      origin << u(g), u(g), u(g);
+      aim << u(g), u(g), u(g);
+      origin = 4 * origin.normalized();
+      aim = 0.8 * aim + o.translation;
       const Vec3<double> d = (aim - origin).normalized();
       SurfaceHit h;
       if (!w.world->intersect(origin, d, 0, 1e9, h)) continue;
@@ -117,9 +120,12 @@ TEST(World, PatchHitsFindTheAimedParameters) {
     const WorldLoad w = World::load(one_object(o));
     ASSERT_TRUE(w.ok()) << w.error;
     for (int k = 0; k < 500; ++k) {
-      const Vec2<double> target(r01(g), r01(g));
+      Vec2<double> target;  // drawn in order: a call's arguments are not sequenced
+      target << r01(g), r01(g);
       const Vec3<double> x = surface_point(o, target);
-      const Vec3<double> origin = x + Vec3<double>(0.3 * r(g), 0.3 * r(g), 3);
+      Vec3<double> offset;
+      offset << 0.3 * r(g), 0.3 * r(g), 3;
+      const Vec3<double> origin = x + offset;
       SurfaceHit h;
       ASSERT_TRUE(w.world->intersect(origin, (x - origin).normalized(), 0, 1e9, h));
       EXPECT_LT((h.uv - target).norm(), 1e-9) << int(kind) << " " << target;
@@ -216,8 +222,9 @@ TEST_F(MeshWorld, EmbreeHitsMatchTheSphereTheyTessellate) {
   std::mt19937_64 g(3);
   std::uniform_real_distribution<double> u(-1, 1);
   for (int k = 0; k < 500; ++k) {
-    Vec3<double> dir =
-        Vec3<double>(u(g), u(g), 0.8 * u(g)).normalized();  // away from the cut poles
+    Vec3<double> dir;  // drawn in order: a call's arguments are not sequenced
+    dir << u(g), u(g), 0.8 * u(g);
+    dir.normalize();  // (z shrunk: away from the cut poles)
     const Vec3<double> origin = o.translation + 4 * dir;
     SurfaceHit h;
     ASSERT_TRUE(w.world->intersect(origin, -dir, 0, 1e9, h));

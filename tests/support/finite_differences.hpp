@@ -55,6 +55,36 @@ inline double uniform(std::mt19937_64& g, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(g);
 }
 
+// Several draws go through these (or through comma initialisation, `v << uniform(g, …), …`),
+// never as the arguments of one call such as `Vec3<double>(uniform(g, …), uniform(g, …), …)`:
+// a call's arguments are not sequenced — GCC evaluates them right to left, Clang left to right
+// — so the release (GCC) and sanitize (Clang) builds would test different cases, and a failure
+// in one would not reproduce in the other.
+
+/// N draws from [lo, hi), in order, as a row vector.
+template <int N>
+Eigen::Matrix<double, 1, N> uniform_vector(std::mt19937_64& g, double lo, double hi) {
+  Eigen::Matrix<double, 1, N> v;
+  for (int k = 0; k < N; ++k)
+    v(k) = uniform(g, lo, hi);
+  return v;
+}
+
+/// A half-open interval [lo, hi) to draw from.
+struct Range {
+  double lo, hi;
+};
+
+/// One draw per coordinate, each from its own range, in order.
+inline Vec2<double> uniform_box(std::mt19937_64& g, Range x, Range y) {
+  const double a = uniform(g, x.lo, x.hi);
+  return {a, uniform(g, y.lo, y.hi)};
+}
+inline Vec3<double> uniform_box(std::mt19937_64& g, Range x, Range y, Range z) {
+  const double a = uniform(g, x.lo, x.hi), b = uniform(g, y.lo, y.hi);
+  return {a, b, uniform(g, z.lo, z.hi)};
+}
+
 /// Relative error |a − b| / max(|b|, floor), the metric used throughout the tests.
 template <class A, class B>
 double relative_error(const A& a, const B& b, double floor = 1.0) {

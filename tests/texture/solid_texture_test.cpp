@@ -18,8 +18,7 @@ TEST(SolidTexture, ParametrizationLookupInvertsTheMap) {
     sp.p(k) = test::uniform(g, -2, 2);
   sp.p.topRows<3>() += 3 * Mat3<double>::Identity();  // well conditioned
   for (int k = 0; k < 1000; ++k) {
-    const Vec3<double> uvw(test::uniform(g, -5, 5), test::uniform(g, -5, 5),
-                           test::uniform(g, -5, 5));
+    const Vec3<double> uvw = test::uniform_vector<3>(g, -5, 5);
     ASSERT_LT((sp.uvw(sp.position(uvw)) - uvw).norm(), 1e-12);
   }
 }
@@ -27,9 +26,8 @@ TEST(SolidTexture, ParametrizationLookupInvertsTheMap) {
 TEST(SolidTexture, CheckerBoxAverageMatchesDenseIntegration) {
   auto g = test::rng(602);
   for (int k = 0; k < 40; ++k) {
-    const Vec3<double> c(test::uniform(g, -4, 4), test::uniform(g, -4, 4), test::uniform(g, -4, 4));
-    const Vec3<double> h(test::uniform(g, 0.05, 3), test::uniform(g, 0.05, 3),
-                         test::uniform(g, 0.05, 3));
+    const Vec3<double> c = test::uniform_vector<3>(g, -4, 4);
+    const Vec3<double> h = test::uniform_vector<3>(g, 0.05, 3);
     const int n = 80;
     double sum = 0;
     for (int a = 0; a < n; ++a)

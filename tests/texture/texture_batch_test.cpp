@@ -34,10 +34,10 @@ std::vector<TextureLookup> lookups(std::mt19937_64& g, int count) {
   std::vector<TextureLookup> out;
   for (int k = 0; k < count; ++k) {
     TextureLookup l;
-    l.uv = Vec2<float>(float(test::uniform(g, -3, 4)), float(test::uniform(g, -3, 4)));
+    l.uv = test::uniform_vector<2>(g, -3, 4).cast<float>();
     const double s = std::pow(10.0, test::uniform(g, -5, 1));
-    l.j = jacobian(float(test::uniform(g, -s, s)), float(test::uniform(g, -s, s)),
-                   float(test::uniform(g, -s, s)), float(test::uniform(g, -s, s)));
+    const Eigen::Vector4f e = test::uniform_vector<4>(g, -s, s).transpose().cast<float>();
+    l.j = jacobian(e(0), e(1), e(2), e(3));
     switch (k % 13 == 5 ? (k / 13) % 9 : -1) {
       case 0:
         l.uv(0) = nan;

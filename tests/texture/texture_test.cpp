@@ -34,8 +34,8 @@ Image filled(int w, int h, int c, auto&& f) {
 using test::jacobian;
 
 TextureJacobian<float> random_jacobian(std::mt19937_64& g, double scale) {
-  return jacobian(float(test::uniform(g, -scale, scale)), float(test::uniform(g, -scale, scale)),
-                  float(test::uniform(g, -scale, scale)), float(test::uniform(g, -scale, scale)));
+  const Eigen::Vector4f e = test::uniform_vector<4>(g, -scale, scale).transpose().cast<float>();
+  return jacobian(e(0), e(1), e(2), e(3));
 }
 
 TEST(Texture, PyramidSizesAndMeans) {
@@ -70,7 +70,7 @@ TEST(Texture, EveryFilterReproducesAConstant) {
   for (Wrap wrap : {Wrap::repeat, Wrap::clamp, Wrap::mirror}) {
     const Texture t(filled(37, 53, 3, [](int, int, int c) { return 0.25 + 0.25 * c; }), wrap);
     for (int k = 0; k < 2000; ++k) {
-      const Vec2<float> uv(float(test::uniform(g, -2, 3)), float(test::uniform(g, -2, 3)));
+      const Vec2<float> uv = test::uniform_vector<2>(g, -2, 3).cast<float>();
       const auto j = random_jacobian(g, std::pow(10.0, test::uniform(g, -4, 1)));
       for (Filter f : kAll) {
         FilterOptions o;

@@ -20,7 +20,7 @@ namespace {
 Vec3<double> random_unit(std::mt19937_64& g) {
   Vec3<double> v;
   do
-    v = Vec3<double>(test::uniform(g, -1, 1), test::uniform(g, -1, 1), test::uniform(g, -1, 1));
+    v = test::uniform_vector<3>(g, -1, 1);
   while (v.norm() > 1 || v.norm() < 0.1);
   return v.normalized();
 }
@@ -204,8 +204,8 @@ TEST(SpecularEvents, ImplicitAndParametricInterfacesAgree) {
   const Torus<double> torus;
   const ImplicitTorus<double> implicit;
   for (int k = 0; k < 1000; ++k) {
-    const Neighborhood<double> p =
-        neighborhood(torus, test::uniform(g, 0, 1), test::uniform(g, 0, 1));
+    const Vec2<double> uv = test::uniform_vector<2>(g, 0, 1);
+    const Neighborhood<double> p = neighborhood(torus, uv(0), uv(1));
     const Neighborhood<double> f = implicit_neighborhood(implicit, p.position);
     Vec3<double> d = random_unit(g);
     if (std::abs(d.dot(p.normal)) < 0.2) continue;

@@ -88,18 +88,16 @@ void expect_footprints_match(const std::vector<Kind>& kinds, unsigned seed) {
   int done = 0;
   for (int tries = 0; done < 1000 && tries < 20000; ++tries) {
     // A camera 3–6 from the origin looking near the sphere.
-    const Vec3<double> dir =
-        Vec3<double>(test::uniform(g, -1, 1), test::uniform(g, -1, 1), test::uniform(g, -1, 1));
+    const Vec3<double> dir = test::uniform_vector<3>(g, -1, 1);
     if (dir.norm() < 0.2 || dir.norm() > 1) continue;
     const Vec3<double> eye = test::uniform(g, 3, 6) * dir.normalized();
-    const Vec3<double> target(test::uniform(g, -0.5, 0.5), test::uniform(g, -0.5, 0.5),
-                              test::uniform(g, -0.5, 0.5));
+    const Vec3<double> target = test::uniform_vector<3>(g, -0.5, 0.5);
     const auto view = look_at_view<double>(eye, target, Vec3<double>(0.1, 0.2, 1));
     if (!view) continue;
     const Camera<double> cam = make_camera<double>(Mat4<double>::Identity(), *view,
                                                    perspective_projection<double>(0.8, 1, 0.1, 100),
                                                    screen_map<double>(400, 400), 400, 400);
-    const Vec2<double> ij(test::uniform(g, 100, 300), test::uniform(g, 100, 300));
+    const Vec2<double> ij = test::uniform_vector<2>(g, 100, 300);
     const RayDifferentials<double> r = camera_ray_differentials(cam, ij);
     const auto central = trace(r.origin, r.direction, kinds);
     if (!central) continue;
