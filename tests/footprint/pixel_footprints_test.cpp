@@ -76,7 +76,7 @@ void expect_same_under_every_simd_level(const CameraRays<S>& rays, const Surface
 /// is checked against the ray-cast arbiter, every pixel against the reference chain.
 template <class S, class SurfaceS, class SurfaceD>
 void expect_batch_matches(const SurfaceS& surface_s, const SurfaceD& surface, double v_lo,
-                          double v_hi, double fd_tol, double ref_tol, unsigned seed) {
+                          double v_hi, double fd_tol, double base_ref_tol, unsigned seed) {
   for (CameraKind kind : kKinds) {
     SCOPED_TRACE(test::name(kind));
     auto g = test::rng(seed);
@@ -146,6 +146,15 @@ void expect_batch_matches(const SurfaceS& surface_s, const SurfaceD& surface, do
         if (!ref.valid()) continue;
         ++checked_ref;
         const Mat2<double> jr = ref.footprint.duv_dij.template cast<double>();
+        // Both are rounded computations of the same J, whose conditioning is 1/|cos| of the
+        // angle between ray and normal: near grazing, float rounding is amplified as much.
+        const Vec3<double> x = dk.position.template cast<double>();
+        const Vec3<double> n = dk.dpdu.cross(dk.dpdv).template cast<double>().normalized();
+        const Vec3<double> d =
+            (rays.ray_case == RayCase::perspective ? (x - rays.eye.template cast<double>()).eval()
+                                                   : rays.direction0.template cast<double>().eval())
+                .normalized();
+        const double ref_tol = base_ref_tol / std::max(std::abs(d.dot(n)), 1e-3);
         EXPECT_LE(relative(out[k].footprint.duv_dij.template cast<double>(), jr), ref_tol);
         EXPECT_LE(relative(one.footprint.duv_dij.template cast<double>(), jr), ref_tol);
         EXPECT_NEAR(one.ellipse.major_diameter, ref.ellipse.major_diameter,

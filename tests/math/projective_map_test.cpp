@@ -61,8 +61,11 @@ TEST(ProjectiveMap, TwoDToThreeD) {
     // A planar quad: corners of a random projective image of the square in a random plane.
     const auto q = random_convex_quad(g);
     const Vec3<double> o = test::uniform_vector<3>(g, -1, 1);
-    const Vec3<double> a = test::uniform_vector<3>(g, -1, 1);
-    const Vec3<double> b = test::uniform_vector<3>(g, -1, 1);
+    Vec3<double> a, b;
+    do {  // a plane, not a near-line: the quad's corners must determine it
+      a = test::uniform_vector<3>(g, -1, 1);
+      b = test::uniform_vector<3>(g, -1, 1);
+    } while (a.cross(b).norm() < 0.1 * a.norm() * b.norm());
     for (int c = 0; c < 4; ++c)
       p[c] = o + q[c](0) * a + q[c](1) * b;
     const auto r = square_to_quad_3d(p);

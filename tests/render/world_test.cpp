@@ -11,6 +11,7 @@
 #include "dgtex/geometry/parametric_surfaces.hpp"
 #include "dgtex/mesh/tessellate.hpp"
 #include "dgtex/render/scene_json.hpp"
+#include "support/finite_differences.hpp"
 
 namespace dgtex::render {
 namespace {
@@ -63,7 +64,7 @@ Vec3<double> surface_point(const ObjectDesc& o, const Vec2<double>& uv) {
 }
 
 TEST(World, AnalyticHitsLieOnTheParametricSurface) {
-  std::mt19937_64 g(7);
+  auto g = test::rng(7);
   std::uniform_real_distribution<double> u(-1, 1);
   // Cones are closed-form quadrics; the patches start Newton from an Embree tessellation, and
   // a hit counts as exact when it lies on the patch to 1e-9 (a grazing ray whose refinement
@@ -112,7 +113,7 @@ TEST(World, PatchHitsFindTheAimedParameters) {
   // Rays from above aimed at random patch points (u*, v*) return exactly those parameters
   // (the patches are height fields over the xy plane seen from above, so the aimed point is
   // the first hit), with a valid neighbourhood whose normal is the patch's own.
-  std::mt19937_64 g(11);
+  auto g = test::rng(11);
   std::uniform_real_distribution<double> r01(0.02, 0.98), r(-1, 1);
   for (const auto kind : {ObjectDesc::Kind::bilinear_patch, ObjectDesc::Kind::bezier_patch}) {
     ObjectDesc o;
@@ -219,12 +220,14 @@ TEST_F(MeshWorld, EmbreeHitsMatchTheSphereTheyTessellate) {
   o.translation = Vec3<double>(1, 2, 3);
   const WorldLoad w = World::load(one_object(o));
   ASSERT_TRUE(w.ok()) << w.error;
-  std::mt19937_64 g(3);
+  auto g = test::rng(3);
   std::uniform_real_distribution<double> u(-1, 1);
   for (int k = 0; k < 500; ++k) {
-    Vec3<double> dir;  // drawn in order: a call's arguments are not sequenced
-    dir << u(g), u(g), 0.8 * u(g);
-    dir.normalize();  // (z shrunk: away from the cut poles)
+    Vec3<double> dir;
+    do {
+      dir << u(g), u(g), u(g);  // drawn in order: a call's arguments are not sequenced
+      dir.normalize();
+    } while (std::abs(dir(2)) > 0.95);  // away from the cut poles and their sliver triangles
     const Vec3<double> origin = o.translation + 4 * dir;
     SurfaceHit h;
     ASSERT_TRUE(w.world->intersect(origin, -dir, 0, 1e9, h));

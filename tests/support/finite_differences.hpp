@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <random>
 
 #include "dgtex/math/conventions.hpp"
@@ -46,8 +47,12 @@ auto mixed_derivative(const F& f, double h = 1e-3) {
   return ((4 * central(h / 2) - central(h)) / 3).eval();
 }
 
-/// A seeded generator per test, so failures reproduce.
+/// A seeded generator per test, so failures reproduce. DGTEX_TEST_SEED=n in the environment
+/// mixes n into every seed: a run over fresh cases, to find a tolerance that only held for the
+/// usual draws (CI runs the default cases; a failure reproduces with the same n).
 inline std::mt19937_64 rng(unsigned seed) {
+  if (const char* extra = std::getenv("DGTEX_TEST_SEED"))
+    seed ^= unsigned(std::strtoul(extra, nullptr, 10)) * 0x9E3779B9u;
   return std::mt19937_64(seed);
 }
 

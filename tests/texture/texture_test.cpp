@@ -233,11 +233,11 @@ TEST(Texture, EwaConvergesToTheExactGaussianAverage) {
             }
           worst = std::max(worst, std::abs(s.value(0) - acc / total));
         }
-        // 2σ: fewer texels, so a rougher estimate while the footprint is small; half-texel σ:
-        // a coarser level, whose prefilter shows on white noise (measured 0.045, 0.057, 0.047,
-        // 0.065 at scale 4 for 3σ and 2σ, 1 and ½ texel).
-        EXPECT_LT(worst, cutoff == 3 ? (minor_texels == 1 ? 0.05 : 0.06) : 0.08)
-            << "scale " << scale;
+        // The worst of 20 on white noise, where the coarser level's prefilter shows most; 2σ and
+        // half-texel σ are the rougher settings. Bounds from 41 seeds (DGTEX_TEST_SEED 0–40; the
+        // worst over the four settings 0.112, 0.044, 0.011 at scales 4, 16, 64), with ~35 %
+        // margin: a bound fitted to one seed's draws failed for 4 seeds in 6.
+        EXPECT_LT(worst, scale == 4 ? 0.15 : scale == 16 ? 0.06 : 0.015) << "scale " << scale;
         EXPECT_LT(worst, previous) << "scale " << scale;
         previous = worst;
       }
