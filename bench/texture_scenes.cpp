@@ -118,8 +118,7 @@ std::vector<Lookup> Scene::lookups() const {
       Lookup l;
       l.pixel = row * width + col;
       l.uv = uv->cast<float>();
-      l.j.duv_dij = j.duv_dij.cast<float>();
-      l.j.status = j.status;
+      l.j = j.cast<float>();
       out.push_back(l);
     }
   return out;

@@ -119,13 +119,6 @@ Neighborhood<double> ball_neighborhood(const Vec3<double>& x) {
   return nb;
 }
 
-TextureJacobian<float> to_float(const TextureJacobian<double>& j) {
-  TextureJacobian<float> f;
-  f.duv_dij = j.duv_dij.cast<float>();
-  f.status = j.status;
-  return f;
-}
-
 Image checker_texture() {
   const int n = 512, square = n / kSquaresPerTile;
   Image img = make_image(n, n, 1);
@@ -173,7 +166,7 @@ Rendered render(const Camera<double>& cam, const Texture& texture, const FilterO
           event.kind = SpecularEvent<double>::Kind::reflection;
           const TextureJacobian<double> j = specular_footprint(
               ray, std::span<const SpecularEvent<double>>(&event, 1), ground_neighborhood(*g2));
-          value = texture.sample(g2->uv.cast<float>(), to_float(j), options).value(0);
+          value = texture.sample(g2->uv.cast<float>(), j.cast<float>(), options).value(0);
         }
         tint = 0.85f;
       } else if (g) {
@@ -186,7 +179,7 @@ Rendered render(const Camera<double>& cam, const Texture& texture, const FilterO
         TextureJacobian<double> j;  // stays "no derivatives" if the ray grazes the ground
         if (ok) j = jacobian_from_surface_differentials(xh, nb.tangents);
         // 4. The lookup over the footprint.
-        value = texture.sample(g->uv.cast<float>(), to_float(j), options).value(0);
+        value = texture.sample(g->uv.cast<float>(), j.cast<float>(), options).value(0);
         // Far field: the footprint's minor axis spans ≥ 3 checker squares, so any box-like
         // pixel filter averages many squares and the right value is ½.
         if (j.valid() && sigma2(j.duv_dij) * kSquaresPerTile >= 3) {

@@ -207,10 +207,7 @@ class Tracer {
 
   TextureSample lookup(const Texture& t, const Vec2<double>& uv, const TextureJacobian<double>& j,
                        const MaterialDesc& m) const {
-    TextureJacobian<float> jf;
-    jf.duv_dij = j.duv_dij.cast<float>();
-    jf.status = j.status;
-    return t.sample(uv.cast<float>(), jf, filter(m));
+    return t.sample(uv.cast<float>(), j.cast<float>(), filter(m));
   }
 
   static Color rgb(const TextureSample& s, int channels) {

@@ -27,6 +27,12 @@ struct TextureJacobian {
   Mat2<S> duv_dij = Mat2<S>::Zero();
   Status status = Status::no_derivatives;  ///< a default Jacobian has no derivatives
   bool valid() const { return status == Status::ok; }
+  /// The same Jacobian in another precision (e.g. a double-precision renderer's J for the
+  /// float texture lookups), status kept.
+  template <class T>
+  TextureJacobian<T> cast() const {
+    return {duv_dij.template cast<T>(), status};
+  }
 };
 
 /// ∂(u,v,w)/∂(i,j) (2×3) for solid (3-D) textures (§1.15, §8).
