@@ -129,6 +129,12 @@ void BM_TorusAutodiffBatch(benchmark::State& s) {
   const dgtex::Torus<S> torus;
   batched<S>(s, dgtex::make_surface([torus](auto u, auto v) { return torus.position(u, v); }));
 }
+/// The same callable through make_simd_surface(): nested AutoDiff on SIMD lanes.
+template <class S>
+void BM_TorusAutodiffSimdBatch(benchmark::State& s) {
+  const dgtex::Torus<S> torus;
+  batched<S>(s, dgtex::make_simd_surface([torus](auto u, auto v) { return torus.position(u, v); }));
+}
 
 }  // namespace
 
@@ -140,6 +146,8 @@ BENCHMARK_TEMPLATE(BM_BezierBatch, float);
 BENCHMARK_TEMPLATE(BM_BezierBatch, double);
 BENCHMARK_TEMPLATE(BM_TorusAutodiffBatch, float);
 BENCHMARK_TEMPLATE(BM_TorusAutodiffBatch, double);
+BENCHMARK_TEMPLATE(BM_TorusAutodiffSimdBatch, float);
+BENCHMARK_TEMPLATE(BM_TorusAutodiffSimdBatch, double);
 BENCHMARK_TEMPLATE(BM_KernelOnly, float);
 BENCHMARK_TEMPLATE(BM_KernelOnly, double);
 BENCHMARK_TEMPLATE(BM_TorusDerivativesOnly, float);

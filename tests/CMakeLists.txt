@@ -12,7 +12,8 @@ endfunction()
 dgtex_test(math_test
   math/norms_test.cpp
   math/small_matrix_test.cpp
-  math/simd_level_test.cpp)
+  math/simd_level_test.cpp
+  math/simd_scalar_test.cpp)
 # The environment's say over the SIMD level (dgtex/math/simd_level.hpp), in a process of its own.
 add_test(NAME math_test_simd_baseline
   COMMAND math_test --gtest_filter=SimdLevelTest.TheEnvironmentCanAskForTheBaseline)

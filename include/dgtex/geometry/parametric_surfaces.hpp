@@ -16,32 +16,13 @@
 #include <type_traits>
 
 #include "dgtex/geometry/surface_derivatives.hpp"
+#include "dgtex/math/simd_scalar.hpp"
 
 namespace dgtex {
 
 namespace detail {
 template <class S>
 inline constexpr S two_pi = S(2) * std::numbers::pi_v<S>;
-
-/// sin and cos of n doubles: glibc's libmvec two at a time where dgtex was built with it
-/// (within 4 ulp of std::sin/cos, tested), else std::sin/cos.
-void sincos_doubles(const double* x, double* s, double* c, int n);
-
-/// sin and cos of N angles at once, for the surfaces' block derivatives: Eigen's vectorised
-/// sin/cos for float (within 2 ulp of std::sin/cos, tested); Eigen 3.4 does not vectorise them
-/// for double, which goes through sincos_doubles().
-/// Flattened: GCC otherwise leaves Eigen's small packet primitives (pmadd, pselect, …) as
-/// calls inside psincos, which made it 3× slower.
-template <class S, int N>
-[[gnu::flatten]] void sincos_block(const S (&x)[N], S (&s)[N], S (&c)[N]) {
-  if constexpr (std::is_same_v<S, double>) {
-    sincos_doubles(x, s, c, N);
-  } else {
-    const Eigen::Map<const Eigen::Array<S, N, 1>> a(x);
-    Eigen::Map<Eigen::Array<S, N, 1>>{s} = a.sin();
-    Eigen::Map<Eigen::Array<S, N, 1>>{c} = a.cos();
-  }
-}
 }  // namespace detail
 
 template <class S>
