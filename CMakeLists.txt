@@ -39,7 +39,7 @@ target_compile_options(dgtex_build_options INTERFACE -Wall -Wextra -Wpedantic -f
 
 # Executables link only the shared libraries they use: OpenImageIO alone brings in ~260 (OpenCV,
 # GDCM, …), whose loading and relocation took 0.5–0.8 s per test process under the sanitizers
-# (311 processes). Debian's linker does not default to it (Ubuntu's does).
+# (one per CTest test, over 300). Debian's linker does not default to it (Ubuntu's does).
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   add_link_options(LINKER:--as-needed)
 endif()

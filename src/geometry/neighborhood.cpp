@@ -234,12 +234,15 @@ struct SlotRows {
 };
 
 #if DGTEX_HAS_AVX2_KERNELS
-/// Slots [M, M + 4) of four points, transposed into one store per point.
+/// Slots [M, M + 4) of points k0 … k0 + 3, transposed into one store per point.
 template <int M>
-DGTEX_AVX2_KERNEL void write_tile(const SlotRows<double, 4>& rows, double* const (&dst)[4]) {
-  const __m256d r[4] = {_mm256_loadu_pd(rows.row<M>()), _mm256_loadu_pd(rows.row<M + 1>()),
-                        _mm256_loadu_pd(rows.row<M + 2>()), _mm256_loadu_pd(rows.row<M + 3>())};
-  detail::store_transposed(r, dst, M);
+DGTEX_AVX2_KERNEL void write_tile(const SlotRows<double, block_size<double>>& rows, int k0,
+                                  double* const (&dst)[block_size<double>]) {
+  const __m256d r[4] = {_mm256_loadu_pd(rows.template row<M>() + k0),
+                        _mm256_loadu_pd(rows.template row<M + 1>() + k0),
+                        _mm256_loadu_pd(rows.template row<M + 2>() + k0),
+                        _mm256_loadu_pd(rows.template row<M + 3>() + k0)};
+  detail::store_transposed(r, dst + k0, M);
 }
 
 /// Slots [M, M + 8) of points k0 … k0 + 7, transposed into one store per point.
@@ -275,10 +278,7 @@ DGTEX_AVX2_KERNEL void write_fields_avx2(const SlotRows<S, N>& rows, Neighborhoo
   for (int k = 0; k < N; ++k)
     dst[k] = reinterpret_cast<S*>(out + k);
   for (int k0 = 0; k0 < N; k0 += width) {
-    if constexpr (sizeof(S) == 8)
-      (write_tile<T * width>(rows, dst), ...);
-    else
-      (write_tile<T * width>(rows, k0, dst), ...);
+    (write_tile<T * width>(rows, k0, dst), ...);
   }
   write_tail<kSlots / width * width>(rows, dst);
 }
@@ -286,8 +286,10 @@ DGTEX_AVX2_KERNEL void write_fields_avx2(const SlotRows<S, N>& rows, Neighborhoo
 /// The baseline's tiles (SSE2, every x86-64 CPU): slots [M, M + 2) of points k0, k0 + 1,
 /// a 2×2 transpose.
 template <int M>
-void write_tile_sse2(const SlotRows<double, 4>& rows, int k0, double* const (&dst)[4]) {
-  const __m128d a = _mm_loadu_pd(rows.row<M>() + k0), b = _mm_loadu_pd(rows.row<M + 1>() + k0);
+void write_tile_sse2(const SlotRows<double, block_size<double>>& rows, int k0,
+                     double* const (&dst)[block_size<double>]) {
+  const __m128d a = _mm_loadu_pd(rows.template row<M>() + k0),
+                b = _mm_loadu_pd(rows.template row<M + 1>() + k0);
   _mm_storeu_pd(dst[k0] + M, _mm_unpacklo_pd(a, b));
   _mm_storeu_pd(dst[k0 + 1] + M, _mm_unpackhi_pd(a, b));
 }

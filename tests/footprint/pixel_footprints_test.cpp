@@ -72,7 +72,7 @@ void expect_same_under_every_simd_level(const CameraRays<S>& rays, const Surface
 
 /// 60 cameras per kind, each looking at a random surface point; per camera 37 pixels — that
 /// point's and 36 around it, up to ±40 px away, ray-cast onto the surface — so that blocks
-/// are full (two of 16 floats, nine of 4 doubles, when every ray hits) and mixed. The centre pixel
+/// are full (two of 16 floats, four of 8 doubles, when every ray hits) and mixed. The centre pixel
 /// is checked against the ray-cast arbiter, every pixel against the reference chain.
 template <class S, class SurfaceS, class SurfaceD>
 void expect_batch_matches(const SurfaceS& surface_s, const SurfaceD& surface, double v_lo,

@@ -25,13 +25,14 @@ struct SurfaceDerivatives {
   Vec3<S> d2pdv2 = Vec3<S>::Zero();    ///< x_vv
 };
 
-/// The number of points a batched kernel processes together: 16 floats (two AVX2 registers,
-/// four SSE2 ones) and 4 doubles, so that independent instruction chains hide each other's
+/// The number of points a batched kernel processes together: 16 floats and 8 doubles (two AVX2
+/// registers, four SSE2 ones), so that independent instruction chains hide each other's
 /// latency (one point's chain of square roots and divisions is latency-bound). Measured
 /// (bench/RESULTS.md): 16 floats against 8, 10–40 % faster batches; 8 doubles against 4, the
-/// Bézier patch 40 % slower (register pressure in its contraction), the rest within 3 %.
+/// sphere and torus batches 20–30 % faster with AVX2 and ~8 % at the baseline (the Bézier
+/// patch's contraction, slower at eight, runs in halves of four: src/geometry/bezier_block.cpp).
 template <class S>
-inline constexpr int block_size = sizeof(S) == 4 ? 16 : 4;
+inline constexpr int block_size = sizeof(S) == 4 ? 16 : 8;
 
 /// N points' derivatives by component: `dpdu[1][k]` is ∂y/∂u of point k.
 template <class S, int N>
