@@ -91,24 +91,34 @@ Texture::Texture(Image base, Wrap wrap) : wrap_(wrap) {
 }
 
 const double* Texture::sat() const {
+  // W × H sums per channel, S(x, y) = the sum of texels [0, x) × [0, y) stored at (x − 1, y − 1):
+  // the zero row and column of S(0, ·) and S(·, 0) are not stored (sat_at() returns them), so
+  // that the table is exactly twice the float base image.
   std::call_once(sat_->built, [this] {
     const Image& b = levels_[0];
     const int c = b.channels;
     std::vector<double>& t = sat_->sums;
-    t.assign(std::size_t(b.width + 1) * (b.height + 1) * c, 0.0);
+    t.assign(std::size_t(b.width) * b.height * c, 0.0);
     for (int y = 0; y < b.height; ++y)
       for (int x = 0; x < b.width; ++x)
         for (int ch = 0; ch < c; ++ch)
-          t[(std::size_t(y + 1) * (b.width + 1) + x + 1) * c + ch] =
+          t[(std::size_t(y) * b.width + x) * c + ch] =
               b.at(x, y, ch) + sat_at(t.data(), x, y + 1, ch) + sat_at(t.data(), x + 1, y, ch) -
               sat_at(t.data(), x, y, ch);
   });
   return sat_->sums.data();
 }
 
+std::size_t Texture::sat_bytes() const {
+  if (levels_.empty()) return 0;  // a default-constructed texture has no table
+  sat();
+  return sat_->sums.size() * sizeof(double);
+}
+
 double Texture::sat_at(const double* sat, int x, int y, int c) const {
-  const int w = levels_[0].width + 1, ch = levels_[0].channels;
-  return sat[(std::size_t(y) * w + x) * ch + c];
+  if (x == 0 || y == 0) return 0;
+  const int w = levels_[0].width, ch = levels_[0].channels;
+  return sat[(std::size_t(y - 1) * w + (x - 1)) * ch + c];
 }
 
 Eigen::Array4f Texture::texel(int l, int x, int y) const {

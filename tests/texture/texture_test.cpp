@@ -50,6 +50,9 @@ TEST(Texture, PyramidSizesAndMeans) {
   for (int l = 0; l < t.levels(); ++l)
     texels += std::size_t(t.level(l).width) * t.level(l).height;
   EXPECT_LE(texels, 4 * 100 * 37 / 3 + 100);  // ≤ 4/3 of the base, plus odd-size rounding
+  // The summed-area table: exactly twice the float base image (W·H doubles per channel).
+  EXPECT_EQ(t.sat_bytes(), 2 * sizeof(float) * 100 * 37);
+  EXPECT_EQ(Texture().sat_bytes(), 0u);
   // Power-of-two sizes with repeat: every level keeps the mean exactly ([1 3 3 1]/8 tent).
   const Image pot = filled(64, 32, 2, [&](int, int, int) { return test::uniform(g, 0, 1); });
   const Texture tp(pot, Wrap::repeat);

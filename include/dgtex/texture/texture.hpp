@@ -11,7 +11,7 @@
 // Memory: ≤ 4/3 of the base image (plus rounding for odd sizes).
 // Summed-area table: double precision (a float SAT of a 2048² image holds sums ~4·10⁶, where
 // float's 2⁻²⁴ relative step is ~0.25 of a texel value: box averages would be noise); memory
-// 2× the base image in doubles per channel.
+// exactly 2× the float base image (W×H doubles per channel).
 #pragma once
 
 #include <Eigen/Core>
@@ -110,6 +110,9 @@ class Texture {
   /// [x0, x1] × [y0, y1] (x, y in texels, y down), from the summed-area table, with the wrap mode
   /// (mirror is integrated as clamp).
   Eigen::Array4f box_average(double x0, double y0, double x1, double y1) const;
+  /// The summed-area table's size in bytes — W·H·channels doubles, twice level 0's floats —
+  /// building it if no lookup has yet (0 for a default-constructed texture).
+  std::size_t sat_bytes() const;
 
   /// The one lookup: (u, v) and J = ∂(u,v)/∂(i,j) (§7, §8) filtered as `options` says.
   TextureSample sample(Vec2<float> uv, const TextureJacobian<float>& j,
@@ -128,9 +131,10 @@ class Texture {
  private:
   std::vector<Image> levels_;
   std::vector<float> level_width_, level_height_;  ///< each level's size, for the batch's lanes
-  /// (W+1)×(H+1)×channels exclusive prefix sums of level 0, built on the first SAT lookup
-  /// (thread-safe): only the sat filter and box_average need it, and it is 2× the image in
-  /// doubles. Shared between copies, which have the same level 0.
+  /// W×H×channels prefix sums of level 0 (the all-zero first row and column of the exclusive
+  /// sums not stored: sat_at() gives them), built on the first SAT lookup (thread-safe): only the
+  /// sat filter and box_average need it, and it is exactly 2× the float image. Shared between
+  /// copies, which have the same level 0.
   struct SummedAreaTable {
     std::vector<double> sums;
     std::once_flag built;
