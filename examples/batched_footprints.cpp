@@ -57,14 +57,6 @@ Image checker_texture() {
   return img;
 }
 
-/// A footprint's J as a texture lookup takes it.
-TextureJacobian<float> lookup_jacobian(const Footprint<float>& f) {
-  TextureJacobian<float> j;
-  j.duv_dij = f.duv_dij;
-  j.status = f.status;
-  return j;
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -104,7 +96,7 @@ int main(int argc, char** argv) {
   options.filter = Filter::trilinear;
   std::vector<TextureLookup> lookups(hits.size());
   for (std::size_t k = 0; k < hits.size(); ++k)
-    lookups[k] = {hits[k].uv, lookup_jacobian(footprints[k].footprint)};
+    lookups[k] = {hits[k].uv, footprints[k].footprint.jacobian()};
   std::vector<TextureSample> samples(hits.size());
   t0 = std::chrono::steady_clock::now();
   texture.sample(std::span<const TextureLookup>(lookups), std::span<TextureSample>(samples),
@@ -117,7 +109,7 @@ int main(int argc, char** argv) {
   for (std::size_t k = 0; k < hits.size(); ++k) {
     const PixelFootprint<float> one =
         pixel_footprint(rays, sphere.derivatives(hits[k].uv(0), hits[k].uv(1)), hits[k].ij);
-    const TextureSample s = texture.sample(hits[k].uv, lookup_jacobian(one.footprint), options);
+    const TextureSample s = texture.sample(hits[k].uv, one.footprint.jacobian(), options);
     invalid += !one.valid();
     // Equal to float rounding, not bit for bit: the batch evaluates the sphere's sines and
     // cosines 16 at a time (a vectorised polynomial) and the LOD's log2 likewise.

@@ -72,6 +72,21 @@ TEST(Footprint, NoDerivativesIsAnExplicitState) {
   EXPECT_EQ(make_footprint(edge).duv_dij, Mat2<double>::Zero());
 }
 
+TEST(Footprint, JacobianGivesBackWhatATextureLookupTakes) {
+  auto g = test::rng(37);
+  for (int i = 0; i < 100; ++i) {
+    const TextureJacobian<double> j = random_jacobian(g);
+    const TextureJacobian<double> back = make_footprint(j).jacobian();
+    EXPECT_EQ(back.duv_dij, j.duv_dij);
+    EXPECT_EQ(back.status, Status::ok);
+  }
+  TextureJacobian<double> edge;
+  edge.status = Status::edge_on;
+  const TextureJacobian<double> back = make_footprint(edge).jacobian();
+  EXPECT_EQ(back.status, Status::edge_on);  // an invalid footprint stays invalid for the lookup
+  EXPECT_EQ(back.duv_dij, Mat2<double>::Zero());
+}
+
 TEST(Footprint, SolidFootprintAxesMatchSVD) {
   auto g = test::rng(233);
   std::normal_distribution<double> n;

@@ -39,6 +39,8 @@ struct Footprint {
   Ellipse<S> ellipse() const;
   /// The diameter of the isotropic footprint under `norm` (§1.12, §13).
   S circle_diameter(Norm norm) const { return dgtex::norm(duv_dij, norm); }
+  /// J as a texture lookup takes it (Texture::sample), status kept.
+  TextureJacobian<S> jacobian() const { return {duv_dij, status}; }
 };
 
 template <class S>
