@@ -78,7 +78,7 @@ struct SimdScalar {
   }
 
   // Elementary functions, found by ADL (Eigen's AutoDiff calls them unqualified).
-  /// Both at once: one vectorised evaluation (the argument reduction is shared).
+  /// Both at once, one call: AutoDiff's rules for sin and cos need both of the same value.
   friend void sincos(const SimdScalar& x, SimdScalar& s, SimdScalar& c) {
     if constexpr (std::is_same_v<S, double>) {
       detail::sincos_doubles(x.data(), s.data(), c.data(), N);
