@@ -181,7 +181,8 @@ void expect_simd_blocks_match_one_point(const F& position, double tol) {
 
 TYPED_TEST(AutodiffSurfaces, SimdBlocksEqualTheOnePointAutodiff) {
   // The same arithmetic on lanes; only the elementary functions differ (vectorised: a few ulp,
-  // amplified by the second derivatives' sums).
+  // amplified by the second derivatives' sums), and in float the precision of the arithmetic
+  // (the one-point call evaluates in double).
   using S = TypeParam;
   const double tol = test::tolerance<S>(1e-14, 2e-6);
   expect_simd_blocks_match_one_point<S>(test::wavy_position, tol);
@@ -189,9 +190,11 @@ TYPED_TEST(AutodiffSurfaces, SimdBlocksEqualTheOnePointAutodiff) {
   const Torus<S> torus;
   expect_simd_blocks_match_one_point<S>([torus](auto u, auto v) { return torus.position(u, v); },
                                         tol);
-  const BezierPatch<S> patch = BezierPatch<S>::example();  // no functions: bit for bit
+  // No functions: in double bit for bit; in float the one-point call evaluates in double and
+  // rounds, the lanes in float, so they agree to float rounding.
+  const BezierPatch<S> patch = BezierPatch<S>::example();
   expect_simd_blocks_match_one_point<S>([patch](auto u, auto v) { return patch.position(u, v); },
-                                        0.0);
+                                        test::tolerance<S>(0.0, 5e-6));
 }
 
 TYPED_TEST(AutodiffSurfaces, KitchenSinkMatchesFiniteDifferences) {

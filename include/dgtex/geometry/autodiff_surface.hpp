@@ -13,7 +13,9 @@
 // The callable is invoked with T = a nested AutoDiffScalar; it must be generic in T and
 // return Vec3<T>. Give intermediates the type T, not `auto`: AutoDiff expressions refer to
 // temporaries and must not outlive the statement. Write constants as T(0.3) (not 0.3) so the
-// same callable also works in float, where AutoDiff does not mix double and float.
+// same callable also works in float, where AutoDiff does not mix double and float. A float
+// surface's derivatives are evaluated in double and rounded (Eigen vectorises AutoDiff over
+// doubles, not floats: 1.5× faster, and more accurate).
 //
 // make_simd_surface(p) is the same surface, evaluated for the batched calls (neighborhoods(),
 // pixel_footprints()) simd_autodiff_width<S> points at a time: the callable is invoked with
@@ -23,7 +25,8 @@
 // (they do not compile with lanes, by design) — and may mix T with plain numbers (S(2) * u, T(0.5),
 // 1 + u) as it can with AutoDiff2. One point at a time (neighborhood(), derivatives(u, v)) it is
 // the same as make_surface(p). The results differ from make_surface's by the vectorised sin/cos's
-// ulp or two, as the built-ins' block derivatives do.
+// ulp or two, as the built-ins' block derivatives do (and in float by float rounding: the lanes
+// compute in float).
 #pragma once
 
 #include <Eigen/Core>
@@ -91,7 +94,18 @@ struct UserSurface {
   }
   template <class S>
   SurfaceDerivatives<S> derivatives(S u, S v) const {
-    return autodiff_derivatives(p, u, v);
+    if constexpr (std::is_same_v<S, float>) {
+      // Evaluated in double and rounded: Eigen vectorises AutoDiff's 2-vectors of doubles (one
+      // SSE register) but not of floats, so this is both faster and more accurate.
+      const SurfaceDerivatives<double> d = autodiff_derivatives(p, double(u), double(v));
+      SurfaceDerivatives<float> f;
+      f.position = d.position.cast<float>(), f.dpdu = d.dpdu.cast<float>();
+      f.dpdv = d.dpdv.cast<float>(), f.d2pdu2 = d.d2pdu2.cast<float>();
+      f.d2pdudv = d.d2pdudv.cast<float>(), f.d2pdv2 = d.d2pdv2.cast<float>();
+      return f;
+    } else {
+      return autodiff_derivatives(p, u, v);
+    }
   }
 };
 
