@@ -59,12 +59,7 @@ void expect_twin_matches(const Builtin& surface, double tol, double v_lo = 0, do
   for (int i = 0; i < 1000; ++i) {
     const S u = S(test::uniform(g, 0, 1)), v = S(test::uniform(g, v_lo, v_hi));
     const SurfaceDerivatives<S> a = surface.derivatives(u, v);
-    const SurfaceDerivatives<S> b = twin.derivatives(u, v);
-    SurfaceDerivatives<double> ad;
-    ad.position = b.position.template cast<double>();
-    ad.dpdu = b.dpdu.template cast<double>(), ad.dpdv = b.dpdv.template cast<double>();
-    ad.d2pdu2 = b.d2pdu2.template cast<double>(), ad.d2pdv2 = b.d2pdv2.template cast<double>();
-    ad.d2pdudv = b.d2pdudv.template cast<double>();
+    const SurfaceDerivatives<double> ad = twin.derivatives(u, v).template cast<double>();
     ASSERT_LE(test::max_relative_deviation(a, ad), tol) << "u=" << u << " v=" << v;
   }
 }
@@ -167,13 +162,7 @@ void expect_simd_blocks_match_one_point(const F& position, double tol) {
     DerivativeBlock<S, n> d;
     simd.derivatives(u, v, d);
     for (int k = 0; k < n; ++k) {
-      const SurfaceDerivatives<S> ref = one.derivatives(u[k], v[k]);
-      SurfaceDerivatives<double> rd;
-      rd.position = ref.position.template cast<double>();
-      rd.dpdu = ref.dpdu.template cast<double>(), rd.dpdv = ref.dpdv.template cast<double>();
-      rd.d2pdu2 = ref.d2pdu2.template cast<double>();
-      rd.d2pdudv = ref.d2pdudv.template cast<double>();
-      rd.d2pdv2 = ref.d2pdv2.template cast<double>();
+      const SurfaceDerivatives<double> rd = one.derivatives(u[k], v[k]).template cast<double>();
       ASSERT_LE(test::max_relative_deviation(d.get(k), rd), tol) << "u=" << u[k] << " v=" << v[k];
     }
   }
@@ -244,15 +233,9 @@ TYPED_TEST(AutodiffSurfaces, ANonFiniteLaneStaysInItsLane) {
       EXPECT_FALSE(std::isfinite(got.position(0))) << k;
       continue;
     }
-    EXPECT_LE(test::max_relative_deviation(
-                  got,
-                  [&] {
-                    const auto r =
-                        make_surface(kitchen_sink).derivatives(double(u[k]), double(v[k]));
-                    return r;
-                  }()),
-              test::tolerance<S>(1e-14, 2e-6))
-        << k;
+    const SurfaceDerivatives<double> ref =
+        make_surface(kitchen_sink).derivatives(double(u[k]), double(v[k]));
+    EXPECT_LE(test::max_relative_deviation(got, ref), test::tolerance<S>(1e-14, 2e-6)) << k;
   }
   // And the neighbourhoods say why those two are invalid, as the one-point call does.
   std::vector<Vec2<S>> uv;

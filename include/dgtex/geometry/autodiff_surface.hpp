@@ -56,6 +56,29 @@ AutoDiff2<S> autodiff_variable(S value, int index) {
   return x;
 }
 
+namespace detail {
+/// One coordinate of a nested AutoDiff result, read by the layout autodiff_variable() seeds:
+/// value() = (p; x_u, x_v), derivatives()(0) = (x_u; x_uu, x_uv), derivatives()(1) =
+/// (x_v; x_vu, x_vv). Calls put(f, x) with f the SurfaceDerivatives field in declaration order
+/// (0 position, 1 x_u, 2 x_v, 3 x_uu, 4 x_uv, 5 x_vv) for each field present: a coordinate that
+/// does not depend on (u,v) carries empty derivative vectors. Shared by the one-point and the
+/// SIMD evaluations.
+template <class AD, class Put>
+void read_nested_autodiff(const AD& c, Put&& put) {
+  put(0, c.value().value());
+  if (c.value().derivatives().size() == 2) {
+    put(1, c.value().derivatives()(0));
+    put(2, c.value().derivatives()(1));
+  }
+  if (c.derivatives().size() == 2) {
+    const auto& du = c.derivatives()(0).derivatives();
+    const auto& dv = c.derivatives()(1).derivatives();
+    if (du.size() == 2) put(3, du(0)), put(4, du(1));
+    if (dv.size() == 2) put(5, dv(1));
+  }
+}
+}  // namespace detail
+
 /// SurfaceDerivatives of any generic callable p(u,v) by nested AutoDiff.
 template <class S, class F>
 SurfaceDerivatives<S> autodiff_derivatives(const F& p, S u, S v) {
@@ -65,21 +88,9 @@ SurfaceDerivatives<S> autodiff_derivatives(const F& p, S u, S v) {
       "a surface callable must return Vec3<T> (a plain vector, not an Eigen expression)");
   const Vec3<AutoDiff2<S>> q = p(autodiff_variable(u, 0), autodiff_variable(v, 1));
   SurfaceDerivatives<S> d;
-  for (int k = 0; k < 3; ++k) {
-    const auto& c = q(k);
-    d.position(k) = c.value().value();
-    // A coordinate that does not depend on (u,v) carries empty derivative vectors.
-    if (c.value().derivatives().size() == 2) {
-      d.dpdu(k) = c.value().derivatives()(0);
-      d.dpdv(k) = c.value().derivatives()(1);
-    }
-    if (c.derivatives().size() == 2) {
-      const auto& du = c.derivatives()(0).derivatives();
-      const auto& dv = c.derivatives()(1).derivatives();
-      if (du.size() == 2) d.d2pdu2(k) = du(0), d.d2pdudv(k) = du(1);
-      if (dv.size() == 2) d.d2pdv2(k) = dv(1);
-    }
-  }
+  Vec3<S>* const field[6] = {&d.position, &d.dpdu, &d.dpdv, &d.d2pdu2, &d.d2pdudv, &d.d2pdv2};
+  for (int k = 0; k < 3; ++k)
+    detail::read_nested_autodiff(q(k), [&](int f, S x) { (*field[f])(k) = x; });
   return d;
 }
 
@@ -97,12 +108,7 @@ struct UserSurface {
     if constexpr (std::is_same_v<S, float>) {
       // Evaluated in double and rounded: Eigen vectorises AutoDiff's 2-vectors of doubles (one
       // SSE register) but not of floats, so this is both faster and more accurate.
-      const SurfaceDerivatives<double> d = autodiff_derivatives(p, double(u), double(v));
-      SurfaceDerivatives<float> f;
-      f.position = d.position.cast<float>(), f.dpdu = d.dpdu.cast<float>();
-      f.dpdv = d.dpdv.cast<float>(), f.d2pdu2 = d.d2pdu2.cast<float>();
-      f.d2pdudv = d.d2pdudv.cast<float>(), f.d2pdv2 = d.d2pdv2.cast<float>();
-      return f;
+      return autodiff_derivatives(p, double(u), double(v)).template cast<float>();
     } else {
       return autodiff_derivatives(p, u, v);
     }
@@ -246,16 +252,10 @@ requires(detail::OverLanes<DA>&& detail::OverLanes<DB>) auto atan2(
 /// Seeds variable `index` (0 = u, 1 = v) of W points, x[first … first + W).
 template <int W, class S, int N>
 SimdAutoDiff2<S, W> simd_autodiff_variable(const S (&x)[N], int first, int index) {
-  using Lanes = SimdScalar<S, W>;
-  using Inner = AutoDiff1<Lanes>;
-  Lanes value;
+  SimdScalar<S, W> value;
   for (int k = 0; k < W; ++k)
     value.set(k, x[first + k]);
-  const Eigen::Matrix<Lanes, 2, 1> zero(Lanes(0), Lanes(0));
-  SimdAutoDiff2<S, W> t;
-  t.value() = Inner(value, 2, index);
-  t.derivatives() << Inner(Lanes(index == 0), zero), Inner(Lanes(index == 1), zero);
-  return t;
+  return autodiff_variable(value, index);
 }
 
 /// The derivatives of points [first, first + W) of a generic callable, on lanes. Flattened:
@@ -269,19 +269,12 @@ template <int W, class S, int N, class F>
   using T = SimdAutoDiff2<S, W>;
   const Vec3<T> q =
       p(simd_autodiff_variable<W>(u, first, 0), simd_autodiff_variable<W>(v, first, 1));
-  for (int c = 0; c < 3; ++c) {
-    const auto& value = q(c).value();
-    const auto& du = q(c).derivatives()(0).derivatives();
-    const auto& dv = q(c).derivatives()(1).derivatives();
-    for (int k = 0; k < W; ++k) {
-      d.position[c][first + k] = value.value()[k];
-      d.dpdu[c][first + k] = value.derivatives()(0)[k];
-      d.dpdv[c][first + k] = value.derivatives()(1)[k];
-      d.d2pdu2[c][first + k] = du(0)[k];
-      d.d2pdudv[c][first + k] = du(1)[k];
-      d.d2pdv2[c][first + k] = dv(1)[k];
-    }
-  }
+  S(*const field[6])[3][N] = {&d.position, &d.dpdu, &d.dpdv, &d.d2pdu2, &d.d2pdudv, &d.d2pdv2};
+  for (int c = 0; c < 3; ++c)
+    detail::read_nested_autodiff(q(c), [&](int f, const SimdScalar<S, W>& x) {
+      for (int k = 0; k < W; ++k)
+        (*field[f])[c][first + k] = x[k];
+    });
 }
 
 /// The derivatives of N points of a generic callable, W at a time on lanes (N a multiple of W).

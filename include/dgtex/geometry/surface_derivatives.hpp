@@ -23,6 +23,13 @@ struct SurfaceDerivatives {
   Vec3<S> d2pdu2 = Vec3<S>::Zero();    ///< x_uu
   Vec3<S> d2pdudv = Vec3<S>::Zero();   ///< x_uv (= x_vu)
   Vec3<S> d2pdv2 = Vec3<S>::Zero();    ///< x_vv
+
+  /// The same derivatives in another precision.
+  template <class T>
+  SurfaceDerivatives<T> cast() const {
+    return {position.template cast<T>(), dpdu.template cast<T>(),    dpdv.template cast<T>(),
+            d2pdu2.template cast<T>(),   d2pdudv.template cast<T>(), d2pdv2.template cast<T>()};
+  }
 };
 
 /// The number of points a batched kernel processes together: 16 floats and 8 doubles (two AVX2

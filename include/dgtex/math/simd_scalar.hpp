@@ -80,13 +80,7 @@ struct SimdScalar {
   // Elementary functions, found by ADL (Eigen's AutoDiff calls them unqualified).
   /// Both at once, one call: AutoDiff's rules for sin and cos need both of the same value.
   friend void sincos(const SimdScalar& x, SimdScalar& s, SimdScalar& c) {
-    if constexpr (std::is_same_v<S, double>) {
-      detail::sincos_doubles(x.data(), s.data(), c.data(), N);
-    } else {
-      const Eigen::Map<const Eigen::Array<S, N, 1>> a(x.data());
-      Eigen::Map<Eigen::Array<S, N, 1>>{s.data()} = a.sin();
-      Eigen::Map<Eigen::Array<S, N, 1>>{c.data()} = a.cos();
-    }
+    detail::sincos_block(x.array(), s.array(), c.array());
   }
   friend SimdScalar sin(const SimdScalar& x) {
     SimdScalar s, c;
@@ -133,6 +127,13 @@ struct SimdScalar {
   }
   const S* data() const {
     return reinterpret_cast<const S*>(&lanes);
+  }
+  /// The lanes as the S[N] the block functions (detail::sincos_block) take.
+  S (&array())[N] {
+    return *reinterpret_cast<S(*)[N]>(&lanes);
+  }
+  const S (&array() const)[N] {
+    return *reinterpret_cast<const S(*)[N]>(&lanes);
   }
 
   template <class F>
