@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <limits>
 
+#include "../geometry/derivative_input.hpp"
 #include "../math/dispatch.hpp"
 #include "../math/transpose_avx2.hpp"
 #include "dgtex/camera/wavefront.hpp"
@@ -74,10 +75,9 @@ namespace {
 /// The chain for N pixels in lockstep: straight-line arithmetic over lanes, selects only, so
 /// that it vectorises across the pixels. `ok[k]` is 1 where lane k passed every check the
 /// reference makes (in front, tangents independent, not grazing, everything finite).
-template <bool Pinhole, class S, int N>
-void lanes(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, const S (&pi)[N],
-           const S (&pj)[N], S (&__restrict jac)[4][N], S (&__restrict ell)[4][N],
-           S (&__restrict ok)[N]) {
+template <bool Pinhole, class S, int N, class In>
+void lanes(const CameraRays<S>& rays, const In& d, const S (&pi)[N], const S (&pj)[N],
+           S (&__restrict jac)[4][N], S (&__restrict ell)[4][N], S (&__restrict ok)[N]) {
   constexpr S kEps = S(64) * std::numeric_limits<S>::epsilon();
   // σ₁ below which the squares in the ellipse may have underflowed: √(min normal)/ε.
   const S kTiny = std::sqrt(std::numeric_limits<S>::min()) / std::numeric_limits<S>::epsilon();
@@ -87,9 +87,9 @@ void lanes(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, const S (&
   const Vec3<S> e = rays.eye, d0 = rays.direction0;
   const Vec3<S> di = rays.ddirection.row(0), dj = rays.ddirection.row(1);
   for (int k = 0; k < N; ++k) {
-    const S x0 = d.position[0][k], x1 = d.position[1][k], x2 = d.position[2][k];
-    const S xu0 = d.dpdu[0][k], xu1 = d.dpdu[1][k], xu2 = d.dpdu[2][k];
-    const S xv0 = d.dpdv[0][k], xv1 = d.dpdv[1][k], xv2 = d.dpdv[2][k];
+    const S x0 = d.position(0, k), x1 = d.position(1, k), x2 = d.position(2, k);
+    const S xu0 = d.dpdu(0, k), xu1 = d.dpdu(1, k), xu2 = d.dpdu(2, k);
+    const S xv0 = d.dpdv(0, k), xv1 = d.dpdv(1, k), xv2 = d.dpdv(2, k);
     const S i = pi[k], j = pj[k];
     // N = x_u × x_v, and the dual basis (x_v × N, N × x_u)/|N|² of the tangent plane.
     const S c0 = xu1 * xv2 - xu2 * xv1, c1 = xu2 * xv0 - xu0 * xv2, c2 = xu0 * xv1 - xu1 * xv0;
@@ -155,16 +155,16 @@ void lanes(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, const S (&
 
 /// lanes() again, compiled for AVX2 (dispatch.hpp): the same operations, eight floats or four
 /// doubles a register.
-template <bool Pinhole, class S, int N>
-DGTEX_AVX2_KERNEL void lanes_avx2(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d,
-                                  const S (&pi)[N], const S (&pj)[N], S (&__restrict jac)[4][N],
+template <bool Pinhole, class S, int N, class In>
+DGTEX_AVX2_KERNEL void lanes_avx2(const CameraRays<S>& rays, const In& d, const S (&pi)[N],
+                                  const S (&pj)[N], S (&__restrict jac)[4][N],
                                   S (&__restrict ell)[4][N], S (&__restrict ok)[N]) {
   lanes<Pinhole>(rays, d, pi, pj, jac, ell, ok);
 }
 
-template <bool Pinhole, class S, int N>
-void dispatch_lanes(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, const S (&pi)[N],
-                    const S (&pj)[N], S (&jac)[4][N], S (&ell)[4][N], S (&ok)[N]) {
+template <bool Pinhole, class S, int N, class In>
+void dispatch_lanes(const CameraRays<S>& rays, const In& d, const S (&pi)[N], const S (&pj)[N],
+                    S (&jac)[4][N], S (&ell)[4][N], S (&ok)[N]) {
   if constexpr (N > 1) {
     if (detail::use_avx2()) return lanes_avx2<Pinhole>(rays, d, pi, pj, jac, ell, ok);
   }
@@ -240,9 +240,9 @@ DGTEX_AVX2_KERNEL void write_footprints_avx2(const S (&jac)[4][N], const S (&ell
 
 /// The lanes for the camera's ray family, then each of the first `count` pixels: its fast
 /// result where lane k vouches for it, else the reference's.
-template <class S, int N>
-void footprints(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, const S (&i)[N],
-                const S (&j)[N], int count, PixelFootprint<S>* out) {
+template <class S, int N, class In>
+void footprints(const CameraRays<S>& rays, const In& d, const S (&i)[N], const S (&j)[N], int count,
+                PixelFootprint<S>* out) {
   count = std::clamp(count, 0, N);
   S jac[4][N], ell[4][N], ok[N] = {};
   if (rays.ray_case == RayCase::perspective)
@@ -281,11 +281,9 @@ void footprints(const CameraRays<S>& rays, const DerivativeBlock<S, N>& d, const
 template <class S>
 PixelFootprint<S> pixel_footprint(const CameraRays<S>& rays, const SurfaceDerivatives<S>& d,
                                   Vec2<S> ij) {
-  DerivativeBlock<S, 1> b;
-  b.set(0, d);
   const S i[1] = {ij(0)}, j[1] = {ij(1)};
   PixelFootprint<S> p;
-  footprints(rays, b, i, j, 1, &p);
+  footprints(rays, detail::PointInput<S>{d}, i, j, 1, &p);  // d read in place
   return p;
 }
 
@@ -294,7 +292,7 @@ void pixel_footprints_from_derivatives(const CameraRays<S>& rays,
                                        const DerivativeBlock<S, block_size<S>>& d,
                                        const S (&i)[block_size<S>], const S (&j)[block_size<S>],
                                        int count, PixelFootprint<S>* out) {
-  footprints(rays, d, i, j, count, out);
+  footprints(rays, detail::BlockInput<S, block_size<S>>{d}, i, j, count, out);
 }
 
 template <class S>

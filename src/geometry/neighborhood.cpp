@@ -8,6 +8,7 @@
 #include "../math/dispatch.hpp"
 #include "../math/transpose_avx2.hpp"
 #include "curvature_analysis.hpp"
+#include "derivative_input.hpp"
 #include "dgtex/math/small_matrix.hpp"
 
 namespace dgtex {
@@ -34,31 +35,8 @@ Status failure(const SurfaceDerivatives<S>& d, Vec2<S> uv) {
                                                               : Status::degenerate_tangents;
 }
 
-/// The kernel's inputs: component c of point k's derivatives, from a block (by component)
-/// or from one SurfaceDerivatives (read in place: copying it into a one-point block first
-/// cost the one-point call a third of its time).
-template <class S, int N>
-struct BlockInput {
-  const DerivativeBlock<S, N>& d;
-  S position(int c, int k) const { return d.position[c][k]; }
-  S dpdu(int c, int k) const { return d.dpdu[c][k]; }
-  S dpdv(int c, int k) const { return d.dpdv[c][k]; }
-  S d2pdu2(int c, int k) const { return d.d2pdu2[c][k]; }
-  S d2pdudv(int c, int k) const { return d.d2pdudv[c][k]; }
-  S d2pdv2(int c, int k) const { return d.d2pdv2[c][k]; }
-  SurfaceDerivatives<S> get(int k) const { return d.get(k); }
-};
-template <class S>
-struct PointInput {
-  const SurfaceDerivatives<S>& d;
-  S position(int c, int) const { return d.position(c); }
-  S dpdu(int c, int) const { return d.dpdu(c); }
-  S dpdv(int c, int) const { return d.dpdv(c); }
-  S d2pdu2(int c, int) const { return d.d2pdu2(c); }
-  S d2pdudv(int c, int) const { return d.d2pdudv(c); }
-  S d2pdv2(int c, int) const { return d.d2pdv2(c); }
-  const SurfaceDerivatives<S>& get(int) const { return d; }
-};
+using detail::BlockInput;
+using detail::PointInput;
 
 /// The kernel's results per lane, before they are written out.
 template <class S, int N>
