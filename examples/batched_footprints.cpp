@@ -112,10 +112,12 @@ int main(int argc, char** argv) {
     const TextureSample s = texture.sample(hits[k].uv, one.footprint.jacobian(), options);
     invalid += !one.valid();
     // Equal to float rounding, not bit for bit: the batch evaluates the sphere's sines and
-    // cosines 16 at a time (a vectorised polynomial) and the LOD's log2 likewise.
+    // cosines 16 at a time (a vectorised polynomial) and the LOD's log2 likewise; towards the
+    // limb J amplifies those last-bit differences (by 1/cos of the ray's incidence: 1.7e-5
+    // at most here).
     const Mat2<float>& jb = footprints[k].footprint.duv_dij;
     if (one.footprint.status != footprints[k].footprint.status ||
-        (one.footprint.duv_dij - jb).norm() > 1e-5f * jb.norm() ||
+        (one.footprint.duv_dij - jb).norm() > 1e-4f * jb.norm() ||
         ((s.value - samples[k].value).abs() > 1e-4f).any())
       ++differ;
   }

@@ -1,7 +1,7 @@
 add_library(dgtex
   geometry/neighborhood.cpp
   geometry/implicit_neighborhood.cpp
-  geometry/sincos_doubles.cpp
+  geometry/sincos.cpp
   geometry/bezier_block.cpp
   mapping/functional_maps.cpp
   camera/camera.cpp
@@ -37,10 +37,11 @@ target_link_libraries(dgtex PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:dgtex
 target_compile_features(dgtex PUBLIC cxx_std_20)
 set_target_properties(dgtex PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# glibc's libmvec: vector sin/cos of doubles for the surfaces' block derivatives (Eigen 3.4
+# glibc's libmvec: vector sin/cos for the surfaces' block derivatives — of doubles (Eigen 3.4
 # vectorises them for float only; measured 4× faster than std::sin + std::cos, its AVX2 entry
-# points another 3.2×: those run only where the CPU has AVX2). glibc declares
-# them only under -ffast-math, so geometry/sincos_doubles.cpp calls the vector-ABI entry points
+# points another 3.2×), and of floats eight at a time (2.5× Eigen's four); the AVX2 entry
+# points run only where the CPU has AVX2. glibc declares
+# them only under -ffast-math, so geometry/sincos.cpp calls the vector-ABI entry points
 # itself; without libmvec it falls back to std::sin/cos.
 include(CheckCXXSourceCompiles)
 set(CMAKE_REQUIRED_LIBRARIES mvec)
@@ -50,8 +51,11 @@ extern "C" __m128d _ZGVbN2v_sin(__m128d);
 extern "C" __m128d _ZGVbN2v_cos(__m128d);
 extern "C" [[gnu::target("avx2")]] __m256d _ZGVdN4v_sin(__m256d);
 extern "C" [[gnu::target("avx2")]] __m256d _ZGVdN4v_cos(__m256d);
+extern "C" [[gnu::target("avx2")]] __m256 _ZGVdN8v_sinf(__m256);
+extern "C" [[gnu::target("avx2")]] __m256 _ZGVdN8v_cosf(__m256);
 [[gnu::target("avx2")]] double four(double x) {
-  return _mm256_cvtsd_f64(_ZGVdN4v_sin(_ZGVdN4v_cos(_mm256_set1_pd(x))));
+  return _mm256_cvtsd_f64(_ZGVdN4v_sin(_ZGVdN4v_cos(_mm256_set1_pd(x)))) +
+         _mm256_cvtss_f32(_ZGVdN8v_sinf(_ZGVdN8v_cosf(_mm256_set1_ps(float(x)))));
 }
 int main(int argc, char**) {
   // (Links the AVX2 entry points; runs them only where asked, never here.)
@@ -60,7 +64,7 @@ int main(int argc, char**) {
 ]=] DGTEX_HAVE_LIBMVEC)
 unset(CMAKE_REQUIRED_LIBRARIES)
 if(DGTEX_HAVE_LIBMVEC)
-  set_source_files_properties(geometry/sincos_doubles.cpp PROPERTIES
+  set_source_files_properties(geometry/sincos.cpp PROPERTIES
                               COMPILE_DEFINITIONS DGTEX_HAVE_LIBMVEC=1)
   target_link_libraries(dgtex PRIVATE mvec)
 endif()

@@ -58,8 +58,8 @@ void expect_same_under_every_simd_level(const CameraRays<S>& rays, const Surface
   test::for_each_simd_level([&](SimdLevel) {
     fp.emplace_back(hits.size());
     nb.emplace_back(hits.size());
-    // (In double from the one-point derivatives: see test::OnePointAtATime.)
-    test::with_level_independent_derivatives<S>(surface, [&](const auto& s) {
+    // (From the one-point derivatives: see test::OnePointAtATime.)
+    test::with_level_independent_derivatives(surface, [&](const auto& s) {
       pixel_footprints(rays, s, hits, std::span(fp.back()), std::span(nb.back()));
     });
   });

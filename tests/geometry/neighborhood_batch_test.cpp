@@ -179,8 +179,8 @@ TYPED_TEST(NeighborhoodBatchTest, TheBlockKernelEqualsTheOnePointKernel) {
 TYPED_TEST(NeighborhoodBatchTest, TheAvx2InstanceEqualsTheBaselineBitForBit) {
   // neighborhoods() under every SIMD level this CPU has (dgtex/math/simd_level.hpp), on every
   // surface, invalid points included: the same operations at another width, so the same bits.
-  // (In double, from the one-point derivatives: the block evaluation's sin/cos is compared to
-  // a few ulp below.)
+  // (From the one-point derivatives: the block evaluation's sin/cos is compared to a few ulp
+  // below.)
   using S = TypeParam;
   int compared = 0;
   test::for_each_surface<S>(
@@ -189,7 +189,7 @@ TYPED_TEST(NeighborhoodBatchTest, TheAvx2InstanceEqualsTheBaselineBitForBit) {
         std::vector<std::vector<Neighborhood<S>>> out;
         const auto levels = test::for_each_simd_level([&](SimdLevel) {
           out.emplace_back(uv.size());
-          test::with_level_independent_derivatives<S>(surface, [&](const auto& s) {
+          test::with_level_independent_derivatives(surface, [&](const auto& s) {
             neighborhoods(s, std::span<const Vec2<S>>(uv), std::span(out.back()));
           });
         });
@@ -219,10 +219,10 @@ TYPED_TEST(NeighborhoodBatchTest, FullBlocksAreWrittenByTilesOnX86) {
 }
 
 TYPED_TEST(NeighborhoodBatchTest, BlockDerivativesAgreeUnderEverySimdLevel) {
-  // The surfaces' block evaluation (fill_derivatives) under every SIMD level: bit for bit in
-  // float; in double within 4 ulp of each quantity's scale (libmvec's AVX2 and SSE sin/cos
-  // differ in the last bit for about one argument in five), and NaN or the same infinity
-  // where not finite (the two variants' NaNs need not have the same bits).
+  // The surfaces' block evaluation (fill_derivatives) under every SIMD level: within 4 ulp of
+  // each quantity's scale (libmvec's AVX2 sin/cos and the SSE or, in float, Eigen's differ in
+  // the last bit for many arguments), and NaN or the same infinity where not finite (the
+  // variants' NaNs need not have the same bits).
   using S = TypeParam;
   constexpr int n = block_size<S>;
   constexpr double eps = std::numeric_limits<S>::epsilon();
@@ -243,7 +243,6 @@ TYPED_TEST(NeighborhoodBatchTest, BlockDerivativesAgreeUnderEverySimdLevel) {
         for (int k = 0; k < n; ++k) {
           const auto a = d[l].get(k), b = d[0].get(k);
           const auto close = [&](const auto& x, const auto& y) {
-            if constexpr (std::is_same_v<S, float>) return test::same_coefficients(x, y);
             double scale = 1;  // the largest finite magnitude (NaN lanes: u = NaN)
             for (int c = 0; c < int(y.size()); ++c)
               if (std::isfinite(double(y.data()[c])))
@@ -275,7 +274,7 @@ TEST(NeighborhoodBatchTest, AnEmptyInputWritesNothing) {
   EXPECT_EQ(out[0].status, Status::singular);
 }
 
-TEST(NeighborhoodBatchTest, VectorisedSinCosAgreeWithTheStandardLibrary) {
+void float_sincos_agree_with_the_standard_library() {
   constexpr double kPi = std::numbers::pi;
   // Over the angles the built-ins use (2π·u for u in [−2, 3], beyond one period on purpose)
   // and a few large ones: within 2 float ulp of 1, absolutely (what the derivatives see).
@@ -293,14 +292,29 @@ TEST(NeighborhoodBatchTest, VectorisedSinCosAgreeWithTheStandardLibrary) {
     }
   }
   EXPECT_LE(worst, 2 * std::numeric_limits<float>::epsilon());
-  // and exact at the angles where the built-ins' seams and poles are
-  float x[n] = {0, float(kPi / 2), -float(kPi / 2), float(kPi), 0, 0, 0, 0}, s[n], c[n];
+  // exact at the angles where the built-ins' seams and poles are; NaN and ±∞ give NaN
+  const float inf = std::numeric_limits<float>::infinity();
+  float x[n] = {0, float(kPi / 2), -float(kPi / 2), float(kPi), std::nanf(""), inf, -inf, 1e30f},
+        s[n], c[n];
   detail::sincos_block(x, s, c);
   EXPECT_EQ(s[0], 0.0f);
   EXPECT_EQ(c[0], 1.0f);
   EXPECT_NEAR(s[1], 1.0f, 1e-7);
   EXPECT_NEAR(s[2], -1.0f, 1e-7);
   EXPECT_NEAR(c[3], -1.0f, 1e-7);
+  for (int k = 4; k < 7; ++k)
+    EXPECT_TRUE(std::isnan(s[k]) && std::isnan(c[k])) << k;
+  EXPECT_NEAR(s[7], std::sin(1e30f), 2e-7);
+  EXPECT_NEAR(c[7], std::cos(1e30f), 2e-7);
+}
+
+TEST(NeighborhoodBatchTest, FloatSinCosAgreeWithTheStandardLibrary) {
+  // sincos_block for floats under every SIMD level: libmvec's AVX2 entry points eight at a
+  // time where the level is AVX2, Eigen's vectorised sin/cos otherwise.
+  test::for_each_simd_level([](SimdLevel level) {
+    SCOPED_TRACE(to_string(level));
+    float_sincos_agree_with_the_standard_library();
+  });
 }
 
 void double_sincos_agree_with_the_standard_library() {

@@ -74,10 +74,10 @@ bool same_neighborhood(const Neighborhood<S>& a, const Neighborhood<S>& b) {
 }
 
 /// A surface seen through its one-point derivatives only, so that fill_derivatives() evaluates
-/// it point by point — with std::sin/cos, the same under every SIMD level. In double the
-/// built-ins' block evaluation is not (libmvec's AVX2 and SSE sin/cos differ in the last bit,
-/// src/geometry/sincos_doubles.cpp), so this is how the kernels after it are compared bit for
-/// bit there; the block evaluation itself is compared to a few ulp.
+/// it point by point — with std::sin/cos, the same under every SIMD level. The built-ins'
+/// block evaluation is not (libmvec's AVX2 sin/cos and the SSE or Eigen ones differ in the last
+/// bit, src/geometry/sincos.cpp), so this is how the kernels after it are compared bit for
+/// bit; the block evaluation itself is compared to a few ulp.
 template <class Surface>
 struct OnePointAtATime {
   const Surface& surface;
@@ -87,14 +87,10 @@ struct OnePointAtATime {
   }
 };
 
-/// The surface as the bit-for-bit comparisons of SIMD levels take it: itself in float, its
-/// one-point derivatives in double (see OnePointAtATime).
-template <class S, class Surface, class F>
+/// The surface as the bit-for-bit comparisons of SIMD levels take it (see OnePointAtATime).
+template <class Surface, class F>
 decltype(auto) with_level_independent_derivatives(const Surface& surface, F&& f) {
-  if constexpr (std::is_same_v<S, double>)
-    return f(OnePointAtATime<Surface>{surface});
-  else
-    return f(surface);
+  return f(OnePointAtATime<Surface>{surface});
 }
 
 }  // namespace dgtex::test

@@ -22,7 +22,13 @@ namespace detail {
 /// was built with it (within 4 ulp of std::sin/cos, tested), else std::sin/cos.
 void sincos_doubles(const double* x, double* s, double* c, int n);
 
-/// sin and cos of N angles at once: Eigen's vectorised sin/cos for float (within 2 ulp of
+/// sin and cos of n floats, eight at a time with libmvec's AVX2 variant, if dgtex was built
+/// with libmvec, the CPU has AVX2, the SIMD level allows it and n is a multiple of 8 (within
+/// 2 ulp of std::sin/cos, tested); false, and nothing written, otherwise.
+bool sincos_floats_avx2(const float* x, float* s, float* c, int n);
+
+/// sin and cos of N angles at once (src/geometry/sincos.cpp): for float, libmvec's AVX2
+/// variant where sincos_floats_avx2() can, else Eigen's vectorised sin/cos (within 2 ulp of
 /// std::sin/cos, tested); Eigen 3.4 does not vectorise them for double, which goes through
 /// sincos_doubles(). Flattened: GCC otherwise leaves Eigen's small packet primitives (pmadd,
 /// pselect, …) as calls inside psincos, which made it 3× slower.
@@ -31,6 +37,9 @@ template <class S, int N>
   if constexpr (std::is_same_v<S, double>) {
     sincos_doubles(x, s, c, N);
   } else {
+    if constexpr (std::is_same_v<S, float> && N % 8 == 0) {
+      if (sincos_floats_avx2(x, s, c, N)) return;
+    }
     const Eigen::Map<const Eigen::Array<S, N, 1>> a(x);
     Eigen::Map<Eigen::Array<S, N, 1>>{s} = a.sin();
     Eigen::Map<Eigen::Array<S, N, 1>>{c} = a.cos();
