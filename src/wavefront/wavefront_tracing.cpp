@@ -41,6 +41,16 @@ CommonFrame<S> common_frame(const Wavefront<S>& w, const Interface<S>& s) {
   return f;
 }
 
+/// The outgoing frame from the common axis u′: e1 = u′ made ⊥ the outgoing direction to
+/// rounding, e2 = n′ × e1. u′ = (d × n)/|d × n| is ⊥ n′ (which lies in the plane of d and n)
+/// only to about ε/|d × n|: near normal incidence the frame was off orthogonal by 4e-14 at
+/// |d × n| = 1e-3, 2e-9 at 1e-9 and 2e-5 at 1e-12 (WavefrontTracing.FrameStaysOrthonormal…).
+template <class S>
+void set_frame(Wavefront<S>& out, const Vec3<S>& u) {
+  out.e1 = (u - u.dot(out.direction) * out.direction).normalized();
+  out.e2 = out.direction.cross(out.e1);
+}
+
 template <class S>
 Wavefront<S> finish(Wavefront<S> w) {
   if (!all_finite<S>(w.position, w.direction, w.e1, w.e2, w.q))
@@ -92,8 +102,7 @@ Wavefront<S> reflect(const Wavefront<S>& w, const Interface<S>& s) {
   Wavefront<S> out;
   out.position = s.position;
   out.direction = reflect_direction(w.direction, s.normal);
-  out.e1 = f.u;
-  out.e2 = out.direction.cross(f.u);  // v_r′ = n_r × u′
+  set_frame(out, f.u);  // (u′, n_r × u′)
   out.q = symmetric<S>(Mat2<S>(cr_inv * (ci * f.q * ci + S(2) * cos_i * f.d_surface) * cr_inv));
   return finish(out);
 }
@@ -112,8 +121,7 @@ Wavefront<S> refract(const Wavefront<S>& w, const Interface<S>& s, S eta_i, S et
   Wavefront<S> out;
   out.position = s.position;
   out.direction = t.direction;
-  out.e1 = f.u;
-  out.e2 = out.direction.cross(f.u);  // v_t′ = n_t × u′
+  set_frame(out, f.u);  // (u′, n_t × u′)
   out.q = symmetric<S>(Mat2<S>(ct_inv * (t.mu * ci * f.q * ci + t.gamma * f.d_surface) * ct_inv));
   return finish(out);
 }

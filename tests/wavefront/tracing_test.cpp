@@ -206,5 +206,35 @@ TEST(WavefrontTracing, BezierPatchBundles) {
   expect_bundles_match(BezierPatch<double>::example(), 0.05, 0.95, 305);
 }
 
+TEST(WavefrontTracing, FrameStaysOrthonormalNearNormalIncidence) {
+  // |d × n| from 1e-3 down to 100ε: the common axis u′ = (d × n)/|d × n| is then far from
+  // exact, and the outgoing frame must still be orthonormal, right-handed and ⊥ the new
+  // direction to rounding (and the event must not fail: it is not edge-on).
+  Interface<double> s;
+  s.position = Vec3<double>(0, 0, 0);
+  s.normal = Vec3<double>(0.36, 0.48, 0.8);                             // unit
+  s.dndx = Mat3<double>::Identity() - s.normal.transpose() * s.normal;  // a unit sphere's W
+  s.status = Status::ok;
+  const Vec3<double> t = Vec3<double>(0.8, -0.6, 0).normalized();  // ⊥ n
+  for (double tilt : {1e-3, 1e-6, 1e-9, 1e-12, 100 * std::numeric_limits<double>::epsilon()}) {
+    SCOPED_TRACE(tilt);
+    Wavefront<double> w;
+    w.direction = (-s.normal + tilt * t).normalized();
+    w.e1 = w.direction.cross(Vec3<double>(0, 0, 1)).normalized();
+    w.e2 = w.direction.cross(w.e1);
+    w.q << 0.3, 0.1, 0.1, -0.2;
+    w.status = Status::ok;
+    for (const Wavefront<double>& out : {reflect(w, s), refract(w, s, 1.0, 1.5)}) {
+      ASSERT_TRUE(out.valid()) << to_string(out.status);
+      EXPECT_NEAR(out.e1.norm(), 1, 1e-15);
+      EXPECT_NEAR(out.e2.norm(), 1, 1e-15);
+      EXPECT_LT(std::abs(out.e1.dot(out.direction)), 1e-15);
+      EXPECT_LT(std::abs(out.e2.dot(out.direction)), 1e-15);
+      EXPECT_LT(std::abs(out.e1.dot(out.e2)), 1e-15);
+      EXPECT_LT((out.e1.cross(out.e2) - out.direction).norm(), 1e-15);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace dgtex
