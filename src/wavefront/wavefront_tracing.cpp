@@ -24,10 +24,17 @@ struct CommonFrame {
   Mat2<S> d_surface;  ///< D′ = −E W Eᵀ, E = [u′; u′ × n_s]
 };
 
+/// The common frame of the event whose outgoing direction is `out`. u′ = (d × n)/|d × n| is
+/// ⊥ `out` (which lies in the plane of d and n) only to about ε/|d × n|, so d × n is first
+/// made ⊥ `out` (one dot product ahead of the normalisation it needs anyway): near normal
+/// incidence the outgoing frame was otherwise off orthogonal by 4e-14 at |d × n| = 1e-3,
+/// 2e-9 at 1e-9 and 2e-5 at 1e-12 (WavefrontTracing.FrameStaysOrthonormal…). Its error
+/// against d only enters Q′ at second order (R sees u′'s part ⊥ d).
 template <class S>
-CommonFrame<S> common_frame(const Wavefront<S>& w, const Interface<S>& s) {
+CommonFrame<S> common_frame(const Wavefront<S>& w, const Interface<S>& s, const Vec3<S>& out) {
   CommonFrame<S> f;
-  const Vec3<S> c = w.direction.cross(s.normal);
+  Vec3<S> c = w.direction.cross(s.normal);
+  c -= c.dot(out) * out;
   const S len = c.norm();
   // Normal incidence: every u′ ⊥ d is common; keep the wavefront's own e1.
   f.u = len > S(64) * std::numeric_limits<S>::epsilon() ? Vec3<S>(c / len) : w.e1;
@@ -39,16 +46,6 @@ CommonFrame<S> common_frame(const Wavefront<S>& w, const Interface<S>& s) {
   e << f.u, f.u.cross(s.normal);
   f.d_surface = symmetric<S>(-(e * s.dndx * e.transpose()));
   return f;
-}
-
-/// The outgoing frame from the common axis u′: e1 = u′ made ⊥ the outgoing direction to
-/// rounding, e2 = n′ × e1. u′ = (d × n)/|d × n| is ⊥ n′ (which lies in the plane of d and n)
-/// only to about ε/|d × n|: near normal incidence the frame was off orthogonal by 4e-14 at
-/// |d × n| = 1e-3, 2e-9 at 1e-9 and 2e-5 at 1e-12 (WavefrontTracing.FrameStaysOrthonormal…).
-template <class S>
-void set_frame(Wavefront<S>& out, const Vec3<S>& u) {
-  out.e1 = (u - u.dot(out.direction) * out.direction).normalized();
-  out.e2 = out.direction.cross(out.e1);
 }
 
 template <class S>
@@ -89,39 +86,46 @@ Wavefront<S> transfer(const Wavefront<S>& w, S distance) {
   return finish(out);
 }
 
+// reflect() and refract() are flattened: left to GCC's inlining budget, the common frame, the
+// 2×2 products or the finiteness check went out of line at the slightest change, returning
+// small Eigen matrices through memory (failed store forwarding): 43–51 → 53–97 ns a float
+// event, measured, after the two lines of common_frame()'s frame fix.
 template <class S>
-Wavefront<S> reflect(const Wavefront<S>& w, const Interface<S>& s) {
+[[gnu::flatten]] Wavefront<S> reflect(const Wavefront<S>& w, const Interface<S>& s) {
   if (!w.valid()) return failed<Wavefront<S>>(w.status);
   if (!s.valid()) return failed<Wavefront<S>>(s.status);
   const S cos_i = -w.direction.dot(s.normal);
   if (!(cos_i > S(64) * std::numeric_limits<S>::epsilon()))
     return failed<Wavefront<S>>(Status::edge_on);
-  const CommonFrame<S> f = common_frame(w, s);
-  const Mat2<S> ci = Eigen::Matrix<S, 2, 1>(S(1), cos_i).asDiagonal();
-  const Mat2<S> cr_inv = Eigen::Matrix<S, 2, 1>(S(1), S(-1) / cos_i).asDiagonal();
   Wavefront<S> out;
   out.position = s.position;
   out.direction = reflect_direction(w.direction, s.normal);
-  set_frame(out, f.u);  // (u′, n_r × u′)
+  const CommonFrame<S> f = common_frame(w, s, out.direction);
+  const Mat2<S> ci = Eigen::Matrix<S, 2, 1>(S(1), cos_i).asDiagonal();
+  const Mat2<S> cr_inv = Eigen::Matrix<S, 2, 1>(S(1), S(-1) / cos_i).asDiagonal();
+  out.e1 = f.u;
+  out.e2 = out.direction.cross(f.u);  // v_r′ = n_r × u′
   out.q = symmetric<S>(Mat2<S>(cr_inv * (ci * f.q * ci + S(2) * cos_i * f.d_surface) * cr_inv));
   return finish(out);
 }
 
 template <class S>
-Wavefront<S> refract(const Wavefront<S>& w, const Interface<S>& s, S eta_i, S eta_t) {
+[[gnu::flatten]] Wavefront<S> refract(const Wavefront<S>& w, const Interface<S>& s, S eta_i,
+                                      S eta_t) {
   if (!w.valid()) return failed<Wavefront<S>>(w.status);
   if (!s.valid()) return failed<Wavefront<S>>(s.status);
   const Refraction<S> t = refract_direction(w.direction, s.normal, eta_i, eta_t);
   if (!t.valid) return failed<Wavefront<S>>(Status::total_internal_reflection);
   if (!(t.cos_i > S(64) * std::numeric_limits<S>::epsilon() && t.cos_t > S(0)))
     return failed<Wavefront<S>>(Status::edge_on);
-  const CommonFrame<S> f = common_frame(w, s);
+  const CommonFrame<S> f = common_frame(w, s, t.direction);
   const Mat2<S> ci = Eigen::Matrix<S, 2, 1>(S(1), t.cos_i).asDiagonal();
   const Mat2<S> ct_inv = Eigen::Matrix<S, 2, 1>(S(1), S(1) / t.cos_t).asDiagonal();
   Wavefront<S> out;
   out.position = s.position;
   out.direction = t.direction;
-  set_frame(out, f.u);  // (u′, n_t × u′)
+  out.e1 = f.u;
+  out.e2 = out.direction.cross(f.u);  // v_t′ = n_t × u′
   out.q = symmetric<S>(Mat2<S>(ct_inv * (t.mu * ci * f.q * ci + t.gamma * f.d_surface) * ct_inv));
   return finish(out);
 }
