@@ -131,21 +131,23 @@ void lanes(const CameraRays<S>& rays, const In& d, const S (&pi)[N], const S (&p
     const S uj = (hj0 * p0 + hj1 * p1 + hj2 * p2) * inv_nn;
     const S vj = (hj0 * q0 + hj1 * q1 + hj2 * q2) * inv_nn;
     jac[0][k] = ui, jac[1][k] = vi, jac[2][k] = uj, jac[3][k] = vj;
-    // §1.10, the ellipse: σ₁, σ₂ as singular_values(J) but with a plain √(a² + b²): a
-    // footprint so large or so small that the squares leave S's range fails the checks below
-    // (Inf, or σ₁ under kTiny) and goes to the reference, which guards against that. The axes
-    // are the eigenvectors of JᵀJ.
-    const SingularValues<S> sv = detail::singular_values_2x2(
-        ui, vi, uj, vj, [](S x, S y) { return std::sqrt(x * x + y * y); });
-    const S s1 = sv.sigma1;
-    ell[0][k] = s1;
-    ell[1][k] = sv.sigma2;
+    // §1.10, the ellipse, from the eigen-decomposition of JᵀJ alone: σ₁ = √λ₁ (no
+    // cancellation: λ₁ = mean + r of a positive semi-definite matrix), σ₂ = |det J|/σ₁ (the
+    // reference's form for thin ellipses, as accurate absolutely — ε σ₁ — as its |q − r|
+    // otherwise), the axes its eigenvectors: one square root fewer than singular_values()'s two
+    // hypotenuses, and no select. A footprint so large or so small that the squares leave S's
+    // range fails the checks below (Inf, or σ₁ under kTiny) and goes to the reference, which
+    // guards against that.
     const detail::Eigen2Scalars<S> eig =
         detail::symmetric_eigen2_scalars(ui * ui + uj * uj, ui * vi + uj * vj, vi * vi + vj * vj);
+    const S s1 = std::sqrt(eig.lambda1);
+    const S s2 = std::abs(ui * vj - vi * uj) / s1;
+    ell[0][k] = s1;
+    ell[1][k] = s2;
     ell[2][k] = eig.v0, ell[3][k] = eig.v1;
     const S dd = dx * dx + dy * dy + dz * dz;
     // 0 exactly when all finite (JᵀJ can overflow where J does not: the axes are in it too)
-    const S z = (ui + vi + uj + vj + s1 + ell[1][k] + eig.v0 + eig.v1) * S(0);
+    const S z = (ui + vi + uj + vj + s1 + s2 + eig.v0 + eig.v1) * S(0);
     ok[k] = ((ws > S(0)) & (nn > kEps * g00 * g11) & (dn * dn > kEps * kEps * dd * nn) &
              (s1 > kTiny) & (z == S(0)))
                 ? S(1)
