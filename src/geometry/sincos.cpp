@@ -37,7 +37,8 @@ namespace dgtex::detail {
 namespace {
 
 #if DGTEX_HAVE_LIBMVEC && DGTEX_HAS_AVX2_KERNELS
-/// The first n − n % 4 values, four at a time (libmvec's AVX2 variant); returns how many.
+/// The first n − n % 4 doubles (n − n % 8 floats), a register at a time (libmvec's AVX2
+/// variants); each returns how many.
 [[gnu::target("avx2")]] int sincos_avx2(const double* x, double* s, double* c, int n) {
   int k = 0;
   for (; k + 3 < n; k += 4) {
@@ -48,12 +49,14 @@ namespace {
   return k;
 }
 
-[[gnu::target("avx2")]] void sincos_avx2(const float* x, float* s, float* c, int n) {
-  for (int k = 0; k < n; k += 8) {
+[[gnu::target("avx2")]] int sincos_avx2(const float* x, float* s, float* c, int n) {
+  int k = 0;
+  for (; k + 7 < n; k += 8) {
     const __m256 v = _mm256_loadu_ps(x + k);
     _mm256_storeu_ps(s + k, _ZGVdN8v_sinf(v));
     _mm256_storeu_ps(c + k, _ZGVdN8v_cosf(v));
   }
+  return k;
 }
 #endif
 
@@ -61,10 +64,7 @@ namespace {
 
 bool sincos_floats_avx2(const float* x, float* s, float* c, int n) {
 #if DGTEX_HAVE_LIBMVEC && DGTEX_HAS_AVX2_KERNELS
-  if (n % 8 == 0 && use_avx2()) {
-    sincos_avx2(x, s, c, n);
-    return true;
-  }
+  if (n % 8 == 0 && use_avx2()) return sincos_avx2(x, s, c, n) == n;
 #endif
   (void)x, (void)s, (void)c, (void)n;
   return false;
