@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "dgtex/camera/wavefront.hpp"
-#include "dgtex/footprint/texture_jacobian.hpp"
+#include "dgtex/footprint/ray_jacobian.hpp"
 #include "dgtex/geometry/neighborhood.hpp"
 #include "dgtex/geometry/parametric_surfaces.hpp"
 #include "dgtex/texture/image.hpp"

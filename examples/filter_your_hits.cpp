@@ -6,8 +6,8 @@
 //   1. the camera ray and its differentials (§6):  camera_ray_differentials(),
 //   2. the triangle's texture tangents x_u, x_v (§2): face_tangents(),
 //   3. J = ∂(u,v)/∂(i,j) by sliding the differentials onto the hit's tangent plane (§8):
-//      slide_onto_surface() + jacobian_from_surface_differentials(); seen in the mirror, the
-//      same through one reflection (§12.1): specular_footprint(),
+//      jacobian_at_hit(); seen in the mirror, the same through one reflection (§12.1):
+//      specular_footprint(); and the footprint it defines, make_footprint(),
 //   4. the texture lookup filtered over that footprint: Texture::sample().
 // It renders the scene twice, with bilinear lookups (no footprint: aliasing) and with EWA, to
 // one PNG side by side, and checks what the footprint buys: where a pixel's footprint spans several
@@ -17,7 +17,8 @@
 // Usage: filter_your_hits [output directory, default "."]
 #include <dgtex/camera/camera.hpp>
 #include <dgtex/camera/wavefront.hpp>
-#include <dgtex/footprint/texture_jacobian.hpp>
+#include <dgtex/footprint/footprint.hpp>
+#include <dgtex/footprint/ray_jacobian.hpp>
 #include <dgtex/geometry/neighborhood.hpp>
 #include <dgtex/geometry/parametric_surfaces.hpp>
 #include <dgtex/math/norms.hpp>
@@ -166,20 +167,18 @@ Rendered render(const Camera<double>& cam, const Texture& texture, const FilterO
           event.kind = SpecularEvent<double>::Kind::reflection;
           const TextureJacobian<double> j = specular_footprint(
               ray, std::span<const SpecularEvent<double>>(&event, 1), ground_neighborhood(*g2));
-          value = texture.sample(g2->uv.cast<float>(), j.cast<float>(), options).value(0);
+          value = texture.sample(g2->uv.cast<float>(), make_footprint(j.cast<float>()), options)
+                      .value(0);
         }
         tint = 0.85f;
       } else if (g) {
-        // 2–3. The hit's tangents, the differentials a distance t along the ray, slid onto the
-        // tangent plane (§8), and J = ∂(u,v)/∂(i,j).
+        // 2–3. The hit's tangents, the differentials carried to the hit and slid onto its
+        // tangent plane (§8), and J = ∂(u,v)/∂(i,j) (edge_on if the ray grazes the ground).
         const Neighborhood<double> nb = ground_neighborhood(*g);
-        bool ok = false;
-        const Mat23<double> xh =
-            slide_onto_surface(transfer(ray, g->t), ray.direction, nb.normal, &ok);
-        TextureJacobian<double> j;  // stays "no derivatives" if the ray grazes the ground
-        if (ok) j = jacobian_from_surface_differentials(xh, nb.tangents);
+        const TextureJacobian<double> j = jacobian_at_hit(ray, nb.position, nb.normal, nb.tangents);
         // 4. The lookup over the footprint.
-        value = texture.sample(g->uv.cast<float>(), j.cast<float>(), options).value(0);
+        value =
+            texture.sample(g->uv.cast<float>(), make_footprint(j.cast<float>()), options).value(0);
         // Far field: the footprint's minor axis spans ≥ 3 checker squares, so any box-like
         // pixel filter averages many squares and the right value is ½.
         if (j.valid() && sigma2(j.duv_dij) * kSquaresPerTile >= 3) {

@@ -10,13 +10,15 @@ add_library(dgtex
   footprint/texture_jacobian.cpp
   footprint/footprint.cpp
   footprint/pixel_footprints.cpp
-  math/norms.cpp
+  footprint/ray_jacobian.cpp
   mesh/curvature.cpp
   mesh/gltf.cpp
   mesh/mesh.cpp
   mesh/ply.cpp
   mesh/tangents.cpp
+  mesh/triangle_hit.cpp
   texture/image.cpp
+  texture/procedural.cpp
   texture/solid_texture.cpp
   texture/texture.cpp
   wavefront/interface.cpp
@@ -31,6 +33,9 @@ add_library(dgtex::dgtex ALIAS dgtex)
 target_include_directories(dgtex PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Private headers shared by several modules live in src/internal/ and are included as
+# "internal/…" (docs/architecture.md); none is installed.
+target_include_directories(dgtex PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dgtex PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:dgtex_build_options>
                       PkgConfig::OIIO tinyobjloader::tinyobjloader
                       TinyGLTF::TinyGLTF)
@@ -75,10 +80,19 @@ find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 add_library(dgtex_render
+  render/aov.cpp
   render/default_scene.cpp
+  render/exact_shapes.cpp
+  render/frame_output.cpp
+  render/integrator.cpp
   render/json_positions.cpp
+  render/mesh_preview.cpp
+  render/mesh_scene.cpp
+  render/normal_perturbation.cpp
+  render/patches.cpp
   render/renderer.cpp
   render/scene_json.cpp
+  render/texture_coords.cpp
   render/world.cpp
 )
 add_library(dgtex::render ALIAS dgtex_render)

@@ -28,6 +28,15 @@ dgtex_test(geometry_test
 dgtex_test(mapping_test
   mapping/functional_maps_test.cpp)
 
+# The include graph against docs/architecture.md's layers, and a check that the check fails on
+# a tree that breaks them.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME include_graph
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_includes.py
+          ${PROJECT_SOURCE_DIR})
+add_test(NAME include_graph_catches_violations
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_includes_test.py)
+
 if(DGTEX_BUILD_TOOLS)
   add_subdirectory(tools)
 endif()

@@ -1,5 +1,6 @@
 #include "dgtex/footprint/footprint.hpp"
 
+#include <cmath>
 #include <limits>
 
 #include "dgtex/math/symmetric_eigen2.hpp"
@@ -22,21 +23,20 @@ template <class S>
 Ellipse<S> Footprint<S>::ellipse() const {
   // The image of the unit circle x·J has |xJ|² = x JJᵀ xᵀ; its axes in texture space are the
   // eigenvectors of JᵀJ, with lengths σ₁ ≥ σ₂ (the inscribed disc halves them: diameters σ).
-  // JᵀJ of J scaled to unit largest entry: the axes do not depend on the scale, and the
-  // squares of a huge (or tiny) footprint would overflow (underflow) S.
-  const S scale = duv_dij.cwiseAbs().maxCoeff();
-  const Mat2<S> js = scale > S(0) && scale < std::numeric_limits<S>::infinity()
-                         ? Mat2<S>(duv_dij / scale)
-                         : duv_dij;
-  const Mat2<S> m = js.transpose() * js;
-  const SymmetricEigen2<S> eig = symmetric_eigen2(m(0, 0), (m(0, 1) + m(1, 0)) / 2, m(1, 1));
-  const SingularValues<S> sv = singular_values(duv_dij);
-  Ellipse<S> e;
-  e.major_diameter = sv.sigma1;
-  e.minor_diameter = sv.sigma2;
-  e.major_axis = eig.v1;
-  e.minor_axis = Vec2<S>(-eig.v1(1), eig.v1(0));
-  return e;
+  // J is scaled by a power of two to unit-range entries first — exactly, so the result has the
+  // batched lanes' bits wherever their unscaled squares stay in range, and the squares of a
+  // huge (or tiny) footprint cannot overflow (underflow) S.
+  int e = 0;
+  const S largest = duv_dij.cwiseAbs().maxCoeff();
+  if (largest > S(0) && largest < std::numeric_limits<S>::infinity()) std::frexp(largest, &e);
+  const Mat2<S> j = duv_dij * std::ldexp(S(1), -e);
+  const detail::EllipseScalars<S> k = detail::ellipse_scalars(j(0, 0), j(0, 1), j(1, 0), j(1, 1));
+  Ellipse<S> out;
+  out.major_diameter = std::ldexp(k.major, e);
+  out.minor_diameter = std::ldexp(k.minor, e);
+  out.major_axis = Vec2<S>(k.v0, k.v1);
+  out.minor_axis = Vec2<S>(-k.v1, k.v0);
+  return out;
 }
 
 template <class S>

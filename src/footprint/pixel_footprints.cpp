@@ -4,12 +4,12 @@
 #include <cstddef>
 #include <limits>
 
-#include "../geometry/derivative_input.hpp"
-#include "../math/dispatch.hpp"
-#include "../math/transpose_avx2.hpp"
 #include "dgtex/camera/wavefront.hpp"
+#include "dgtex/footprint/ray_jacobian.hpp"
 #include "dgtex/math/finite.hpp"
-#include "dgtex/math/symmetric_eigen2.hpp"
+#include "internal/derivative_input.hpp"
+#include "internal/dispatch.hpp"
+#include "internal/transpose_avx2.hpp"
 
 namespace dgtex {
 
@@ -59,13 +59,10 @@ PixelFootprint<S> reference_pixel_footprint(const CameraRays<S>& rays,
   if (!(cross.squaredNorm() >
         S(64) * std::numeric_limits<S>::epsilon() * d.dpdu.squaredNorm() * d.dpdv.squaredNorm()))
     return fail(Status::degenerate_tangents);
-  const S t = (d.position - rd.origin).dot(rd.direction);
-  bool ok = false;
-  const Mat23<S> xh = slide_onto_surface(transfer(rd, t), rd.direction, cross.normalized(), &ok);
-  if (!ok) return fail(Status::edge_on);  // §8
   Mat23<S> tangents;
   tangents << d.dpdu, d.dpdv;
-  p.footprint = make_footprint(jacobian_from_surface_differentials(xh, tangents));
+  p.footprint =
+      make_footprint(jacobian_at_hit(rd, d.position, Vec3<S>(cross.normalized()), tangents));
   if (p.footprint.valid()) p.ellipse = p.footprint.ellipse();  // §1.10
   return p;
 }
@@ -131,23 +128,17 @@ void lanes(const CameraRays<S>& rays, const In& d, const S (&pi)[N], const S (&p
     const S uj = (hj0 * p0 + hj1 * p1 + hj2 * p2) * inv_nn;
     const S vj = (hj0 * q0 + hj1 * q1 + hj2 * q2) * inv_nn;
     jac[0][k] = ui, jac[1][k] = vi, jac[2][k] = uj, jac[3][k] = vj;
-    // §1.10, the ellipse, from the eigen-decomposition of JᵀJ alone: σ₁ = √λ₁ (no
-    // cancellation: λ₁ = mean + r of a positive semi-definite matrix), σ₂ = |det J|/σ₁ (the
-    // reference's form for thin ellipses, as accurate absolutely — ε σ₁ — as its |q − r|
-    // otherwise), the axes its eigenvectors: one square root fewer than singular_values()'s two
-    // hypotenuses, and no select. A footprint so large or so small that the squares leave S's
-    // range fails the checks below (Inf, or σ₁ under kTiny) and goes to the reference, which
-    // guards against that.
-    const detail::Eigen2Scalars<S> eig =
-        detail::symmetric_eigen2_scalars(ui * ui + uj * uj, ui * vi + uj * vj, vi * vi + vj * vj);
-    const S s1 = std::sqrt(eig.lambda1);
-    const S s2 = std::abs(ui * vj - vi * uj) / s1;
+    // §1.10: the one ellipse kernel. A footprint so large or so small that its squares leave
+    // S's range fails the checks below (Inf, or σ₁ under kTiny) and goes to the reference,
+    // which scales J first.
+    const detail::EllipseScalars<S> el = detail::ellipse_scalars(ui, vi, uj, vj);
+    const S s1 = el.major, s2 = el.minor;
     ell[0][k] = s1;
     ell[1][k] = s2;
-    ell[2][k] = eig.v0, ell[3][k] = eig.v1;
+    ell[2][k] = el.v0, ell[3][k] = el.v1;
     const S dd = dx * dx + dy * dy + dz * dz;
     // 0 exactly when all finite (JᵀJ can overflow where J does not: the axes are in it too)
-    const S z = (ui + vi + uj + vj + s1 + s2 + eig.v0 + eig.v1) * S(0);
+    const S z = (ui + vi + uj + vj + s1 + s2 + el.v0 + el.v1) * S(0);
     ok[k] = ((ws > S(0)) & (nn > kEps * g00 * g11) & (dn * dn > kEps * kEps * dd * nn) &
              (s1 > kTiny) & (z == S(0)))
                 ? S(1)

@@ -146,18 +146,6 @@ std::vector<TextureJacobian<S>> jacobians_from_correspondences(
 }
 
 template <class S>
-ScreenTangents<S> screen_tangents(const Camera<S>& camera, const Vec3<S>& x) {
-  const Mat4<S>& b = camera.world_from_screen;
-  const S l = x.homogeneous().dot(camera.screen_from_world.col(3));  // l = [x 1]·A_{:,3}
-  ScreenTangents<S> t;
-  Mat23<S> brows;
-  brows << b.template block<1, 3>(0, 0), b.template block<1, 3>(1, 0);
-  t.tij = l * (brows - Eigen::Matrix<S, 2, 1>(b(0, 3), b(1, 3)) * x);
-  t.tk = l * (b.template block<1, 3>(2, 0) - b(2, 3) * x);
-  return t;
-}
-
-template <class S>
 Mat23<S> slide_onto_surface(const Mat23<S>& x, const Vec3<S>& d, const Vec3<S>& n, bool* ok) {
   const S dn = d.dot(n);
   // Grazing: the slide distance (X nᵀ)/(d·n) is unbounded.
@@ -185,20 +173,6 @@ TextureJacobian<S> jacobian_from_surface_differentials(const Mat23<S>& xh, const
 }
 
 template <class S>
-TextureJacobian<S> jacobian_by_slide(const Camera<S>& camera, const Vec3<S>& x, const Vec3<S>& n,
-                                     const Mat23<S>& t) {
-  if (!all_finite<S>(x, n, t)) return failed<TextureJacobian<S>>(Status::non_finite_input);
-  const S l = x.homogeneous().dot(camera.screen_from_world.col(3));
-  if (!(std::abs(l) > S(0))) return failed<TextureJacobian<S>>(Status::at_infinity);
-  if (l < S(0)) return failed<TextureJacobian<S>>(Status::behind_eye);
-  const ScreenTangents<S> st = screen_tangents(camera, x);
-  bool ok = false;
-  const Mat23<S> xh = slide_onto_surface(st.tij, st.tk, n, &ok);  // t_i′ = t_i + α t_k
-  if (!ok) return failed<TextureJacobian<S>>(Status::edge_on);
-  return jacobian_from_surface_differentials(xh, t);
-}
-
-template <class S>
 SolidTextureJacobian<S> solid_jacobian_from_surface_differentials(const Mat23<S>& xh,
                                                                   const Mat3<S>& dxyz_duvw) {
   SolidTextureJacobian<S> j;
@@ -216,24 +190,21 @@ SolidTextureJacobian<S> solid_jacobian_from_surface_differentials(const Mat23<S>
   return j;
 }
 
-#define DGTEX_INSTANTIATE(S)                                                                      \
-  template TextureJacobian<S> jacobian_by_tangents(const Mat4<S>&, const Vec3<S>&,                \
-                                                   const Mat23<S>&);                              \
-  template TextureJacobian<S> jacobian_by_tangents_separated(const Mat4<S>&, const Mat4<S>&,      \
-                                                             const Vec3<S>&, const Mat23<S>&);    \
-  template TextureJacobian<S> jacobian_from_projective_map(const Mat3<S>&, Vec2<S>);              \
-  template TextureJacobian<S> jacobian_mild_perspective_approximation(const Mat3<S>&, Vec2<S>);   \
-  template std::optional<Mat3<S>> projective_map_from_correspondences(                            \
-      const std::array<Correspondence<S>, 3>&);                                                   \
-  template std::vector<TextureJacobian<S>> jacobians_from_correspondences(                        \
-      const std::vector<Correspondence<S>>&);                                                     \
-  template ScreenTangents<S> screen_tangents(const Camera<S>&, const Vec3<S>&);                   \
-  template Mat23<S> slide_onto_surface(const Mat23<S>&, const Vec3<S>&, const Vec3<S>&, bool*);   \
-  template TextureJacobian<S> jacobian_from_surface_differentials(const Mat23<S>&,                \
-                                                                  const Mat23<S>&);               \
-  template TextureJacobian<S> jacobian_by_slide(const Camera<S>&, const Vec3<S>&, const Vec3<S>&, \
-                                                const Mat23<S>&);                                 \
-  template SolidTextureJacobian<S> solid_jacobian_from_surface_differentials(const Mat23<S>&,     \
+#define DGTEX_INSTANTIATE(S)                                                                    \
+  template TextureJacobian<S> jacobian_by_tangents(const Mat4<S>&, const Vec3<S>&,              \
+                                                   const Mat23<S>&);                            \
+  template TextureJacobian<S> jacobian_by_tangents_separated(const Mat4<S>&, const Mat4<S>&,    \
+                                                             const Vec3<S>&, const Mat23<S>&);  \
+  template TextureJacobian<S> jacobian_from_projective_map(const Mat3<S>&, Vec2<S>);            \
+  template TextureJacobian<S> jacobian_mild_perspective_approximation(const Mat3<S>&, Vec2<S>); \
+  template std::optional<Mat3<S>> projective_map_from_correspondences(                          \
+      const std::array<Correspondence<S>, 3>&);                                                 \
+  template std::vector<TextureJacobian<S>> jacobians_from_correspondences(                      \
+      const std::vector<Correspondence<S>>&);                                                   \
+  template Mat23<S> slide_onto_surface(const Mat23<S>&, const Vec3<S>&, const Vec3<S>&, bool*); \
+  template TextureJacobian<S> jacobian_from_surface_differentials(const Mat23<S>&,              \
+                                                                  const Mat23<S>&);             \
+  template SolidTextureJacobian<S> solid_jacobian_from_surface_differentials(const Mat23<S>&,   \
                                                                              const Mat3<S>&);
 DGTEX_INSTANTIATE(float)
 DGTEX_INSTANTIATE(double)

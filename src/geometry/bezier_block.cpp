@@ -1,7 +1,7 @@
 // BezierPatch's block derivatives, compiled here so that they get an AVX2 instance (see
 // dgtex/geometry/parametric_surfaces.hpp, detail::bezier_block_derivatives).
-#include "../math/dispatch.hpp"
 #include "dgtex/geometry/parametric_surfaces.hpp"
+#include "internal/dispatch.hpp"
 
 namespace dgtex {
 

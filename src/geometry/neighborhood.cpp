@@ -5,11 +5,11 @@
 #include <limits>
 #include <utility>
 
-#include "../math/dispatch.hpp"
-#include "../math/transpose_avx2.hpp"
 #include "curvature_analysis.hpp"
-#include "derivative_input.hpp"
 #include "dgtex/math/small_matrix.hpp"
+#include "internal/derivative_input.hpp"
+#include "internal/dispatch.hpp"
+#include "internal/transpose_avx2.hpp"
 
 namespace dgtex {
 
@@ -405,17 +405,68 @@ Neighborhood<S> flip_orientation(const Neighborhood<S>& nb) {
 }
 
 template <class S>
+Mat2<S> inverse_metric(const Neighborhood<S>& nb) {
+  if (!nb.valid()) return Mat2<S>::Zero();
+  // det G = |x_u × x_v|² (Lagrange): no cancellation, unlike g00 g11 − g01².
+  return adjugate(nb.metric) / nb.tangents.row(0).cross(nb.tangents.row(1)).squaredNorm();
+}
+
+template <class S>
 Vec2<S> parameter_direction(const Neighborhood<S>& nb, const Vec3<S>& direction3d) {
-  const Vec3<S> cross = nb.tangents.row(0).cross(nb.tangents.row(1));
-  const Mat2<S> inv_metric = adjugate(nb.metric) / cross.squaredNorm();
-  return direction3d * nb.tangents.transpose() * inv_metric;
+  return direction3d * nb.tangents.transpose() * inverse_metric(nb);
 }
 
 template <class S>
 Mat23<S> normal_derivatives(const Neighborhood<S>& nb) {
-  const Vec3<S> cross = nb.tangents.row(0).cross(nb.tangents.row(1));
-  const Mat2<S> inv_metric = adjugate(nb.metric) / cross.squaredNorm();
-  return -nb.curvature * inv_metric * nb.tangents;
+  return -nb.curvature * inverse_metric(nb) * nb.tangents;
+}
+
+template <class S>
+Mat3<S> normal_gradient(const Neighborhood<S>& nb) {
+  const Mat23<S> g_t = inverse_metric(nb) * nb.tangents;  // G⁻¹ T
+  return -(g_t.transpose() * nb.curvature * g_t);         // W = −Tᵀ G⁻¹ D G⁻¹ T
+}
+
+template <class S>
+Neighborhood<S> neighborhood_from_normal_field(const Vec3<S>& position, Vec2<S> uv,
+                                               const Mat23<S>& tangents, const Mat23<S>& dn_duv,
+                                               const Vec3<S>& side) {
+  Neighborhood<S> nb;
+  nb.normal_source = NormalSource::tangent_cross;
+  if (!all_finite<S>(position, uv, tangents, dn_duv, side)) {
+    detail::make_invalid(nb, Status::non_finite_input, position, uv);
+    return nb;
+  }
+  const Vec3<S> xu = tangents.row(0), xv = tangents.row(1), cross = xu.cross(xv);
+  const S g00 = xu.squaredNorm(), g11 = xv.squaredNorm(), g01 = xu.dot(xv);
+  const S det_g = cross.squaredNorm();
+  if (!(det_g > S(64) * std::numeric_limits<S>::epsilon() * g00 * g11)) {
+    detail::make_invalid(nb, Status::degenerate_tangents, position, uv);
+    return nb;
+  }
+  nb.position = position;
+  nb.uv = uv;
+  nb.tangents = tangents;
+  nb.normal = cross / std::sqrt(det_g);
+  nb.metric << g00, g01, g01, g11;
+  // §3: D_ij = −x_i·n_j, symmetrised (a sampled normal field's derivative need not be), taken
+  // w.r.t. x_u × x_v: the field's normal lies on `side`, and the flip below restores that.
+  const S sign = nb.normal.dot(side) < S(0) ? S(-1) : S(1);
+  const Mat2<S> xn = tangents * dn_duv.transpose();
+  nb.curvature = -sign * (xn + xn.transpose()) / S(2);
+  const S inv_cross = S(1) / std::sqrt(det_g);
+  detail::analyse_curvature(nb, xu, g00, g01, inv_cross * inv_cross, inv_cross);
+  nb.flipped = false;
+  nb.status = detail::computed_fields_finite(nb) ? Status::ok : Status::non_finite_result;
+  if (!nb.valid()) {
+    detail::make_invalid(nb, nb.status, position, uv);
+    return nb;
+  }
+  if (sign < S(0)) {
+    nb = flip_orientation(nb);
+    nb.flipped = false;  // the rule here is "on the field's side", which it now is
+  }
+  return nb;
 }
 
 #define DGTEX_INSTANTIATE(S)                                                                      \
@@ -426,7 +477,11 @@ Mat23<S> normal_derivatives(const Neighborhood<S>& nb) {
   template bool detail::tiled_write_out<S>();                                                     \
   template Neighborhood<S> flip_orientation(const Neighborhood<S>&);                              \
   template Vec2<S> parameter_direction(const Neighborhood<S>&, const Vec3<S>&);                   \
-  template Mat23<S> normal_derivatives(const Neighborhood<S>&);
+  template Mat23<S> normal_derivatives(const Neighborhood<S>&);                                   \
+  template Mat2<S> inverse_metric(const Neighborhood<S>&);                                        \
+  template Mat3<S> normal_gradient(const Neighborhood<S>&);                                       \
+  template Neighborhood<S> neighborhood_from_normal_field(                                        \
+      const Vec3<S>&, Vec2<S>, const Mat23<S>&, const Mat23<S>&, const Vec3<S>&);
 DGTEX_INSTANTIATE(float)
 DGTEX_INSTANTIATE(double)
 #undef DGTEX_INSTANTIATE

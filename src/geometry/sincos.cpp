@@ -16,8 +16,8 @@
 // them are.
 #include <cmath>
 
-#include "../math/dispatch.hpp"
 #include "dgtex/geometry/parametric_surfaces.hpp"
+#include "internal/dispatch.hpp"
 
 #if DGTEX_HAVE_LIBMVEC
 #include <immintrin.h>

@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "dispatch.hpp"
+#include "internal/dispatch.hpp"
 
 namespace dgtex {
 

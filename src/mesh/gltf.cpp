@@ -6,6 +6,8 @@
 #include "dgtex/mesh/mesh.hpp"
 #include "loaded_mesh.hpp"
 
+#include "internal/atomic_file.hpp"
+
 namespace dgtex {
 
 namespace {
@@ -238,9 +240,13 @@ std::string save_gltf(const Mesh& m, const std::vector<Vec4<double>>& tangents,
   model.defaultScene = 0;
   const bool binary = path.size() > 4 && path.substr(path.size() - 4) == ".glb";
   tinygltf::TinyGLTF writer;
-  if (!writer.WriteGltfSceneToFile(&model, path, true, true, true, binary))
+  const std::string tmp = detail::temporary_sibling(path);  // atomically: then a rename
+  if (!writer.WriteGltfSceneToFile(&model, tmp, true, true, true, binary)) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
     return path + ": cannot write";
-  return {};
+  }
+  return detail::commit_file(tmp, path);
 }
 
 MeshLoad load_gltf(const std::string& path) {

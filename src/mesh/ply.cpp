@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "dgtex/mesh/mesh.hpp"
+#include "internal/atomic_file.hpp"
 #include "loaded_mesh.hpp"
 
 namespace dgtex {
@@ -329,6 +330,42 @@ MeshLoad load_ply(const std::string& path) {
   if (!has_faces || m.triangles.empty()) return fail(" no faces");
   detail::finish_loaded_mesh(out, path);
   return out;
+}
+
+std::string save_ply(const std::string& path, const Mesh& mesh,
+                     const std::vector<PlyColumn>& columns,
+                     const std::vector<std::array<std::uint8_t, 3>>& colours,
+                     const std::string& comment) {
+  const std::size_t n = mesh.vertex_count();
+  for (const PlyColumn& c : columns)
+    if (c.values.size() != n)
+      return path + ": column " + c.name + " has " + std::to_string(c.values.size()) +
+             " values for " + std::to_string(n) + " vertices";
+  if (!colours.empty() && colours.size() != n)
+    return path + ": " + std::to_string(colours.size()) + " colours for " + std::to_string(n) +
+           " vertices";
+  std::ostringstream out;
+  out.precision(9);
+  out << "ply\nformat ascii 1.0\n";
+  if (!comment.empty()) out << "comment " << comment << "\n";
+  out << "element vertex " << n << "\nproperty float x\nproperty float y\nproperty float z\n";
+  for (const PlyColumn& c : columns)
+    out << "property float " << c.name << "\n";
+  if (!colours.empty()) out << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+  out << "element face " << mesh.triangles.size() << "\nproperty list uchar int vertex_indices\n"
+      << "end_header\n";
+  for (std::size_t v = 0; v < n; ++v) {
+    const Vec3<double>& p = mesh.positions[v];
+    out << p(0) << ' ' << p(1) << ' ' << p(2);
+    for (const PlyColumn& c : columns)
+      out << ' ' << c.values[v];
+    if (!colours.empty())
+      out << ' ' << int(colours[v][0]) << ' ' << int(colours[v][1]) << ' ' << int(colours[v][2]);
+    out << '\n';
+  }
+  for (const auto& t : mesh.triangles)
+    out << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+  return detail::write_text_atomically(path, out.str());
 }
 
 }  // namespace dgtex

@@ -12,20 +12,24 @@
 
 namespace dgtex {
 
-FaceTangents face_tangents(const Vec3<double> p[3], const Vec2<double> uv[3]) {
-  FaceTangents f;
+FaceTangents face_derivatives(const Vec2<double> uv[3], const Vec3<double> f[3]) {
+  FaceTangents out;
   Mat2<double> du;  // rows (u0 − u2, v0 − v2), (u1 − u2, v1 − v2)
   du << uv[0] - uv[2], uv[1] - uv[2];
-  Mat23<double> dp;
-  dp << p[0] - p[2], p[1] - p[2];
-  const auto inv = inverse(du);  // §2: [x_u; x_v] = ΔU⁻¹ ΔP
-  if (!inv || !dp.allFinite()) {
-    f.status = Status::singular;  // zero-area (collinear) UVs
-    return f;
+  Mat23<double> df;
+  df << f[0] - f[2], f[1] - f[2];
+  const auto inv = inverse(du);  // §2: ∂f/∂(u,v) = ΔU⁻¹ ΔF
+  if (!inv || !df.allFinite()) {
+    out.status = Status::singular;  // zero-area (collinear) UVs
+    return out;
   }
-  f.dpduv = *inv * dp;
-  if (!f.dpduv.allFinite()) f.dpduv.setZero(), f.status = Status::non_finite_result;
-  return f;
+  out.dpduv = *inv * df;
+  if (!out.dpduv.allFinite()) out.dpduv.setZero(), out.status = Status::non_finite_result;
+  return out;
+}
+
+FaceTangents face_tangents(const Vec3<double> p[3], const Vec2<double> uv[3]) {
+  return face_derivatives(uv, p);  // [x_u; x_v] = ΔU⁻¹ ΔP
 }
 
 namespace {

@@ -27,8 +27,9 @@ struct SceneError {
   std::string what;
 };
 
+/// A name table for a choice: a braced list here, or the library's own (kFilterNames, …).
 template <class E>
-using Names = std::initializer_list<std::pair<std::string_view, E>>;
+using Names = std::initializer_list<NamedValue<E>>;
 
 std::string describe(const json& j) {
   std::string s = j.dump();
@@ -99,8 +100,8 @@ class Fields {
     if (!v) return fallback;
     return vector_of<N>(*v, join(path_, key));
   }
-  template <class E>
-  E choice(std::string_view key, E fallback, Names<E> names) {
+  template <class E, class Table>
+  E choice(std::string_view key, E fallback, const Table& names) {
     const json* v = get(key);
     if (!v) return fallback;
     return choice_of(*v, join(path_, key), names);
@@ -144,8 +145,8 @@ class Fields {
           number_of(v[std::size_t(k)], index(path, std::size_t(k)), -max_magnitude, max_magnitude);
     return out;
   }
-  template <class E>
-  static E choice_of(const json& v, const std::string& path, Names<E> names) {
+  template <class Table>
+  static auto choice_of(const json& v, const std::string& path, const Table& names) {
     std::string list;
     for (const auto& [n, e] : names) {
       if (v.is_string() && v.get<std::string>() == n) return e;
@@ -160,22 +161,10 @@ class Fields {
   std::vector<std::string> used_;
 };
 
-const Names<Filter> filter_names = {{"nearest", Filter::nearest},
-                                    {"bilinear", Filter::bilinear},
-                                    {"trilinear", Filter::trilinear},
-                                    {"aniso", Filter::anisotropic},
-                                    {"sat", Filter::sat},
-                                    {"ewa", Filter::ewa}};
-const Names<Norm> norm_names = {{"L1", Norm::l1},
-                                {"Linf", Norm::linf},
-                                {"heckbert", Norm::heckbert},
-                                {"sigma1", Norm::sigma1},
-                                {"area", Norm::sqrt_area}};
-
 /// The filter keys shared by "render" and a material's "filter" object.
 void read_filter(Fields& f, FilterOptions& o) {
-  o.filter = f.choice("filter", o.filter, filter_names);
-  o.norm = f.choice("norm", o.norm, norm_names);
+  o.filter = f.choice("filter", o.filter, kFilterNames);
+  o.norm = f.choice("norm", o.norm, kNormNames);
   o.max_anisotropy = float(f.number("max_aniso", o.max_anisotropy, 1, 1024));
   o.lod_bias = float(f.number("lod_bias", o.lod_bias, -16, 16));
   o.ewa_sigma = float(f.number("ewa_sigma", o.ewa_sigma, 0, 8, true));
@@ -276,15 +265,8 @@ class SceneReader {
       t.path = resolve(base_dir_, f.string("path", ""));
       if (t.path.empty()) throw SceneError{path, "an image texture needs a \"path\""};
     }
-    t.transfer = f.choice(
-        "transfer", t.transfer,
-        Names<Transfer>{
-            {"auto", Transfer::automatic}, {"srgb", Transfer::srgb}, {"linear", Transfer::linear}});
-    t.wrap = f.choice("wrap", t.wrap,
-                      Names<Wrap>{{"repeat", Wrap::repeat},
-                                  {"clamp", Wrap::clamp},
-                                  {"mirror", Wrap::mirror},
-                                  {"black", Wrap::black}});
+    t.transfer = f.choice("transfer", t.transfer, kTransferNames);
+    t.wrap = f.choice("wrap", t.wrap, kWrapNames);
     t.squares = f.integer("squares", t.squares, 1, 4096);
     t.line_width = f.number("line_width", t.line_width, 0, 1, true);
     if (const json* c = f.get("colors")) {

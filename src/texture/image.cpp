@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
+
+#include "internal/atomic_file.hpp"
 
 namespace dgtex {
 
@@ -68,6 +71,8 @@ ImageLoad load_image(const std::string& path, Transfer transfer) {
 
 std::string save_image(const Image& im, const std::string& path) {
   if (im.empty()) return path + ": empty image";
+  if (im.texels.size() != std::size_t(im.width) * im.height * im.channels)
+    return path + ": image size does not match its texels";
   auto out = OIIO::ImageOutput::create(path);
   if (!out) return path + ": cannot write (" + OIIO::geterror() + ")";
   // Float formats keep linear values; everything else gets 8-bit sRGB.
@@ -89,10 +94,16 @@ std::string save_image(const Image& im, const std::string& path) {
       }
     spec.attribute("oiio:ColorSpace", "sRGB");
   }
-  if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, data.data()) ||
-      !out->close())
-    return path + ": cannot write (" + out->geterror() + ")";
-  return {};
+  // Atomically: a temporary sibling with the same extension, then a rename over `path`.
+  const std::string tmp = detail::temporary_sibling(path);
+  if (!out->open(tmp, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, data.data()) ||
+      !out->close()) {
+    const std::string e = out->geterror();
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    return path + ": cannot write (" + e + ")";
+  }
+  return detail::commit_file(tmp, path);
 }
 
 }  // namespace dgtex

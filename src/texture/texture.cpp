@@ -638,14 +638,17 @@ void lookup_lanes(const TextureLookup* in, int count, const LevelSizes& sizes, W
     fast[k] = std::abs(d[k]) < kBigJ ? fast[k] : 0.0f;
   }
   // Into one period (or near the texture), as sample() does.
+  const auto small_floor = [](float x) { return floor_small(x); };
   switch (wrap) {
     case Wrap::repeat:
       for (int k = 0; k < N; ++k)
-        u[k] -= floor_small(u[k]), v[k] -= floor_small(v[k]);
+        u[k] = reduce_to_period<Wrap::repeat>(u[k], small_floor),
+        v[k] = reduce_to_period<Wrap::repeat>(v[k], small_floor);
       break;
     case Wrap::mirror:
       for (int k = 0; k < N; ++k)
-        u[k] -= 2 * floor_small(u[k] / 2), v[k] -= 2 * floor_small(v[k] / 2);
+        u[k] = reduce_to_period<Wrap::mirror>(u[k], small_floor),
+        v[k] = reduce_to_period<Wrap::mirror>(v[k], small_floor);
       break;
     default:
       for (int k = 0; k < N; ++k)
@@ -706,14 +709,8 @@ TextureSample Texture::sample(Vec2<float> uv, const TextureJacobian<float>& j,
   // (clamp, black: everything farther out reads the edge or black anyway), so that texel
   // coordinates stay far inside int range whatever (u, v) a renderer passes.
   auto reduce = [this](float x) {
-    switch (wrap_) {
-      case Wrap::repeat:
-        return x - std::floor(x);
-      case Wrap::mirror:
-        return x - 2 * std::floor(x / 2);
-      default:
-        return std::clamp(x, -2.0f, 3.0f);
-    }
+    const float r = reduce_to_period(x, wrap_, [](float y) { return std::floor(y); });
+    return periodic(wrap_) ? r : std::clamp(r, -2.0f, 3.0f);
   };
   const float u = reduce(uv(0)), v = reduce(uv(1));
   const Image& b = levels_[0];

@@ -2,8 +2,6 @@
 
 #include <cmath>
 
-#include "dgtex/math/small_matrix.hpp"
-
 namespace dgtex {
 
 template <class S>
@@ -13,15 +11,19 @@ Interface<S> facing_interface(const Neighborhood<S>& nb, const Vec3<S>& d) {
     s.status = nb.status;
     return s;
   }
-  const Vec3<S> cross = nb.tangents.row(0).cross(nb.tangents.row(1));
-  const Mat2<S> inv_g = adjugate(nb.metric) / cross.squaredNorm();
-  const Mat23<S> g_t = inv_g * nb.tangents;          // G⁻¹ T
-  s.dndx = -(g_t.transpose() * nb.curvature * g_t);  // W = −Tᵀ G⁻¹ D G⁻¹ T
-  s.position = nb.position;
-  s.normal = nb.normal;
-  const S dn = d.dot(s.normal);
+  return facing_interface(nb.position, nb.normal, normal_gradient(nb), d);
+}
+
+template <class S>
+Interface<S> facing_interface(const Vec3<S>& position, const Vec3<S>& normal, const Mat3<S>& dndx,
+                              const Vec3<S>& d) {
+  Interface<S> s;
+  s.position = position;
+  s.normal = normal;
+  s.dndx = dndx;
+  const S dn = d.dot(normal);
   if (dn > S(0)) s.normal = -s.normal, s.dndx = -s.dndx;
-  s.status = dn == S(0) ? Status::edge_on : Status::ok;
+  s.status = dn == S(0) || !std::isfinite(dn) ? Status::edge_on : Status::ok;
   return s;
 }
 
@@ -39,8 +41,10 @@ Refraction<S> refract_direction(const Vec3<S>& d, const Vec3<S>& n, S eta_i, S e
   return r;
 }
 
-#define DGTEX_INSTANTIATE(S)                                                      \
-  template Interface<S> facing_interface(const Neighborhood<S>&, const Vec3<S>&); \
+#define DGTEX_INSTANTIATE(S)                                                             \
+  template Interface<S> facing_interface(const Neighborhood<S>&, const Vec3<S>&);        \
+  template Interface<S> facing_interface(const Vec3<S>&, const Vec3<S>&, const Mat3<S>&, \
+                                         const Vec3<S>&);                                \
   template Refraction<S> refract_direction(const Vec3<S>&, const Vec3<S>&, S, S);
 DGTEX_INSTANTIATE(float)
 DGTEX_INSTANTIATE(double)

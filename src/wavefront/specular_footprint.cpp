@@ -35,20 +35,10 @@ template <class S>
 TextureJacobian<S> specular_footprint(const RayDifferentials<S>& camera_ray,
                                       std::span<const SpecularEvent<S>> events,
                                       const Neighborhood<S>& target) {
-  TextureJacobian<S> j;
   const RayDifferentials<S> r = trace_specular(camera_ray, events);
-  if (!r.valid() || !target.valid()) {
-    j.status = r.valid() ? target.status : r.status;
-    return j;
-  }
-  const RayDifferentials<S> at = advance_to(r, target.position);
-  bool ok = false;
-  const Mat23<S> xh = slide_onto_surface(at.dorigin_dij, at.direction, target.normal, &ok);
-  if (!ok) {
-    j.status = Status::edge_on;
-    return j;
-  }
-  return jacobian_from_surface_differentials(xh, target.tangents);  // §8: X_h Tᵀ G⁻¹
+  if (!r.valid()) return failed<TextureJacobian<S>>(r.status);
+  if (!target.valid()) return failed<TextureJacobian<S>>(target.status);
+  return jacobian_at_hit(r, target.position, target.normal, target.tangents);  // §8
 }
 
 #define DGTEX_INSTANTIATE(S)                                                                  \

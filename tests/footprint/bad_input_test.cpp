@@ -2,6 +2,7 @@
 // correspondences and NaN — each a documented status, never NaN in a "valid" result.
 #include <gtest/gtest.h>
 
+#include "dgtex/footprint/ray_jacobian.hpp"
 #include "dgtex/footprint/texture_jacobian.hpp"
 #include "footprint/ray_cast.hpp"
 
@@ -41,6 +42,39 @@ TEST(JacobianBadInput, EdgeOnSurfaces) {
   slide_onto_surface(Mat23<double>(Mat23<double>::Ones()), Vec3<double>(0, 0, 1),
                      Vec3<double>(1, 0, 0), &ok);
   EXPECT_FALSE(ok);
+}
+
+TEST(JacobianBadInput, TheHitStageSaysWhy) {
+  // jacobian_at_hit() and its map and solid forms: the ray's own status, edge_on for a grazing
+  // ray, non_finite_input for a NaN hit or gradient, degenerate_tangents — and zeros, never NaN.
+  const Camera<double> cam = front_camera();
+  const RayDifferentials<double> rd = camera_ray_differentials(cam, Vec2<double>(50.5, 50.5));
+  ASSERT_TRUE(rd.valid());
+  const Vec3<double> x = rd.origin + 5 * rd.direction, facing(0, 0, -1);
+  const Mat32<double> grad = kFacing.transpose();
+  const Mat3<double> grad3 = Mat3<double>::Identity();
+  ASSERT_TRUE(jacobian_at_hit(rd, x, facing, kFacing).valid());
+  ASSERT_TRUE(jacobian_at_hit_by_map(rd, x, facing, grad).valid());
+  ASSERT_TRUE(solid_jacobian_at_hit(rd, x, facing, grad3).valid());
+  RayDifferentials<double> none = rd;
+  none.status = Status::no_derivatives;
+  EXPECT_EQ(jacobian_at_hit(none, x, facing, kFacing).status, Status::no_derivatives);
+  EXPECT_EQ(jacobian_at_hit_by_map(none, x, facing, grad).status, Status::no_derivatives);
+  EXPECT_EQ(solid_jacobian_at_hit(none, x, facing, grad3).status, Status::no_derivatives);
+  const Vec3<double> grazing = rd.direction.unitOrthogonal();
+  const auto edge = jacobian_at_hit(rd, x, grazing, kFacing);
+  EXPECT_EQ(edge.status, Status::edge_on);
+  EXPECT_EQ(edge.duv_dij, Mat2<double>::Zero());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(jacobian_at_hit(rd, Vec3<double>(nan, 0, 0), facing, kFacing).status,
+            Status::non_finite_input);
+  Mat32<double> bad_grad = grad;
+  bad_grad(2, 1) = nan;
+  const auto jm = jacobian_at_hit_by_map(rd, x, facing, bad_grad);
+  EXPECT_EQ(jm.status, Status::non_finite_input);
+  EXPECT_TRUE(jm.duv_dij.allFinite());
+  const Mat23<double> collapsed = (Mat23<double>() << 1, 0, 0, 2, 0, 0).finished();
+  EXPECT_EQ(jacobian_at_hit(rd, x, facing, collapsed).status, Status::degenerate_tangents);
 }
 
 TEST(JacobianBadInput, DegenerateTangentsAndNaN) {

@@ -7,6 +7,7 @@
 // Tolerances (relative to |J|): double 2e-6 (the FD arbiter is good to ~1e-9); float 3e-3
 // (float camera inverse and projection rounding, against the double arbiter).
 #include "dgtex/footprint/texture_jacobian.hpp"
+#include "dgtex/footprint/ray_jacobian.hpp"
 
 #include <gtest/gtest.h>
 
@@ -66,20 +67,23 @@ void expect_all_routes_match(const Surface& surface, double v_lo, double v_hi, d
       const auto j8 = jacobian_by_slide(cam, x, n, t);
       ASSERT_TRUE(j8.valid()) << to_string(j8.status);
       const double e8 = relative(j8.duv_dij.template cast<double>(), w.jfd);
-      // §6 + §8: the pixel's ray differentials, transferred to the hit and slid (Igehy).
+      // §6 + §8: the pixel's ray differentials, transferred to the hit and slid (Igehy) — the
+      // data path's stage, jacobian_at_hit().
       const auto rd = camera_ray_differentials(cam, w.ij.template cast<S>().eval());
       ASSERT_TRUE(rd.valid());
-      const S dist = (x - rd.origin).dot(rd.direction);
-      bool ok = false;
-      const Mat23<S> xh = slide_onto_surface(transfer(rd, dist), rd.direction, n, &ok);
-      ASSERT_TRUE(ok);
-      const auto jrd = jacobian_from_surface_differentials(xh, t);
-      ASSERT_TRUE(jrd.valid());
+      const auto jrd = jacobian_at_hit(rd, x, n, t);
+      ASSERT_TRUE(jrd.valid()) << to_string(jrd.status);
       const double erd = relative(jrd.duv_dij.template cast<double>(), w.jfd);
-      worst = std::max({worst, e71, e8, erd});
+      // The same through a map's gradient: (u,v)'s gradient on the tangent plane, (G⁻¹T)ᵀ.
+      const Mat23<S> g_t = (t * t.transpose()).inverse() * t;
+      const auto jmap = jacobian_at_hit_by_map(rd, x, n, Mat32<S>(g_t.transpose()));
+      ASSERT_TRUE(jmap.valid()) << to_string(jmap.status);
+      const double emap = relative(jmap.duv_dij.template cast<double>(), w.jfd);
+      worst = std::max({worst, e71, e8, erd, emap});
       ASSERT_LE(e71, tol) << "§7.1 at ij=" << w.ij;
       ASSERT_LE(e8, tol) << "§8 at ij=" << w.ij;
       ASSERT_LE(erd, tol) << "ray differentials at ij=" << w.ij;
+      ASSERT_LE(emap, tol) << "ray differentials through a map at ij=" << w.ij;
     }
     ::testing::Test::RecordProperty(std::string("worst_") + test::name(kind),
                                     std::to_string(worst));

@@ -149,6 +149,93 @@ TYPED_TEST(NeighborhoodTest, WeingartenMatchesFiniteDifferencesOfTheNormal) {
       });
 }
 
+TYPED_TEST(NeighborhoodTest, NormalGradientMatchesFiniteDifferencesAlongEveryTangent) {
+  // W = ∂n/∂x on the tangent plane: for a tangent direction t = a x_u + b x_v, t·W is the
+  // derivative of n along the curve (u + a s, v + b s), by central differences; and W maps the
+  // normal to zero (no normal component of dx exists on the surface).
+  using S = TypeParam;
+  const double tol = test::tolerance<S>(1e-7, 3e-4);
+  test::for_each_surface<S>([&](const char* name, const auto& surf, const auto& ref, double lo,
+                                double hi) {
+    const auto n = normal_field(ref);
+    auto g = test::rng(23);
+    for (int i = 0; i < 300; ++i) {
+      const S u = S(test::uniform(g, 0, 1)), v = S(test::uniform(g, lo, hi));
+      const double a = test::uniform(g, -1, 1), b = test::uniform(g, -1, 1);
+      const double ud = u, vd = v;
+      const Vec3<double> fd = test::derivative([&](double s) { return n(ud + a * s, vd + b * s); });
+      const Neighborhood<S> nb = neighborhood(surf, u, v);
+      ASSERT_TRUE(nb.valid()) << name;
+      const Mat3<double> w = normal_gradient(nb).template cast<double>();
+      const Mat23<double> t = nb.tangents.template cast<double>();
+      const Vec3<double> along = a * t.row(0) + b * t.row(1);
+      const double scale = std::max(fd.norm(), 1e-9);
+      ASSERT_LE((along * w - fd).norm() / scale, tol) << name << " u=" << u << " v=" << v;
+      ASSERT_LE((nb.normal.template cast<double>() * w).norm(), tol * std::max(w.norm(), 1.0))
+          << name;
+      // G⁻¹ against Eigen's inverse of the metric.
+      const Mat2<double> gi = inverse_metric(nb).template cast<double>();
+      ASSERT_LE((gi - (t * t.transpose()).inverse()).norm(), tol * gi.norm()) << name;
+    }
+  });
+}
+
+TYPED_TEST(NeighborhoodTest, NormalFieldNeighborhoodOfASphereIsTheSphere) {
+  // A sphere known only by its tangents and the normal field n = x/R (∂n/∂u = x_u/R): the
+  // neighbourhood from the normal field equals the one from second derivatives; for the inward
+  // field the normal turns inward and every curvature sign with it (K kept).
+  using S = TypeParam;
+  const double tol = test::tolerance<S>(1e-12, 2e-5);
+  const double R = 1.7;
+  const Sphere<S> sphere{S(R)};
+  auto g = test::rng(24);
+  for (int i = 0; i < 1000; ++i) {
+    const S u = S(test::uniform(g, 0, 1)), v = S(test::uniform(g, 0.03, 0.97));
+    const SurfaceDerivatives<S> d = sphere.derivatives(u, v);
+    const Neighborhood<S> ref = neighborhood_from_derivatives(d, Vec2<S>(u, v));
+    Mat23<S> t, dn;
+    t << d.dpdu, d.dpdv;
+    dn = t / S(R);
+    const Vec3<S> out = d.position / S(R);
+    const Neighborhood<S> nb =
+        neighborhood_from_normal_field(d.position, Vec2<S>(u, v), t, dn, out);
+    ASSERT_TRUE(nb.valid()) << to_string(nb.status);
+    EXPECT_NEAR(double(nb.gaussian_curvature), 1 / (R * R), tol);
+    EXPECT_NEAR(double(nb.mean_curvature), -1 / R, tol);
+    EXPECT_LE((nb.normal - ref.normal).norm(), S(tol));
+    EXPECT_LE((nb.curvature - ref.curvature).norm(), S(tol * (1 + ref.curvature.norm())));
+    EXPECT_FALSE(nb.flipped);
+    // The inward field n = −x/R has ∂n/∂(u,v) = −T/R.
+    const Neighborhood<S> in =
+        neighborhood_from_normal_field(d.position, Vec2<S>(u, v), t, Mat23<S>(-dn), Vec3<S>(-out));
+    ASSERT_TRUE(in.valid());
+    EXPECT_LE((in.normal + ref.normal).norm(), S(tol));
+    EXPECT_NEAR(double(in.mean_curvature), 1 / R, tol);
+    EXPECT_NEAR(double(in.gaussian_curvature), 1 / (R * R), tol);
+  }
+}
+
+TEST(NeighborhoodTest, NormalFieldNeighborhoodSaysWhyItIsInvalid) {
+  const Vec3<double> x(0, 0, 0), side(0, 0, 1);
+  const Mat23<double> t = (Mat23<double>() << 1, 0, 0, 0, 1, 0).finished();
+  const Mat23<double> dn = Mat23<double>::Zero();
+  const auto flat = neighborhood_from_normal_field(x, Vec2<double>(0.5, 0.5), t, dn, side);
+  ASSERT_TRUE(flat.valid());
+  EXPECT_EQ(flat.gaussian_curvature, 0);
+  const Mat23<double> collapsed = (Mat23<double>() << 1, 0, 0, 2, 0, 0).finished();
+  const auto c = neighborhood_from_normal_field(x, Vec2<double>(0.5, 0.5), collapsed, dn, side);
+  EXPECT_EQ(c.status, Status::degenerate_tangents);
+  EXPECT_EQ(c.uv, Vec2<double>(0.5, 0.5));
+  EXPECT_EQ(c.normal, Vec3<double>::Zero());
+  Mat23<double> nan_dn = dn;
+  nan_dn(1, 2) = std::numeric_limits<double>::quiet_NaN();
+  const auto n = neighborhood_from_normal_field(x, Vec2<double>(0.5, 0.5), t, nan_dn, side);
+  EXPECT_EQ(n.status, Status::non_finite_input);
+  EXPECT_TRUE(n.curvature.allFinite());
+  EXPECT_EQ(inverse_metric(c), Mat2<double>::Zero());
+  EXPECT_EQ(normal_gradient(c), Mat3<double>::Zero());
+}
+
 TYPED_TEST(NeighborhoodTest, PrincipalCurvaturesAndDirectionsSatisfyRodrigues) {
   // Along a principal direction d_k (unit, tangent), the normal turns as dn/ds = −κ_k d_k.
   using S = TypeParam;

@@ -63,6 +63,43 @@ TYPED_TEST(ParametricSurfaces, BezierPatchMatchesFiniteDifferences) {
                                  this->tol);
 }
 
+/// uv_of(position(u, v)) = (u, v) at 1000 seeded points with v in [v_lo, v_hi].
+template <class S, class Surface>
+void expect_uv_of_inverts_position(const Surface& surface, double v_lo, double v_hi, double tol) {
+  auto g = test::rng(31);
+  for (int k = 0; k < 1000; ++k) {
+    const S u = S(test::uniform(g, 0, 0.999)), v = S(test::uniform(g, v_lo, v_hi));
+    const Vec2<S> back = surface.uv_of(surface.derivatives(u, v).position);
+    ASSERT_NEAR(double(back(0)), double(u), tol) << "u=" << u << " v=" << v;
+    ASSERT_NEAR(double(back(1)), double(v), tol) << "u=" << u << " v=" << v;
+  }
+}
+
+TYPED_TEST(ParametricSurfaces, UvOfInvertsPosition) {
+  using S = TypeParam;
+  const double tol = test::tolerance<S>(1e-12, 2e-5);
+  expect_uv_of_inverts_position<S>(
+      Plane<S>{Vec3<S>(1, -2, 0.5), Vec3<S>(2, 0.3, 0), Vec3<S>(-0.4, 1.5, 0.5)}, 0, 1, tol);
+  expect_uv_of_inverts_position<S>(Sphere<S>{S(2)}, 0.01, 0.99, tol);
+  expect_uv_of_inverts_position<S>(Cylinder<S>{S(1.5), S(3)}, 0, 1, tol);
+  expect_uv_of_inverts_position<S>(Cone<S>{S(1), S(2)}, 0, 0.99, tol);
+  expect_uv_of_inverts_position<S>(Torus<S>{S(3), S(1)}, 0, 0.999, tol);
+}
+
+TEST(ParametricSurfaces, UvOfWrapsAngleIntoTheUnitInterval) {
+  // Just below the seam, u → 1⁻; on it, 0 (not 1, and never negative).
+  const Sphere<double> s{1};
+  EXPECT_EQ(s.uv_of(Vec3<double>(1, 0, 0))(0), 0);
+  const double u = s.uv_of(Vec3<double>(1, -1e-9, 0))(0);
+  EXPECT_GT(u, 0.999999);
+  EXPECT_LT(u, 1);
+  // Off the sphere radially: the same (u, v); past a pole: v clamps to [0, 1].
+  EXPECT_LT((s.uv_of(Vec3<double>(0, 3, 0)) - Vec2<double>(0.25, 0.5)).norm(), 1e-15);
+  EXPECT_EQ(s.uv_of(Vec3<double>(0, 0, 1.5))(1), 1);
+  const Torus<double> t{3, 1};
+  EXPECT_LT((t.uv_of(Vec3<double>(-2, 0, 0)) - Vec2<double>(0.5, 0.5)).norm(), 1e-15);
+}
+
 TEST(ParametricSurfaces, BezierPatchInterpolatesItsCornerControlPoints) {
   const auto b = BezierPatch<double>::example();
   EXPECT_LT((b.derivatives(0, 0).position - b.control[0][0]).norm(), 1e-15);

@@ -17,6 +17,7 @@
 #include "dgtex/mesh/curvature.hpp"
 #include "dgtex/mesh/tangents.hpp"
 #include "dgtex/mesh/tessellate.hpp"
+#include "support/curvature_checks.hpp"
 #include "support/finite_differences.hpp"
 
 namespace dgtex {
@@ -346,8 +347,7 @@ TEST(MeshLoading, NonManifoldEmptyAndTruncatedInputs) {
   EXPECT_EQ(validate(fin), "");
   for (const auto& t : vertex_tangents(fin))
     EXPECT_TRUE(t.dpdu.allFinite() && t.dpdv.allFinite());
-  for (const auto& c : vertex_curvatures(fin))
-    EXPECT_TRUE(!c.valid || (std::isfinite(c.kappa1) && std::isfinite(c.kappa2)));
+  test::expect_consistent_curvatures(fin, vertex_curvatures(fin));
   // An empty mesh: nothing to compute, nothing to crash on.
   EXPECT_TRUE(vertex_tangents(Mesh{}).empty());
   EXPECT_TRUE(vertex_curvatures(Mesh{}).empty());
@@ -416,8 +416,10 @@ TEST(MeshLoading, RealGltfFilesLoad) {
   EXPECT_EQ(clearcoat.mesh.triangles.size(), 37116u);
   for (const auto& t : vertex_tangents(clearcoat.mesh))
     ASSERT_TRUE(t.dpdu.allFinite() && t.dpdv.allFinite());
-  for (const auto& c : vertex_curvatures(clearcoat.mesh))
-    ASSERT_TRUE(!c.valid || (std::isfinite(c.kappa1) && std::isfinite(c.kappa2)));
+  // Nearly every vertex of a real asset has a curvature, and every one is self-consistent.
+  const std::size_t valid =
+      test::expect_consistent_curvatures(clearcoat.mesh, vertex_curvatures(clearcoat.mesh));
+  EXPECT_GE(valid, clearcoat.mesh.vertex_count() * 99 / 100);
   // glTF 1.0 (CesiumMilkTruck) is not read: a clear error naming the file, no crash.
   const std::string truck = "/usr/share/assimp/models/glTF/CesiumMilkTruck/CesiumMilkTruck.gltf";
   const MeshLoad v1 = load_mesh(truck);

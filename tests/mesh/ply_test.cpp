@@ -11,6 +11,8 @@
 #include "dgtex/mesh/mesh.hpp"
 #include "dgtex/mesh/tangents.hpp"
 
+#include "support/curvature_checks.hpp"
+
 namespace dgtex {
 namespace {
 
@@ -90,8 +92,9 @@ TEST(Ply, AssimpTestModelsLoad) {
   EXPECT_EQ(wuson.mesh.uvs.size(), 11184u);  // s, t
   for (const auto& t : vertex_tangents(wuson.mesh))
     ASSERT_TRUE(t.dpdu.allFinite() && t.dpdv.allFinite());
-  for (const auto& c : vertex_curvatures(wuson.mesh))
-    ASSERT_TRUE(!c.valid || (std::isfinite(c.kappa1) && std::isfinite(c.kappa2)));
+  const std::size_t valid =
+      test::expect_consistent_curvatures(wuson.mesh, vertex_curvatures(wuson.mesh));
+  EXPECT_GE(valid, wuson.mesh.vertex_count() * 9 / 10);
   const std::pair<const char*, std::size_t> good[] = {
       {"cube.ply", 12}, {"cube_binary.ply", 12}, {"cube_uv.ply", 12}, {"float-color.ply", 1}};
   for (const auto& [name, triangles] : good) {

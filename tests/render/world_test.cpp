@@ -91,16 +91,16 @@ TEST(World, AnalyticHitsLieOnTheParametricSurface) {
       SurfaceHit h;
       if (!w.world->intersect(origin, d, 0, 1e9, h)) continue;
       ++hits;
-      EXPECT_NEAR((h.position - (origin + h.t * d)).norm(), 0, 1e-9);
-      const double off = (surface_point(o, h.uv) - h.position).norm();
+      EXPECT_NEAR((h.surface.position - (origin + h.t * d)).norm(), 0, 1e-9);
+      const double off = (surface_point(o, h.surface.uv) - h.surface.position).norm();
       const bool patch = kind == K::bilinear_patch || kind == K::bezier_patch;
       if (off > 1e-9) ++inexact;
       EXPECT_LT(off, patch ? 1e-3 : 1e-9)
-          << int(kind) << " obj " << h.object_position << " uv " << h.uv;
-      if (!h.has_tangents) continue;
+          << int(kind) << " obj " << h.object_position << " uv " << h.surface.uv;
+      if (!h.surface.valid()) continue;
       EXPECT_NEAR(h.geometric_normal.norm(), 1, 1e-12);
-      EXPECT_NEAR(h.geometric_normal.dot(h.tangents.row(0)), 0, 1e-9);
-      EXPECT_NEAR(h.geometric_normal.dot(h.tangents.row(1)), 0, 1e-9);
+      EXPECT_NEAR(h.geometric_normal.dot(h.surface.tangents.row(0)), 0, 1e-9);
+      EXPECT_NEAR(h.geometric_normal.dot(h.surface.tangents.row(1)), 0, 1e-9);
       // Nothing closer: the segment up to just before the hit is free.
       EXPECT_FALSE(w.world->occluded(origin, d, 0, h.t * (1 - 1e-9)));
     }
@@ -129,9 +129,9 @@ TEST(World, PatchHitsFindTheAimedParameters) {
       const Vec3<double> origin = x + offset;
       SurfaceHit h;
       ASSERT_TRUE(w.world->intersect(origin, (x - origin).normalized(), 0, 1e9, h));
-      EXPECT_LT((h.uv - target).norm(), 1e-9) << int(kind) << " " << target;
-      ASSERT_TRUE(h.has_tangents);
-      const Vec3<double> c = h.tangents.row(0).cross(h.tangents.row(1));
+      EXPECT_LT((h.surface.uv - target).norm(), 1e-9) << int(kind) << " " << target;
+      ASSERT_TRUE(h.surface.valid());
+      const Vec3<double> c = h.surface.tangents.row(0).cross(h.surface.tangents.row(1));
       EXPECT_NEAR(std::abs(c.normalized().dot(h.geometric_normal)), 1, 1e-12);
     }
   }
@@ -146,16 +146,19 @@ TEST(World, SphereFromOutsideAndInsideAndItsPole) {
   ASSERT_TRUE(w.world->intersect(Vec3<double>(5, 0, 0), Vec3<double>(-1, 0, 0), 0, 1e9, h));
   EXPECT_DOUBLE_EQ(h.t, 4);
   EXPECT_NEAR((h.geometric_normal - Vec3<double>(1, 0, 0)).norm(), 0, 1e-12);
-  EXPECT_NEAR(h.mean_curvature, -1, 1e-12);  // outward normal: κ = −1/R
-  EXPECT_NEAR(h.gaussian_curvature, 1, 1e-12);
+  EXPECT_NEAR(h.surface.mean_curvature, -1, 1e-12);  // outward normal: κ = −1/R
+  EXPECT_NEAR(h.surface.gaussian_curvature, 1, 1e-12);
   ASSERT_TRUE(w.world->intersect(Vec3<double>(0, 0, 0), Vec3<double>(0, 1, 0), 0, 1e9, h));
   EXPECT_DOUBLE_EQ(h.t, 1);
-  // The north pole: (u,v) has no derivatives (documented fallback), the normal is still right.
+  // The north pole: (u,v) has no derivatives (documented fallback: the neighbourhood says
+  // why and holds zeros), the closed-form normal still shades, and the interface says why it
+  // has no W (the renderer then reflects without differentials).
   ASSERT_TRUE(w.world->intersect(Vec3<double>(0, 0, 5), Vec3<double>(0, 0, -1), 0, 1e9, h));
-  EXPECT_FALSE(h.has_tangents);
+  EXPECT_EQ(h.surface.status, Status::degenerate_tangents);
+  EXPECT_NEAR((h.surface.position - Vec3<double>(0, 0, 1)).norm(), 0, 1e-12);
   EXPECT_NEAR((h.shading_normal - Vec3<double>(0, 0, 1)).norm(), 0, 1e-12);
-  EXPECT_NEAR(h.mean_curvature, -1, 1e-12);
-  EXPECT_TRUE(h.dndx.allFinite());
+  EXPECT_EQ(h.surface.mean_curvature, 0);
+  EXPECT_EQ(h.interface(Vec3<double>(0, 0, -1)).status, Status::degenerate_tangents);
 }
 
 TEST(World, TorusHitsAreTheQuarticsSmallestRoot) {
@@ -168,7 +171,8 @@ TEST(World, TorusHitsAreTheQuarticsSmallestRoot) {
   // Along the x axis from far away: the outer equator at x = 2.5, then (inside) x = 1.5.
   ASSERT_TRUE(w.world->intersect(Vec3<double>(1e4, 0, 0), Vec3<double>(-1, 0, 0), 0, 1e9, h));
   EXPECT_NEAR(h.t, 1e4 - 2.5, 1e-9);
-  EXPECT_NEAR(h.mean_curvature, -(1 / 0.5 + 1 / 2.5) / 2, 1e-9);  // both κ toward the inside
+  EXPECT_NEAR(h.surface.mean_curvature, -(1 / 0.5 + 1 / 2.5) / 2,
+              1e-9);  // both κ toward the inside
   ASSERT_TRUE(w.world->intersect(Vec3<double>(2, 0, 0), Vec3<double>(-1, 0, 0), 0, 1e9, h));
   EXPECT_NEAR(h.t, 0.5, 1e-12);  // from inside the tube
   // Through the hole, and grazing above the top (z = 0.5 + ε): no hit.
@@ -177,7 +181,7 @@ TEST(World, TorusHitsAreTheQuarticsSmallestRoot) {
   // The inner equator's saddle side (K < 0).
   ASSERT_TRUE(w.world->intersect(Vec3<double>(0, 0, 0), Vec3<double>(1, 0, 0), 0, 1e9, h));
   EXPECT_NEAR(h.t, 1.5, 1e-12);
-  EXPECT_LT(h.gaussian_curvature, 0);
+  EXPECT_LT(h.surface.gaussian_curvature, 0);
 }
 
 TEST(World, OpenCylinderAndBoundedPlane) {
@@ -188,7 +192,7 @@ TEST(World, OpenCylinderAndBoundedPlane) {
   EXPECT_FALSE(wc.world->intersect(Vec3<double>(0, 0, 5), Vec3<double>(0, 0, -1), 0, 1e9, h));
   ASSERT_TRUE(wc.world->intersect(Vec3<double>(0, 0, 0.5), Vec3<double>(1, 0, 0), 0, 1e9, h));
   EXPECT_DOUBLE_EQ(h.t, 1);
-  EXPECT_NEAR(h.uv(1), 0.75, 1e-12);  // z = 0.5 of [−1, 1]
+  EXPECT_NEAR(h.surface.uv(1), 0.75, 1e-12);  // z = 0.5 of [−1, 1]
   ObjectDesc p;
   p.kind = ObjectDesc::Kind::plane;
   p.size = Vec2<double>(2, 1);
@@ -234,12 +238,13 @@ TEST_F(MeshWorld, EmbreeHitsMatchTheSphereTheyTessellate) {
     // Chord sagitta R(1 − cos(π/48)) ≈ 2.1e-3 bounds the tessellation error.
     EXPECT_NEAR(h.t, 3, 2.2e-3);
     EXPECT_GT(h.shading_normal.dot(dir), 1 - 1e-4);
-    EXPECT_NEAR(h.mean_curvature, -1, 0.03);  // from the interpolated normals' derivative
-    EXPECT_NEAR(h.gaussian_curvature, 1, 0.06);
-    ASSERT_TRUE(h.has_tangents);
+    EXPECT_NEAR(h.surface.mean_curvature, -1, 0.03);  // from the interpolated normals' derivative
+    EXPECT_NEAR(h.surface.gaussian_curvature, 1, 0.06);
+    ASSERT_TRUE(h.surface.valid());
     // The mesh's (u,v) are the sphere's: the hit is where the parametric sphere puts them.
-    const Vec3<double> p = Sphere<double>{1}.position(h.uv(0), h.uv(1)) + o.translation;
-    EXPECT_NEAR((p - h.position).norm(), 0, 5e-3);
+    const Vec3<double> p =
+        Sphere<double>{1}.position(h.surface.uv(0), h.surface.uv(1)) + o.translation;
+    EXPECT_NEAR((p - h.surface.position).norm(), 0, 5e-3);
   }
 }
 

@@ -3,6 +3,7 @@
 // camera, the checker filtered over the §8 solid footprint against the pixel integral by 16×16
 // supersampled ray casts — far closer than point sampling where the cells are small.
 #include "dgtex/texture/solid_texture.hpp"
+#include "dgtex/footprint/ray_jacobian.hpp"
 
 #include <gtest/gtest.h>
 

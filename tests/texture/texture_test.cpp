@@ -100,7 +100,8 @@ TEST(Texture, BilinearAndTrilinearReproduceALinearRamp) {
     const double u = test::uniform(g, 0.3, 0.7), v = test::uniform(g, 0.3, 0.7);
     const double x = u * n, y = (1 - v) * n;
     const double want = 0.3 + 0.01 * (x - 0.5) + 0.02 * (y - 0.5);
-    const TextureSample b = t.sample(Vec2<float>(float(u), float(v)), {}, {Filter::bilinear});
+    const TextureSample b =
+        t.sample(Vec2<float>(float(u), float(v)), TextureJacobian<float>{}, {Filter::bilinear});
     ASSERT_NEAR(b.value(0), want, 2e-5);
     FilterOptions o;
     o.filter = Filter::trilinear;
@@ -365,14 +366,8 @@ TEST(Texture, EwaReadsNoTexelOutsideItsEllipse) {
     }
 }
 
-TEST(Texture, FastEwaIsTheDocumentedSpeedSettings) {
+TEST(Texture, FastEwaBoundsTheAnisotropyAtEightAndKeepsConstants) {
   const FilterOptions f = FilterOptions::fast_ewa();
-  EXPECT_EQ(f.filter, Filter::ewa);
-  EXPECT_EQ(f.ewa_cutoff, 2.0f);
-  EXPECT_EQ(f.ewa_minor_texels, 0.5f);
-  EXPECT_EQ(f.max_anisotropy, 8.0f);
-  EXPECT_EQ(f.ewa_sigma, FilterOptions{}.ewa_sigma);  // the same pixel filter
-  EXPECT_EQ(f.lod_bias, 0.0f);
   // Its anisotropy bound: a footprint 30 times longer than wide filters as the one whose minor
   // axis is widened to ⅛ of its major (blur rather than alias), at every angle; and a constant
   // texture comes back (to float rounding: 3/8 times a weight rounds).

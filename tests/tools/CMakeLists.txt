@@ -7,8 +7,9 @@ add_test(NAME cli_neighborhood_torus COMMAND dgtex_cli neighborhood)
 set_tests_properties(cli_neighborhood_torus PROPERTIES
   PASS_REGULAR_EXPRESSION "\"gaussian_curvature\": 0\\.0933863424")
 add_test(NAME cli_sphere_pole_is_bad_input
-  COMMAND dgtex_cli neighborhood --surface sphere -u 0.2 -v 0)
-set_tests_properties(cli_sphere_pole_is_bad_input PROPERTIES WILL_FAIL TRUE)
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
+          "-DARGS=neighborhood --surface sphere -u 0.2 -v 0"
+          -DEXPECTED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
 add_test(NAME cli_sphere_pole_says_why
   COMMAND dgtex_cli neighborhood --surface sphere -u 0.2 -v 0)
 set_tests_properties(cli_sphere_pole_says_why PROPERTIES
@@ -24,8 +25,9 @@ add_test(NAME cli_footprint_figures
 set_tests_properties(cli_footprint_figures PROPERTIES
   PASS_REGULAR_EXPRESSION "max\\(L1, Linf\\) >= sigma1 \\| holds in 100\\.0%")
 add_test(NAME cli_footprint_unwritable_is_bad_input
-  COMMAND dgtex_cli footprint -o /nonexistent-dir/footprint)
-set_tests_properties(cli_footprint_unwritable_is_bad_input PROPERTIES WILL_FAIL TRUE)
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
+          "-DARGS=footprint -o /nonexistent-dir/footprint"
+          -DEXPECTED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
 add_test(NAME cli_tangents_spider_gltf
   COMMAND dgtex_cli tangents /usr/share/assimp/models/OBJ/spider.obj
           -o ${CMAKE_CURRENT_BINARY_DIR}/spider.gltf)
@@ -39,15 +41,17 @@ add_test(NAME cli_tangents_gltf_without_uvs_falls_back
 set_tests_properties(cli_tangents_gltf_without_uvs_falls_back PROPERTIES
   PASS_REGULAR_EXPRESSION "\"fallback_tangents\": 24,.*\"compared\": 0")
 add_test(NAME cli_tangents_missing_file_is_bad_input
-  COMMAND dgtex_cli tangents ${CMAKE_CURRENT_BINARY_DIR}/no-such.obj)
-set_tests_properties(cli_tangents_missing_file_is_bad_input PROPERTIES WILL_FAIL TRUE)
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
+          "-DARGS=tangents ${CMAKE_CURRENT_BINARY_DIR}/no-such.obj"
+          -DEXPECTED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
 add_test(NAME cli_curvature_spider_ply
   COMMAND dgtex_cli curvature /usr/share/assimp/models/OBJ/spider.obj
           -o ${CMAKE_CURRENT_BINARY_DIR}/spider.ply --png ${CMAKE_CURRENT_BINARY_DIR}/spider.png)
 set_tests_properties(cli_curvature_spider_ply PROPERTIES PASS_REGULAR_EXPRESSION "\"invalid_vertices\": 0")
 add_test(NAME cli_curvature_unwritable_is_bad_input
-  COMMAND dgtex_cli curvature /usr/share/assimp/models/OBJ/spider.obj -o /nonexistent-dir/x.ply)
-set_tests_properties(cli_curvature_unwritable_is_bad_input PROPERTIES WILL_FAIL TRUE)
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
+          "-DARGS=curvature /usr/share/assimp/models/OBJ/spider.obj -o /nonexistent-dir/x.ply"
+          -DEXPECTED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
 add_test(NAME cli_render_print_scene COMMAND dgtex_cli render --print-scene)
 set_tests_properties(cli_render_print_scene PROPERTIES PASS_REGULAR_EXPRESSION "earthSpherical\\.jpg")
 add_test(NAME cli_render_bad_scene_says_where
@@ -81,20 +85,23 @@ add_test(NAME cli_render_fast_ewa
   COMMAND dgtex_cli render --width 64 --height 36 --fast-ewa -q -o fast-ewa.png)
 set_tests_properties(cli_render_fast_ewa PROPERTIES
   PASS_REGULAR_EXPRESSION "EWA cutoff 2 sigma, minor 0\\.5 texels, max aniso 8, ")
-add_test(NAME cli_render_ewa_flags_override_fast_ewa
-  COMMAND dgtex_cli render --width 64 --height 36 --fast-ewa --ewa-cutoff 3 --max-aniso 4 -q
-          -o fast-ewa-overridden.png)
-set_tests_properties(cli_render_ewa_flags_override_fast_ewa PROPERTIES
-  PASS_REGULAR_EXPRESSION "EWA cutoff 3 sigma, minor 0\\.5 texels, max aniso 4, ")
-add_test(NAME cli_render_default_ewa_settings
-  COMMAND dgtex_cli render --width 64 --height 36 -q -o default-ewa.png)
-set_tests_properties(cli_render_default_ewa_settings PROPERTIES
-  PASS_REGULAR_EXPRESSION "EWA cutoff 3 sigma, minor 1 texels, max aniso 16, ")
-add_test(NAME cli_render_fast_ewa_leaves_other_filters_alone
-  COMMAND dgtex_cli render --width 64 --height 36 --fast-ewa --filter trilinear -q
-          -o fast-ewa-trilinear.png)
-set_tests_properties(cli_render_fast_ewa_leaves_other_filters_alone PROPERTIES
-  PASS_REGULAR_EXPRESSION "1 spp, trilinear, [0-9]" FAIL_REGULAR_EXPRESSION "EWA cutoff")
+# What the flags do to the image (byte-compared renders): --fast-ewa changes an EWA render,
+# flags given with it override it (back to the defaults here), and it leaves other filters alone.
+function(dgtex_compare_renders name expect args_a args_b)
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli> "-DARGS_A=${args_a}" "-DARGS_B=${args_b}"
+            -DOUT_A=${CMAKE_CURRENT_BINARY_DIR}/${name}-a.png
+            -DOUT_B=${CMAKE_CURRENT_BINARY_DIR}/${name}-b.png -DEXPECT=${expect}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_outputs.cmake)
+endfunction()
+set(small "render --width 64 --height 36 -q")
+dgtex_compare_renders(cli_render_fast_ewa_changes_ewa different "${small}" "${small} --fast-ewa")
+dgtex_compare_renders(cli_render_ewa_flags_override_fast_ewa same "${small}"
+  "${small} --fast-ewa --ewa-cutoff 3 --ewa-minor-texels 1 --max-aniso 16")
+dgtex_compare_renders(cli_render_fast_ewa_leaves_other_filters_alone same
+  "${small} --filter trilinear" "${small} --filter trilinear --fast-ewa")
+dgtex_compare_renders(cli_render_filter_flag_changes_the_image different
+  "${small} --filter trilinear" "${small} --filter nearest")
 add_test(NAME cli_render_ewa_cutoff_out_of_range_is_usage_error
   COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli> "-DARGS=render --ewa-cutoff 5"
           -DEXPECTED=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)

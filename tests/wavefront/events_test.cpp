@@ -25,33 +25,41 @@ Vec3<double> random_unit(std::mt19937_64& g) {
   return v.normalized();
 }
 
-TEST(SpecularEvents, DirectionsObeyTheLaws) {
+template <class S>
+class SpecularEventsTest : public ::testing::Test {};
+TYPED_TEST_SUITE(SpecularEventsTest, test::Scalars);
+
+TYPED_TEST(SpecularEventsTest, DirectionsObeyTheLaws) {
+  using S = TypeParam;
+  const S tol = S(test::tolerance<S>(1e-14, 2e-6));
   auto g = test::rng(311);
   double ocr_worst = 0;
   for (int k = 0; k < 10000; ++k) {
-    const Vec3<double> n = random_unit(g);
-    Vec3<double> d = random_unit(g);
+    const Vec3<S> n = random_unit(g).cast<S>();
+    Vec3<S> d = random_unit(g).cast<S>();
     if (d.dot(n) > 0) d = -d;
-    const Vec3<double> r = reflect_direction(d, n);
-    EXPECT_NEAR(r.norm(), 1, 1e-14);
-    EXPECT_NEAR(r.dot(n), -d.dot(n), 1e-14);   // equal angles
-    EXPECT_NEAR(r.dot(d.cross(n)), 0, 1e-14);  // coplanar
-    for (double mu : {1 / 1.5, 1.5, 1 / 2.4}) {
-      const auto t = refract_direction(d, n, 1.0, 1 / mu);
-      const double sin_i = d.cross(n).norm();
-      if (mu * sin_i > 1) {
+    const Vec3<S> r = reflect_direction(d, n);
+    EXPECT_NEAR(r.norm(), 1, tol);
+    EXPECT_NEAR(r.dot(n), -d.dot(n), tol);   // equal angles
+    EXPECT_NEAR(r.dot(d.cross(n)), 0, tol);  // coplanar
+    for (S mu : {S(1 / 1.5), S(1.5), S(1 / 2.4)}) {
+      const auto t = refract_direction(d, n, S(1), S(1) / mu);
+      const S sin_i = d.cross(n).norm();
+      if (mu * sin_i > S(1) + tol) {
         EXPECT_FALSE(t.valid);  // total internal reflection
         continue;
       }
+      if (mu * sin_i > S(1) - tol) continue;  // at the critical angle to rounding
       ASSERT_TRUE(t.valid);
-      EXPECT_NEAR(t.direction.norm(), 1, 1e-14);
-      EXPECT_NEAR(t.direction.cross(n).norm(), mu * sin_i, 1e-14);  // Snell
-      EXPECT_NEAR(t.direction.dot(d.cross(n)), 0, 1e-14);
+      EXPECT_NEAR(t.direction.norm(), 1, tol);
+      EXPECT_NEAR(t.direction.cross(n).norm(), mu * sin_i, 4 * tol);  // Snell
+      EXPECT_NEAR(t.direction.dot(d.cross(n)), 0, tol);
       EXPECT_LT(t.direction.dot(n), 0);  // onward, through the surface
       // The seed as OCR'd, n_t = n_i + (cos θ_i − √…) n_s (μ and γ lost), breaks Snell.
-      const double cos_i = -d.dot(n);
-      const Vec3<double> ocr = d + (cos_i - std::sqrt(1 + mu * mu * (cos_i * cos_i - 1))) * n;
-      ocr_worst = std::max(ocr_worst, std::abs(ocr.normalized().cross(n).norm() - mu * sin_i));
+      const S cos_i = -d.dot(n);
+      const Vec3<S> ocr = d + (cos_i - std::sqrt(1 + mu * mu * (cos_i * cos_i - 1))) * n;
+      ocr_worst =
+          std::max(ocr_worst, double(std::abs(ocr.normalized().cross(n).norm() - mu * sin_i)));
     }
   }
   EXPECT_GT(ocr_worst, 0.1);  // formulas.md [12-refract-ocr]: 0.57 on its sample

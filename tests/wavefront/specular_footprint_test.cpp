@@ -3,8 +3,8 @@
 // intersections, vector reflection/refraction laws), differenced with Richardson central
 // differences. Scene: a unit sphere at the origin — a mirror, or glass (η = 1.5) — inside a
 // textured environment sphere of radius 10 (its own (u, v)). Paths: mirror (1 event), glass in
-// and out (2), glass in, internal reflection, out (3). 1000 seeded views each, double;
-// tolerance 1e-6 relative to |J|.
+// and out (2), glass in, internal reflection, out (3). 1000 seeded views each, in double and
+// in float (the arbiter in double); tolerance relative to |J|: 1e-6 (double), 2e-3 (float).
 #include <gtest/gtest.h>
 
 #include <numbers>
@@ -45,6 +45,43 @@ struct Path {
   double min_cos = 1;  ///< the most grazing incidence along the path
 };
 
+/// The neighbourhood of `surface` in S at the double neighbourhood's (u, v), placed at its
+/// (exact) position.
+template <class S, class Surface>
+Neighborhood<S> in_precision(const Surface& surface, const Neighborhood<double>& nb) {
+  Neighborhood<S> out = neighborhood(surface, S(nb.uv(0)), S(nb.uv(1)));
+  out.position = nb.position.cast<S>();
+  return out;
+}
+
+template <class S>
+RayDifferentials<S> in_precision(const RayDifferentials<double>& r) {
+  RayDifferentials<S> out;
+  out.origin = r.origin.cast<S>();
+  out.direction = r.direction.cast<S>();
+  out.dorigin_dij = r.dorigin_dij.cast<S>();
+  out.ddirection_dij = r.ddirection_dij.cast<S>();
+  out.status = r.status;
+  return out;
+}
+
+/// specular_footprint() in S for a path traced in double.
+template <class S>
+TextureJacobian<S> footprint_in(const RayDifferentials<double>& r, const Path& p) {
+  std::vector<SpecularEvent<S>> events;
+  for (const SpecularEvent<double>& e : p.events) {
+    SpecularEvent<S> f;
+    f.hit = in_precision<S>(Sphere<S>{1}, e.hit);
+    f.kind = e.kind == Kind::reflection ? SpecularEvent<S>::Kind::reflection
+                                        : SpecularEvent<S>::Kind::refraction;
+    f.eta_i = S(e.eta_i);
+    f.eta_t = S(e.eta_t);
+    events.push_back(f);
+  }
+  return specular_footprint<S>(in_precision<S>(r), std::span(events),
+                               in_precision<S>(Sphere<S>{S(kEnv)}, p.target));
+}
+
 /// Traces the actual ray through the scene with the event kinds of `kinds`; nullopt if the
 /// path changes (a miss, or total internal reflection where refraction was expected).
 std::optional<Path> trace(Vec3<double> o, Vec3<double> d, const std::vector<Kind>& kinds) {
@@ -83,7 +120,9 @@ std::optional<Path> trace(Vec3<double> o, Vec3<double> d, const std::vector<Kind
   return p;
 }
 
+template <class S>
 void expect_footprints_match(const std::vector<Kind>& kinds, unsigned seed) {
+  const double tol = test::tolerance<S>(1e-6, 2e-3);
   auto g = test::rng(seed);
   int done = 0;
   for (int tries = 0; done < 1000 && tries < 20000; ++tries) {
@@ -116,25 +155,30 @@ void expect_footprints_match(const std::vector<Kind>& kinds, unsigned seed) {
     fd << test::derivative([&](double t) { return uv(t, 0); }, 1e-3),
         test::derivative([&](double t) { return uv(0, t); }, 1e-3);
     if (!ok) continue;
-    const TextureJacobian<double> j =
-        specular_footprint<double>(r, std::span(central->events), central->target);
+    const TextureJacobian<S> j = footprint_in<S>(r, *central);
     ASSERT_TRUE(j.valid()) << to_string(j.status);
-    ASSERT_LE((j.duv_dij - fd).norm() / fd.norm(), 1e-6) << j.duv_dij << "\nvs\n" << fd;
+    ASSERT_LE((j.duv_dij.template cast<double>() - fd).norm() / fd.norm(), tol)
+        << j.duv_dij << "\nvs\n"
+        << fd;
     ++done;
   }
   EXPECT_EQ(done, 1000);
 }
 
-TEST(SpecularFootprint, MirrorSphereOneBounce) {
-  expect_footprints_match({Kind::reflection}, 401);
+template <class S>
+class SpecularFootprintTest : public ::testing::Test {};
+TYPED_TEST_SUITE(SpecularFootprintTest, test::Scalars);
+
+TYPED_TEST(SpecularFootprintTest, MirrorSphereOneBounce) {
+  expect_footprints_match<TypeParam>({Kind::reflection}, 401);
 }
 
-TEST(SpecularFootprint, GlassSphereInAndOut) {
-  expect_footprints_match({Kind::refraction, Kind::refraction}, 402);
+TYPED_TEST(SpecularFootprintTest, GlassSphereInAndOut) {
+  expect_footprints_match<TypeParam>({Kind::refraction, Kind::refraction}, 402);
 }
 
-TEST(SpecularFootprint, GlassSphereWithAnInternalReflection) {
-  expect_footprints_match({Kind::refraction, Kind::reflection, Kind::refraction}, 403);
+TYPED_TEST(SpecularFootprintTest, GlassSphereWithAnInternalReflection) {
+  expect_footprints_match<TypeParam>({Kind::refraction, Kind::reflection, Kind::refraction}, 403);
 }
 
 TEST(SpecularFootprint, FailuresSayWhere) {

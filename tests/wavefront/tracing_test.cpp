@@ -125,7 +125,7 @@ void expect_bundles_match(const Surface& surface, double v_lo, double v_hi, unsi
     SCOPED_TRACE(name(mode));
     auto g = test::rng(seed);
     int done = 0;
-    double worst_x = 0, worst_d = 0, worst_q = 0;
+    double worst_x = 0, worst_d = 0, worst_q = 0, worst_float = 0;
     for (int tries = 0; done < 1000 && tries < 5000; ++tries) {
       const double u = test::uniform(g, 0, 1), v = test::uniform(g, v_lo, v_hi);
       const double side = mode == Mode::refract_out ? -1 : 1;
@@ -182,10 +182,32 @@ void expect_bundles_match(const Surface& surface, double v_lo, double v_hi, unsi
           -(out.dorigin_dij * e.transpose()).inverse() * (out.ddirection_dij * e.transpose());
       ASSERT_LE((w.q - q_rd).norm() / std::max(q_rd.norm(), 1.0), 1e-9);
       ASSERT_LT((w.e1.cross(w.e2) - w.direction).norm(), 1e-12);  // right-handed frame
+      // The same event in float (the float instantiation of the whole chain: neighbourhood,
+      // interface, Igehy's update) against the double arbiter.
+      RayDifferentials<float> at_f;
+      at_f.origin = at.origin.cast<float>();
+      at_f.direction = at.direction.cast<float>();
+      at_f.dorigin_dij = at.dorigin_dij.cast<float>();
+      at_f.ddirection_dij = at.ddirection_dij.cast<float>();
+      at_f.status = at.status;
+      const Neighborhood<float> nb_f = neighborhood_from_derivatives(
+          surface.derivatives(u, v).template cast<float>(), Vec2<float>(float(u), float(v)));
+      const Interface<float> s_f = facing_interface(nb_f, at_f.direction);
+      const RayDifferentials<float> out_f = mode == Mode::reflect ? reflect(at_f, s_f)
+                                            : mode == Mode::refract_in
+                                                ? refract(at_f, s_f, 1.0f, 1.5f)
+                                                : refract(at_f, s_f, 1.5f, 1.0f);
+      ASSERT_TRUE(out_f.valid()) << to_string(out_f.status);
+      worst_float = std::max(
+          {worst_float, (out_f.dorigin_dij.cast<double>() - x_fd).norm() / x_fd.norm(),
+           (out_f.ddirection_dij.cast<double>() - d_fd).norm() / std::max(d_fd.norm(), 1e-3)});
       ++done;
     }
     EXPECT_EQ(done, 1000);
+    EXPECT_LE(worst_float, 1e-4) << "float events";  // measured ≤ 3e-6
     ::testing::Test::RecordProperty(std::string("worst_q_") + name(mode), std::to_string(worst_q));
+    ::testing::Test::RecordProperty(std::string("worst_float_") + name(mode),
+                                    std::to_string(worst_float));
     (void)worst_x, (void)worst_d;
   }
 }

@@ -14,25 +14,36 @@
 int main(int argc, char** argv) {
   CLI::App app{"dgtex: the differential geometry of texture mapping and shading"};
   app.require_subcommand(0, 1);
+  int code = 0;
+  // Each subcommand runs from its callback; with none, the app's own runs the default job.
   dgtex::cli::NeighborhoodOptions neighborhood;
-  CLI::App* neighborhood_cmd = dgtex::cli::add_neighborhood_command(app, neighborhood);
+  dgtex::cli::add_neighborhood_command(app, neighborhood)->callback([&] {
+    code = dgtex::cli::run_neighborhood(neighborhood);
+  });
   dgtex::cli::FootprintOptions footprint;
-  CLI::App* footprint_cmd = dgtex::cli::add_footprint_command(app, footprint);
+  dgtex::cli::add_footprint_command(app, footprint)->callback([&] {
+    code = dgtex::cli::run_footprint(footprint);
+  });
   dgtex::cli::TangentsOptions tangents;
-  CLI::App* tangents_cmd = dgtex::cli::add_tangents_command(app, tangents);
+  dgtex::cli::add_tangents_command(app, tangents)->callback([&] {
+    code = dgtex::cli::run_tangents(tangents);
+  });
   dgtex::cli::CurvatureOptions curvature;
-  CLI::App* curvature_cmd = dgtex::cli::add_curvature_command(app, curvature);
+  dgtex::cli::add_curvature_command(app, curvature)->callback([&] {
+    code = dgtex::cli::run_curvature(curvature);
+  });
   dgtex::cli::RenderOptions render;
-  dgtex::cli::add_render_command(app, render);
+  dgtex::cli::add_render_command(app, render)->callback([&] {
+    code = dgtex::cli::run_render(render);
+  });
+  app.callback([&] {
+    if (app.get_subcommands().empty()) code = dgtex::cli::run_render(render);  // the default job
+  });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    const int usage = app.exit(e);
+    return usage == 0 ? 0 : 2;
   }
-  if (*footprint_cmd) return dgtex::cli::run_footprint(footprint);
-  if (*tangents_cmd) return dgtex::cli::run_tangents(tangents);
-  if (*curvature_cmd) return dgtex::cli::run_curvature(curvature);
-  if (*neighborhood_cmd) return dgtex::cli::run_neighborhood(neighborhood);
-  return dgtex::cli::run_render(render);  // `dgtex render`, and the default job
+  return code;
 }

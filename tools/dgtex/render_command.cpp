@@ -9,17 +9,6 @@
 
 namespace dgtex::cli {
 
-namespace {
-
-const std::map<std::string, Filter> filters = {{"nearest", Filter::nearest},
-                                               {"bilinear", Filter::bilinear},
-                                               {"trilinear", Filter::trilinear},
-                                               {"aniso", Filter::anisotropic},
-                                               {"sat", Filter::sat},
-                                               {"ewa", Filter::ewa}};
-
-}  // namespace
-
 CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
   CLI::App* cmd = app.add_subcommand(
       "render", "Render a scene (default: the built-in scene) with footprint-filtered textures");
@@ -28,9 +17,9 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
                   "Output image: .png, .jpg, .tif or .exr (AOVs need .exr)")
       ->capture_default_str();
   cmd->add_option("--filter", o.filter, "Texture filter for every material")
-      ->check(CLI::IsMember({"nearest", "bilinear", "trilinear", "aniso", "sat", "ewa"}));
+      ->check(CLI::IsMember(all_names(kFilterNames)));
   cmd->add_option("--norm", o.norm, "Norm that sizes the trilinear LOD (formulas.md §13)")
-      ->check(CLI::IsMember({"L1", "Linf", "heckbert", "sigma1", "area"}));
+      ->check(CLI::IsMember(all_names(kNormNames)));
   cmd->add_option("--max-aniso", o.max_aniso, "Largest anisotropy honoured (aniso, ewa)")
       ->check(CLI::Range(1.0f, 1024.0f));
   cmd->add_option("--lod-bias", o.lod_bias, "Added to every LOD (log2)")
@@ -53,7 +42,7 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
   cmd->add_option("--aov", o.aovs,
                   "AOVs as EXR channels: uv,jacobian,sigma,lod,normal,depth,curvature")
       ->delimiter(',')
-      ->check(CLI::IsMember({"uv", "jacobian", "sigma", "lod", "normal", "depth", "curvature"}));
+      ->check(CLI::IsMember(all_names(render::kAovNames)));
   cmd->add_flag("-q,--quiet", o.quiet, "No progress bar");
   cmd->add_flag("--print-scene", o.print_scene, "Print the built-in scene's JSON and exit");
   return cmd;
@@ -80,8 +69,8 @@ int run_render(const RenderOptions& o) {
   if (o.spp) scene.render.spp = *o.spp;
   // Command-line filter settings apply to every material, including those with their own.
   const auto apply = [&](FilterOptions& f) {
-    if (o.filter) f.filter = filters.at(*o.filter);
-    if (o.norm) f.norm = *parse_norm(*o.norm);
+    if (o.filter) f.filter = *parse_name(kFilterNames, *o.filter);  // checked by CLI11
+    if (o.norm) f.norm = *parse_name(kNormNames, *o.norm);
     if (o.fast_ewa && f.filter == Filter::ewa) {  // (its anisotropy bound: EWA's only)
       const FilterOptions fast = FilterOptions::fast_ewa();
       f.ewa_cutoff = fast.ewa_cutoff;

@@ -14,8 +14,29 @@
 
 #include "dgtex/footprint/texture_jacobian.hpp"
 #include "dgtex/math/norms.hpp"
+#include "dgtex/math/symmetric_eigen2.hpp"
 
 namespace dgtex {
+
+namespace detail {
+/// §1.10 in plain scalars — the one ellipse kernel, inlined into the batched footprint's lanes
+/// and called by Footprint::ellipse(): for J = [[u_i, v_i], [u_j, v_j]], the eigen-decomposition
+/// of JᵀJ gives the axes; σ₁ = √λ₁ (no cancellation: λ₁ = mean + r of a positive semi-definite
+/// matrix) and σ₂ = |det J|/σ₁ (as accurate absolutely, ε σ₁, as a difference of roots, and
+/// one square root fewer); σ₂ = 0 when σ₁ = 0. (v0, v1) is the unit major axis.
+template <class S>
+struct EllipseScalars {
+  S major, minor, v0, v1;
+};
+template <class S>
+[[gnu::always_inline]] inline EllipseScalars<S> ellipse_scalars(S ui, S vi, S uj, S vj) {
+  const Eigen2Scalars<S> eig =
+      symmetric_eigen2_scalars(ui * ui + uj * uj, ui * vi + uj * vj, vi * vi + vj * vj);
+  const S s1 = std::sqrt(eig.lambda1);
+  const S s2 = s1 > S(0) ? std::abs(ui * vj - vi * uj) / s1 : S(0);
+  return {s1, s2, eig.v0, eig.v1};
+}
+}  // namespace detail
 
 template <class S>
 struct Ellipse {

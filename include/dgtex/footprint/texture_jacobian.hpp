@@ -7,7 +7,9 @@
 //          approximation, only as a named, documented-inaccurate option);
 //   §7.3   from texture–screen correspondences by the 1/w trick (Heckbert & Moreton);
 //   §8     by sliding the ray differentials onto the tangent plane: the route that still works
-//          after reflections and refractions (wavefront tracing).
+//          after reflections and refractions (wavefront tracing). The stages that start from a
+//          camera or a ray, jacobian_at_hit() among them, are in ray_jacobian.hpp; this header
+//          is the value type and the camera-free routes, light enough for the texture module.
 // A Jacobian that cannot be had says why (Status); "no derivatives" is never a zero matrix.
 #pragma once
 
@@ -15,7 +17,6 @@
 #include <optional>
 #include <vector>
 
-#include "dgtex/camera/camera.hpp"
 #include "dgtex/math/conventions.hpp"
 #include "dgtex/math/status.hpp"
 
@@ -91,17 +92,6 @@ template <class S>
 std::vector<TextureJacobian<S>> jacobians_from_correspondences(
     const std::vector<Correspondence<S>>& points);
 
-/// §8: the screen tangents at a world point at constant depth k, t_i and t_j (rows of the
-/// 2×3), and t_k, from B = A⁻¹: [t_i; t_j] = l (B_{01,012} − [b03; b13]·x), t_k = l (b_2 −
-/// b23 x), with l = [x 1]·A_{:,3}.
-template <class S>
-struct ScreenTangents {
-  Mat23<S> tij = Mat23<S>::Zero();
-  Vec3<S> tk = Vec3<S>::Zero();
-};
-template <class S>
-ScreenTangents<S> screen_tangents(const Camera<S>& camera, const Vec3<S>& x);
-
 /// §8 / Igehy: slide position differentials X (2×3) along the ray direction d onto the plane
 /// ⊥ n: X_h = X − (X nᵀ)/(d·n) d. `ok` false (edge_on) when d·n ≈ 0 (grazing).
 template <class S>
@@ -113,12 +103,6 @@ Mat23<S> slide_onto_surface(const Mat23<S>& dx_dij, const Vec3<S>& ray_direction
 template <class S>
 TextureJacobian<S> jacobian_from_surface_differentials(const Mat23<S>& dx_dij_on_surface,
                                                        const Mat23<S>& tangents);
-
-/// §8 from the camera: slides the screen tangents t_i, t_j along t_k onto the surface
-/// (normal n) at x, then J = [t_i′; t_j′] Tᵀ G⁻¹. Equals §7.1.
-template <class S>
-TextureJacobian<S> jacobian_by_slide(const Camera<S>& camera, const Vec3<S>& x,
-                                     const Vec3<S>& normal, const Mat23<S>& tangents);
 
 /// §8, solid textures: ∂(u,v,w)/∂(i,j) = X_h · (∂(x,y,z)/∂(u,v,w))⁻¹.
 template <class S>

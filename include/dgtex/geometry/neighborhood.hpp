@@ -133,4 +133,25 @@ Vec2<S> parameter_direction(const Neighborhood<S>& nb, const Vec3<S>& direction3
 template <class S>
 Mat23<S> normal_derivatives(const Neighborhood<S>& nb);
 
+/// G⁻¹ = adj(G)/|x_u × x_v|² of a valid neighbourhood (zero for an invalid one): the one
+/// inverse of the metric that every formula below and the wavefront's W use.
+template <class S>
+Mat2<S> inverse_metric(const Neighborhood<S>& nb);
+
+/// W = ∂n/∂x on the tangent plane, dn = dx·W for tangent dx (3×3, symmetric there):
+/// W = −Tᵀ G⁻¹ D G⁻¹ T (Weingarten; what a specular interface needs, §12). Zero if invalid.
+template <class S>
+Mat3<S> normal_gradient(const Neighborhood<S>& nb);
+
+/// The neighbourhood of a surface known by its tangents T = [x_u; x_v] and a unit normal field
+/// with derivatives ∂n/∂(u,v) (rows ∂n/∂u, ∂n/∂v) rather than by second derivatives: a mesh
+/// triangle with interpolated vertex normals (§2, §3), where D = −sym(T ∂n/∂(u,v)ᵀ)
+/// (D_ij = −x_i·n_j). The normal is x_u × x_v normalised, turned to the side of `side` (the
+/// field's normal); K, H, κ and the principal directions as for any neighbourhood. Hessian
+/// rows are zero (unknown). Invalid as neighborhood_from_derivatives() is.
+template <class S>
+Neighborhood<S> neighborhood_from_normal_field(const Vec3<S>& position, Vec2<S> uv,
+                                               const Mat23<S>& tangents, const Mat23<S>& dn_duv,
+                                               const Vec3<S>& side);
+
 }  // namespace dgtex

@@ -10,6 +10,7 @@
 // (v = 1) — give degenerate tangents and an invalid Neighborhood, never NaN.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -23,6 +24,13 @@ namespace dgtex {
 namespace detail {
 template <class S>
 inline constexpr S two_pi = S(2) * std::numbers::pi_v<S>;
+
+/// The turn fraction of the angle of (x, y) about the z axis, in [0, 1): u of φ = 2πu.
+template <class S>
+S turn_of(S y, S x) {
+  const S u = std::atan2(y, x) / two_pi<S>;
+  return u < S(0) ? u + S(1) : u;
+}
 }  // namespace detail
 
 template <class S>
@@ -52,6 +60,14 @@ struct Plane {
                    T(origin(1)) + u * edge_u(1) + v * edge_v(1),
                    T(origin(2)) + u * edge_u(2) + v * edge_v(2));
   }
+  /// The (u, v) of a point on the plane: position()'s inverse (the point's projection onto
+  /// the plane, for a point off it).
+  Vec2<S> uv_of(const Vec3<S>& x) const {
+    const Vec3<S> r = x - origin;
+    const S g00 = edge_u.squaredNorm(), g01 = edge_u.dot(edge_v), g11 = edge_v.squaredNorm();
+    const S a = r.dot(edge_u), b = r.dot(edge_v), det = g00 * g11 - g01 * g01;
+    return Vec2<S>((g11 * a - g01 * b) / det, (g00 * b - g01 * a) / det);
+  }
   SurfaceDerivatives<S> derivatives(S u, S v) const {
     SurfaceDerivatives<S> d;
     d.position = origin + u * edge_u + v * edge_v;
@@ -74,6 +90,12 @@ struct Sphere {
     const T theta = std::numbers::pi_v<S> * (v - S(0.5));
     const T ct = cos(theta);
     return Vec3<T>(radius * ct * cos(phi), radius * ct * sin(phi), radius * sin(theta));
+  }
+  /// The (u, v) of a point on the sphere, u ∈ [0, 1): position()'s inverse.
+  Vec2<S> uv_of(const Vec3<S>& x) const {
+    const S sin_theta = std::clamp(x(2) / radius, S(-1), S(1));
+    return Vec2<S>(detail::turn_of(x(1), x(0)),
+                   std::asin(sin_theta) / std::numbers::pi_v<S> + S(0.5));
   }
   SurfaceDerivatives<S> derivatives(S u, S v) const {
     const S a = detail::two_pi<S>, b = std::numbers::pi_v<S>;
@@ -126,6 +148,10 @@ struct Cylinder {
     const T phi = detail::two_pi<S> * u;
     return Vec3<T>(radius * cos(phi), radius * sin(phi), height * v);
   }
+  /// The (u, v) of a point on the cylinder, u ∈ [0, 1): position()'s inverse.
+  Vec2<S> uv_of(const Vec3<S>& x) const {
+    return Vec2<S>(detail::turn_of(x(1), x(0)), x(2) / height);
+  }
   SurfaceDerivatives<S> derivatives(S u, S v) const {
     const S a = detail::two_pi<S>, phi = a * u;
     const S cp = std::cos(phi), sp = std::sin(phi);
@@ -168,6 +194,11 @@ struct Cone {
     const T phi = detail::two_pi<S> * u;
     const T rho = radius * (S(1) - v);
     return Vec3<T>(rho * cos(phi), rho * sin(phi), height * v);
+  }
+  /// The (u, v) of a point on the cone, u ∈ [0, 1), v clamped to [0, 1]: position()'s
+  /// inverse (at the apex u is 0).
+  Vec2<S> uv_of(const Vec3<S>& x) const {
+    return Vec2<S>(detail::turn_of(x(1), x(0)), std::clamp(x(2) / height, S(0), S(1)));
   }
   SurfaceDerivatives<S> derivatives(S u, S v) const {
     const S a = detail::two_pi<S>, phi = a * u;
@@ -215,6 +246,11 @@ struct Torus {
     const T phi = detail::two_pi<S> * u, psi = detail::two_pi<S> * v;
     const T rho = major_radius + minor_radius * cos(psi);
     return Vec3<T>(rho * cos(phi), rho * sin(phi), minor_radius * sin(psi));
+  }
+  /// The (u, v) of a point on the torus, both in [0, 1): position()'s inverse.
+  Vec2<S> uv_of(const Vec3<S>& x) const {
+    const S rho = std::hypot(x(0), x(1));
+    return Vec2<S>(detail::turn_of(x(1), x(0)), detail::turn_of(x(2), rho - major_radius));
   }
   SurfaceDerivatives<S> derivatives(S u, S v) const {
     const S a = detail::two_pi<S>, phi = a * u, psi = a * v;

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -21,6 +22,7 @@
 #include <type_traits>
 
 #include "dgtex/math/conventions.hpp"
+#include "dgtex/math/enum_names.hpp"
 
 namespace dgtex {
 
@@ -174,9 +176,21 @@ std::optional<S> seed_printed_l2_incorrect(const Mat2<S>& j) {
 /// The norms that can size an isotropic footprint (§1.12, §13).
 enum class Norm { l1, linf, heckbert, sigma1, sqrt_area };
 
-/// Parses "L1", "Linf", "heckbert", "sigma1", "area" (case-sensitive, the CLI's spelling).
-std::optional<Norm> parse_norm(std::string_view name);
-std::string_view to_string(Norm n);
+/// The norms' names, as the CLI, scene files and bindings spell them.
+inline constexpr std::array<NamedValue<Norm>, 5> kNormNames{{{"L1", Norm::l1},
+                                                             {"Linf", Norm::linf},
+                                                             {"heckbert", Norm::heckbert},
+                                                             {"sigma1", Norm::sigma1},
+                                                             {"area", Norm::sqrt_area}}};
+
+/// Parses "L1", "Linf", "heckbert", "sigma1", "area" (case-sensitive): kNormNames.
+inline std::optional<Norm> parse_norm(std::string_view name) {
+  return parse_name(kNormNames, name);
+}
+inline std::string_view to_string(Norm n) {
+  const std::string_view s = name_of(kNormNames, n);
+  return s.empty() ? "unknown" : s;
+}
 
 /// The chosen norm of a 2×2 or 2×3 Jacobian.
 template <class S, int C>

@@ -6,6 +6,9 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
+
+#include <array>
 #include <string>
 #include <vector>
 
@@ -61,6 +64,20 @@ std::string save_gltf(const Mesh& mesh, const std::vector<Vec4<double>>& tangent
 /// skipped. Errors name the file and the header line of the element, and for the data the
 /// line (ASCII) or byte offset (binary).
 MeshLoad load_ply(const std::string& path);
+
+/// A per-vertex column for save_ply(): a property name and one value per vertex.
+struct PlyColumn {
+  std::string name;
+  std::vector<double> values;
+};
+
+/// Writes `mesh` as ASCII PLY, atomically: x y z, then each column as a float property, then
+/// (if given, one per vertex) uchar red green blue, then the triangles. `comment` goes in the
+/// header. An error naming the file (or the column whose size does not match), or empty.
+std::string save_ply(const std::string& path, const Mesh& mesh,
+                     const std::vector<PlyColumn>& columns,
+                     const std::vector<std::array<std::uint8_t, 3>>& colours = {},
+                     const std::string& comment = "");
 
 /// Reads OBJ, glTF or PLY by the file extension.
 MeshLoad load_mesh(const std::string& path);

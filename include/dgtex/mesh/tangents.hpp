@@ -26,6 +26,10 @@ struct FaceTangents {
 /// The §2 solve for one triangle.
 FaceTangents face_tangents(const Vec3<double> p[3], const Vec2<double> uv[3]);
 
+/// The same solve for any 3-vector f linear over the triangle (positions: face_tangents();
+/// vertex normals: the interpolated normal's derivative): rows ∂f/∂u, ∂f/∂v.
+FaceTangents face_derivatives(const Vec2<double> uv[3], const Vec3<double> f[3]);
+
 struct VertexTangent {
   Vec3<double> dpdu = Vec3<double>::Zero();  ///< x_u′, ⊥ n, length kept
   Vec3<double> dpdv = Vec3<double>::Zero();  ///< x_v′, ⊥ n, length kept

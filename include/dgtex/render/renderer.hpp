@@ -22,21 +22,11 @@
 #include <string>
 #include <vector>
 
+#include "dgtex/render/aov.hpp"
 #include "dgtex/render/world.hpp"
 #include "dgtex/texture/image.hpp"
 
 namespace dgtex::render {
-
-/// Arbitrary output variables, written as named EXR channels. Each is taken at the pixel
-/// centre; uv, jacobian, sigma and lod at the first diffuse surface along the specular path
-/// (through mirrors and the refracted branch of glass) — the values its texture filter used,
-/// in that texture's coordinates; normal, depth and curvature at the first hit.
-enum class Aov { uv, jacobian, sigma, lod, normal, depth, curvature };
-
-/// Parses "uv", "jacobian", "sigma", "lod", "normal", "depth", "curvature".
-std::optional<Aov> parse_aov(std::string_view name);
-/// The EXR channel names of one AOV (e.g. jacobian: jacobian.dudi, .dvdi, .dudj, .dvdj).
-std::vector<std::string> aov_channels(Aov aov);
 
 struct RenderSettings {
   int threads = 0;        ///< 0: all cores

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "dgtex/math/conventions.hpp"
+#include "dgtex/texture/filter_options.hpp"
 #include "dgtex/texture/image.hpp"
-#include "dgtex/texture/texture.hpp"
 
 namespace dgtex::render {
 

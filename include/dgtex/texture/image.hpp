@@ -4,9 +4,12 @@
 // happen in linear light) and encoded back on save for 8/16-bit formats.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "dgtex/math/enum_names.hpp"
 
 namespace dgtex {
 
@@ -29,6 +32,9 @@ struct Image {
 Image make_image(int width, int height, int channels);
 
 enum class Transfer { automatic, srgb, linear };
+
+inline constexpr std::array<NamedValue<Transfer>, 3> kTransferNames{
+    {{"auto", Transfer::automatic}, {"srgb", Transfer::srgb}, {"linear", Transfer::linear}}};
 
 /// The result of loading: the image, or an error naming the file and the problem.
 struct ImageLoad {

@@ -20,61 +20,11 @@
 #include <span>
 #include <vector>
 
-#include "dgtex/footprint/texture_jacobian.hpp"
-#include "dgtex/math/norms.hpp"
+#include "dgtex/footprint/footprint.hpp"
+#include "dgtex/texture/filter_options.hpp"
 #include "dgtex/texture/image.hpp"
 
 namespace dgtex {
-
-enum class Wrap { repeat, clamp, mirror, black };
-
-enum class Filter {
-  nearest,      ///< level 0, nearest texel; ignores the footprint
-  bilinear,     ///< level 0, bilinear; ignores the footprint
-  trilinear,    ///< MIP, LOD = log2 of the circle diameter under FilterOptions::norm
-  anisotropic,  ///< trilinear probes along the ellipse's major axis (as GPUs do)
-  sat,          ///< summed-area table over the §1.11 rectangle (box filter)
-  ewa,          ///< elliptical weighted average, Gaussian over J's ellipse (Heckbert 1989)
-};
-
-struct FilterOptions {
-  Filter filter = Filter::ewa;
-  /// trilinear: which circle sizes the LOD (formulas.md §13: sigma1 never aliases; heckbert is
-  /// the GL/D3D choice and may under-filter by up to √2; area matches the ellipse's area).
-  Norm norm = Norm::sigma1;
-  /// anisotropic and ewa: the largest major/minor ratio honoured; beyond it the minor axis is
-  /// widened (blur rather than alias, and the cost stays bounded). 16, as common GPUs.
-  float max_anisotropy = 16;
-  /// Added to every LOD (log2 units): > 0 blurs, < 0 sharpens (and aliases).
-  float lod_bias = 0;
-  /// ewa: standard deviation of the Gaussian pixel filter, in pixels. 1/√12 ≈ 0.2887 is the
-  /// box pixel's own standard deviation (measured: 1.7–8 dB better against the box-pixel ground
-  /// truth than σ = 0.5, which makes ±1σ span the pixel and over-blurs).
-  float ewa_sigma = 0.2887f;
-  /// ewa: where the Gaussian is truncated, in standard deviations, clamped to [1, 3]. 3 keeps
-  /// 98.9% of its weight; 2 reads 4/9 of the texels (measured: ~1.6× faster, −2.5 to −3 dB on
-  /// the quality table in bench/RESULTS.md, still above OpenImageIO's anisotropic lookup).
-  float ewa_cutoff = 3;
-  /// ewa: the level is the one where the Gaussian's minor standard deviation spans at least
-  /// this many texels (clamped to [0.25, 4]). 0.5 reads ~¼ of the texels per level: measured
-  /// 1.5–1.6× faster, −0.01 to −0.2 dB on the synthetic scenes of the quality table and
-  /// −0.9 dB on the photograph (bench/RESULTS.md) — a speed knob; the default keeps quality.
-  float ewa_minor_texels = 1;
-
-  /// EWA's speed settings: `ewa_cutoff` 2, `ewa_minor_texels` ½ and `max_anisotropy` 8. About
-  /// twice as fast as the defaults on the plane scene — 5.3–6.4× OpenImageIO's anisotropic
-  /// lookup's speed — at 36.09 dB on the checker plane against the defaults' 38.51 (+4.0 dB
-  /// above OIIO's anisotropic lookup; −3.0 to −3.6 dB from the defaults on the quality table's
-  /// other scenes, still above OIIO there): bench/RESULTS.md, 2026-12-17. The defaults keep
-  /// the quality.
-  static FilterOptions fast_ewa() {
-    FilterOptions o;
-    o.ewa_cutoff = 2;
-    o.ewa_minor_texels = 0.5f;
-    o.max_anisotropy = 8;
-    return o;
-  }
-};
 
 /// A filtered value: up to 4 channels (unused ones 0), the level of detail used, and why the
 /// lookup fell back, if it did (no_derivatives: J unusable, bilinear at level 0 was used;
@@ -117,6 +67,11 @@ class Texture {
   /// The one lookup: (u, v) and J = ∂(u,v)/∂(i,j) (§7, §8) filtered as `options` says.
   TextureSample sample(Vec2<float> uv, const TextureJacobian<float>& j,
                        const FilterOptions& options = {}) const;
+  /// The same lookup over a Footprint (the data path's stage after J; make_footprint()).
+  TextureSample sample(Vec2<float> uv, const Footprint<float>& footprint,
+                       const FilterOptions& options = {}) const {
+    return sample(uv, footprint.jacobian(), options);
+  }
 
   /// Many lookups with one set of options: out[k] is sample(lookups[k].uv, lookups[k].j,
   /// options), same status and level of detail (std::length_error if out is shorter than

@@ -24,6 +24,12 @@ struct Interface {
 template <class S>
 Interface<S> facing_interface(const Neighborhood<S>& nb, const Vec3<S>& direction);
 
+/// The same from a normal and its W given directly (a mesh's interpolated normal with the
+/// triangle's W; the one orientation rule for both).
+template <class S>
+Interface<S> facing_interface(const Vec3<S>& position, const Vec3<S>& normal, const Mat3<S>& dndx,
+                              const Vec3<S>& direction);
+
 /// Reflected direction n_r = d − 2(d·n)n (§12).
 template <class S>
 Vec3<S> reflect_direction(const Vec3<S>& d, const Vec3<S>& n) {

@@ -6,7 +6,7 @@
 
 #include <span>
 
-#include "dgtex/footprint/texture_jacobian.hpp"
+#include "dgtex/footprint/ray_jacobian.hpp"
 #include "dgtex/wavefront/ray_differential_tracing.hpp"
 
 namespace dgtex {

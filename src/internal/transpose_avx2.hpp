@@ -6,7 +6,7 @@
 // per row and one store per point. Only for AVX2 kernels (dispatch.hpp).
 #pragma once
 
-#include "dispatch.hpp"
+#include "internal/dispatch.hpp"
 
 #if DGTEX_HAS_AVX2_KERNELS
 #include <immintrin.h>

@@ -1,0 +1,42 @@
+// The renderer's hit record: the library's Neighborhood at the hit (seed §1) plus what shading
+// needs beyond it. Exact shapes give their own neighbourhood (from the parametric surfaces'
+// derivatives); a mesh triangle gives the flat triangle's, with the curvature of the
+// interpolated vertex normals (mesh/triangle_hit.hpp).
+#pragma once
+
+#include "dgtex/geometry/neighborhood.hpp"
+#include "dgtex/wavefront/interface.hpp"
+
+namespace dgtex::render {
+
+struct SurfaceHit {
+  double t = 0;       ///< ray parameter (the ray's direction is unit: a distance)
+  int object = -1;    ///< index into Scene::objects
+  int material = -1;  ///< index into World::materials()
+  /// The surface at the hit, world space. Invalid (position and uv only) at a sphere's pole,
+  /// a cone's apex, a triangle with degenerate tangents.
+  Neighborhood<double> surface;
+  /// Whether surface.uv and its tangents are the texture's (u, v); false for a mesh without
+  /// UVs, whose neighbourhood is over the triangle's barycentric coordinates.
+  bool surface_uv = true;
+  Vec3<double> object_position = Vec3<double>::Zero();   ///< for the §11 maps and solid textures
+  Vec3<double> geometric_normal = Vec3<double>::Zero();  ///< unit; outward on closed shapes
+  /// Unit, on the geometric normal's side: surface.normal for exact shapes (the closed form
+  /// where the surface is invalid), the interpolated vertex normal on meshes.
+  Vec3<double> shading_normal = Vec3<double>::Zero();
+  /// A tangent frame for normal maps (meshes: the §2 per-vertex tangents, interpolated)
+  Mat23<double> shading_tangents = Mat23<double>::Zero();
+
+  /// The §12 interface (shading normal, W of the surface) facing a ray along `direction`;
+  /// invalid where the surface is.
+  Interface<double> interface(const Vec3<double>& direction) const {
+    if (!surface.valid()) {
+      Interface<double> s;
+      s.status = surface.status;
+      return s;
+    }
+    return facing_interface(surface.position, shading_normal, normal_gradient(surface), direction);
+  }
+};
+
+}  // namespace dgtex::render

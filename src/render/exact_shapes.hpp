@@ -1,0 +1,28 @@
+// Private to the renderer: the analytic objects intersected in closed form in object space —
+// plane, sphere, cylinder, cone, torus — and their surface derivatives at a hit, through the
+// parametric surfaces' own uv_of() and derivatives() (geometry/parametric_surfaces.hpp).
+#pragma once
+
+#include <limits>
+
+#include "dgtex/geometry/surface_derivatives.hpp"
+#include "dgtex/render/scene.hpp"
+
+namespace dgtex::render::detail {
+
+/// The closest t in (t_min, t_max) where o + t·d (object space) meets the analytic object;
+/// infinity where it does not (patches and meshes: always infinity, they go through Embree).
+double intersect_exact(const ObjectDesc& obj, const Vec3<double>& o, const Vec3<double>& d,
+                       double t_min, double t_max);
+
+/// The derivatives at the object-space point x of an analytic object, in object space and the
+/// surface's own (u, v), and the closed-form unit normal (which stands in where the
+/// derivatives are degenerate: poles, the apex).
+struct ExactPoint {
+  SurfaceDerivatives<double> derivatives;
+  Vec2<double> uv = Vec2<double>::Zero();
+  Vec3<double> normal = Vec3<double>::UnitZ();
+};
+ExactPoint exact_point(const ObjectDesc& obj, const Vec3<double>& x);
+
+}  // namespace dgtex::render::detail

@@ -1,0 +1,65 @@
+#include "normal_perturbation.hpp"
+
+#include <algorithm>
+
+namespace dgtex::render::detail {
+
+namespace {
+
+double luminance(const Color& c) {
+  return 0.2126 * c(0) + 0.7152 * c(1) + 0.0722 * c(2);
+}
+
+}  // namespace
+
+TextureSample lookup(const Texture& t, const Vec2<double>& uv, const TextureJacobian<double>& j,
+                     const FilterOptions& options) {
+  return t.sample(uv.cast<float>(), make_footprint(j.cast<float>()), options);
+}
+
+Color rgb(const TextureSample& s, int channels) {
+  if (channels <= 2) return Color::Constant(s.value(0));
+  return Color(s.value(0), s.value(1), s.value(2));
+}
+
+Vec3<double> perturbed_normal(const World& world, const SurfaceHit& hit, const TexCoords& tc,
+                              const MaterialDesc& m, const FilterOptions& options,
+                              const Vec3<double>& n) {
+  if (!tc.has_tangents) return n;
+  const Vec3<double> xu = tc.tangents.row(0), xv = tc.tangents.row(1);
+  const double area = xu.cross(xv).norm();
+  if (m.bump >= 0 && area > 0) {
+    // Blinn: p′ = p + h n ⇒ n′ ∝ n + (h_u (n × x_v) + h_v (x_u × n)) / |x_u × x_v|, with the
+    // derivatives of the *filtered* height over the footprint (so bumps do not alias).
+    const Texture& t = world.texture(m.bump);
+    double step[2] = {0.5 / t.level(0).width, 0.5 / t.level(0).height};
+    if (tc.j.valid())
+      for (int k = 0; k < 2; ++k)
+        step[k] = std::max(step[k], tc.j.duv_dij.col(k).norm());
+    double dh[2];
+    for (int k = 0; k < 2; ++k) {
+      Vec2<double> e = Vec2<double>::Zero();
+      e(k) = step[k];
+      const double hp = luminance(rgb(lookup(t, tc.uv + e, tc.j, options), t.channels()));
+      const double hm = luminance(rgb(lookup(t, tc.uv - e, tc.j, options), t.channels()));
+      dh[k] = m.bump_scale * (hp - hm) / (2 * step[k]);
+    }
+    const Vec3<double> np = n + (dh[0] * n.cross(xv) + dh[1] * xu.cross(n)) / area;
+    return np.norm() > 0 ? Vec3<double>(np.normalized()) : n;
+  }
+  if (m.normal_map >= 0) {
+    const Texture& t = world.texture(m.normal_map);
+    const Color c = rgb(lookup(t, tc.uv, tc.j, options), t.channels()) * 2 - Color::Ones();
+    const Mat23<double>& frame = m.mapping == Mapping::uv ? hit.shading_tangents : tc.tangents;
+    Vec3<double> tu = frame.row(0) - frame.row(0).dot(n) * n;
+    if (!(tu.norm() > 0)) return n;
+    tu.normalize();
+    const double sign = xu.cross(xv).dot(n) < 0 ? -1 : 1;  // mirrored UVs
+    const Vec3<double> tv = sign * n.cross(tu);
+    const Vec3<double> np = c(0) * tu + c(1) * tv + c(2) * n;
+    return np.norm() > 0 ? Vec3<double>(np.normalized()) : n;
+  }
+  return n;
+}
+
+}  // namespace dgtex::render::detail

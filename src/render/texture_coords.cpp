@@ -1,0 +1,66 @@
+#include "texture_coords.hpp"
+
+#include <cmath>
+
+#include "dgtex/footprint/ray_jacobian.hpp"
+#include "dgtex/mapping/functional_maps.hpp"
+
+namespace dgtex::render::detail {
+
+namespace {
+
+MapSample<double> map_sample(Mapping mapping, const Vec3<double>& x) {
+  switch (mapping) {
+    case Mapping::planar:
+      return planar_map(x);
+    case Mapping::cylindrical:
+      return cylindrical_map(x);
+    case Mapping::spherical:
+      return spherical_map(x);
+    default:
+      return cube_map(x);
+  }
+}
+
+}  // namespace
+
+TexCoords texture_coords(const SurfaceHit& hit, const RayDifferentials<double>& at,
+                         const MaterialDesc& m, const Mat3<double>& object_from_world,
+                         const Wrap* wrap) {
+  TexCoords tc;
+  const Vec3<double>& x = hit.surface.position;
+  if (m.mapping == Mapping::uv) {
+    if (hit.surface_uv) tc.uv = hit.surface.uv;
+    tc.has_tangents = hit.surface.valid() && hit.surface_uv;
+    if (tc.has_tangents) {
+      tc.tangents = hit.surface.tangents;
+      tc.j = jacobian_at_hit(at, x, hit.surface.normal, hit.surface.tangents);  // §8
+    } else {
+      tc.j.status = hit.surface.valid() ? Status::no_derivatives : hit.surface.status;
+    }
+  } else {
+    const MapSample<double> ms = map_sample(m.mapping, hit.object_position);
+    tc.uv = ms.uv;
+    if (ms.valid()) {
+      // World → object → (u,v): ∂(u,v)/∂x_world = L⁻¹ ∂(u,v)/∂x_object (row convention).
+      const Mat32<double> duv_dx = object_from_world * ms.duv_dxyz;
+      tc.j = jacobian_at_hit_by_map(at, x, hit.geometric_normal, duv_dx);  // §8, §11
+      const MapTangents<double> mt = tangents_from_map(duv_dx, hit.shading_normal);
+      tc.has_tangents = mt.valid();
+      tc.tangents = mt.tangents;
+    } else {
+      tc.j.status = ms.status;
+    }
+  }
+  // (u,v)·scale + offset; J and the tangents follow.
+  tc.uv = tc.uv.cwiseProduct(m.uv_scale) + m.uv_offset;
+  tc.j.duv_dij = tc.j.duv_dij * m.uv_scale.asDiagonal();
+  for (int r = 0; r < 2; ++r)
+    tc.tangents.row(r) /= m.uv_scale(r);
+  if (wrap)
+    for (int k = 0; k < 2; ++k)
+      tc.uv(k) = reduce_to_period(tc.uv(k), *wrap, [](double u) { return std::floor(u); });
+  return tc;
+}
+
+}  // namespace dgtex::render::detail

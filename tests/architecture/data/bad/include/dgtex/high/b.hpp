@@ -1,0 +1,2 @@
+#pragma once
+#include "dgtex/low/a.hpp"

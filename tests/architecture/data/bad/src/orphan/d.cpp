@@ -1,0 +1,1 @@
+#include "dgtex/low/a.hpp"
