@@ -20,7 +20,11 @@ add_library(dgtex
   texture/image.cpp
   texture/procedural.cpp
   texture/solid_texture.cpp
+  texture/ewa.cpp
+  texture/pyramid.cpp
+  texture/summed_area_table.cpp
   texture/texture.cpp
+  texture/trilinear_batch.cpp
   wavefront/interface.cpp
   wavefront/ray_differential_tracing.cpp
   wavefront/specular_footprint.cpp

@@ -72,9 +72,11 @@ dgtex_test(wavefront_test
 dgtex_test(texture_test
   texture/texture_test.cpp
   texture/texture_batch_test.cpp
-  texture/solid_texture_test.cpp)
+  texture/solid_texture_test.cpp
+  texture/filter_options_test.cpp)
 dgtex_test(mesh_test
-  mesh/mesh_test.cpp)
+  mesh/mesh_test.cpp
+  mesh/triangle_hit_test.cpp)
 dgtex_test(ply_test
   mesh/ply_test.cpp)
 dgtex_test(render_test

@@ -8,8 +8,8 @@ namespace dgtex {
 namespace {
 
 /// The header's block_derivatives_here(), four doubles at a time: for a block of eight, two
-/// halves of four and a copy are 10–20 % faster than eight at once (measured with AVX2; the
-/// contraction's 36 rows of partial sums per block spill at eight). Floats go whole.
+/// halves of four and a copy beat eight at once (the contraction's 36 rows of partial sums
+/// per block spill at eight). Floats go whole.
 template <class S>
 [[gnu::always_inline]] inline void contract_block(const BezierPatch<S>& patch,
                                                   const S (&u)[block_size<S>],

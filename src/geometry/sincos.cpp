@@ -5,10 +5,9 @@
 // and cos) only under -ffast-math, which dgtex does not use. So dgtex calls libmvec's x86-64
 // vector-ABI entry points directly:
 //   - double: four in an AVX2 register where the CPU has it and the SIMD level allows
-//     (dgtex/math/simd_level.hpp; 3.2× the speed of the SSE entry points per value,
-//     measured), else two in SSE registers; std::sin/cos for the rest;
-//   - float: eight in an AVX2 register under the same condition (2.5× Eigen's SSE sin + cos,
-//     measured: 1.15 against 2.9 ns a value); otherwise the caller takes Eigen's.
+//     (dgtex/math/simd_level.hpp), else two in SSE registers; std::sin/cos for the rest;
+//   - float: eight in an AVX2 register under the same condition (faster per value than
+//     Eigen's four-float SSE sin + cos); otherwise the caller takes Eigen's.
 //
 // The AVX2 and SSE variants (and Eigen's) differ in the last bit for many arguments, so the
 // built-in surfaces that take sines and cosines (sphere, cylinder, cone, torus) are not bit

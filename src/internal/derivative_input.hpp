@@ -2,7 +2,7 @@
 // a DerivativeBlock (by component) or from one SurfaceDerivatives read in place. The one-point
 // calls use the second: copying a SurfaceDerivatives the surface has just stored float by
 // float into a one-point block goes by 8-byte moves, and the failed store forwarding cost the
-// one-point neighbourhood a third of its time and the one-pixel footprint 40 %.
+// one-point calls much of their time.
 #pragma once
 
 #include "dgtex/geometry/surface_derivatives.hpp"

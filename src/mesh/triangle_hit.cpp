@@ -40,9 +40,8 @@ TriangleHit triangle_hit(const TriangleFrame& f, const std::array<Vec3<double>, 
       Mat3<double>::Identity() - h.shading_normal.transpose() * h.shading_normal;
   const Mat23<double> dn =
       len > 0 ? Mat23<double>(f.dnormal * project / len) : Mat23<double>::Zero();
-  const Vec2<double> params = f.uv_parameters && uv
-                                  ? Vec2<double>(b0 * (*uv)[0] + b1 * (*uv)[1] + b2 * (*uv)[2])
-                                  : Vec2<double>(b1, b2);
+  if (uv) h.uv = b0 * (*uv)[0] + b1 * (*uv)[1] + b2 * (*uv)[2];
+  const Vec2<double> params = f.uv_parameters ? h.uv : Vec2<double>(b1, b2);
   h.surface = neighborhood_from_normal_field(x, params, f.tangents, dn, h.shading_normal);
   return h;
 }

@@ -30,7 +30,7 @@ TexCoords texture_coords(const SurfaceHit& hit, const RayDifferentials<double>& 
   TexCoords tc;
   const Vec3<double>& x = hit.surface.position;
   if (m.mapping == Mapping::uv) {
-    if (hit.surface_uv) tc.uv = hit.surface.uv;
+    tc.uv = hit.uv;
     tc.has_tangents = hit.surface.valid() && hit.surface_uv;
     if (tc.has_tangents) {
       tc.tangents = hit.surface.tangents;

@@ -81,6 +81,7 @@ struct World::Impl {
     } else {
       p = detail::exact_point(obj, hit.object_position);
     }
+    hit.uv = p.uv;
     hit.surface =
         neighborhood_from_derivatives(to_world(p.derivatives, obj.linear, obj.translation), p.uv);
     if (hit.surface.valid()) {
@@ -100,6 +101,7 @@ struct World::Impl {
     hit.object = m.object;
     hit.material = m.face_material[std::size_t(face)];
     hit.surface = th.surface;
+    hit.uv = th.uv;
     hit.surface_uv = m.frames[std::size_t(face)].uv_parameters;
     hit.geometric_normal = m.frames[std::size_t(face)].normal;
     hit.shading_normal = th.shading_normal;

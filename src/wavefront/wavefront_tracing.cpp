@@ -88,8 +88,7 @@ Wavefront<S> transfer(const Wavefront<S>& w, S distance) {
 
 // reflect() and refract() are flattened: left to GCC's inlining budget, the common frame, the
 // 2×2 products or the finiteness check went out of line at the slightest change, returning
-// small Eigen matrices through memory (failed store forwarding): 43–51 → 53–97 ns a float
-// event, measured, after the two lines of common_frame()'s frame fix.
+// small Eigen matrices through memory (failed store forwarding).
 template <class S>
 [[gnu::flatten]] Wavefront<S> reflect(const Wavefront<S>& w, const Interface<S>& s) {
   if (!w.valid()) return failed<Wavefront<S>>(w.status);

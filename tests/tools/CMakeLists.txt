@@ -113,3 +113,18 @@ foreach(scene ${example_scenes})
     COMMAND dgtex_cli render ${scene} --width 64 --height 40 -q -o scene-${name}.png)
   set_tests_properties(cli_render_scene_${name} PROPERTIES PASS_REGULAR_EXPRESSION "wrote /.*/scene-${name}\\.png")
 endforeach()
+# The commands' JSON outputs against golden files (tests/tools/data; compare_json.py --update
+# regenerates one, for a deliberate change). Paths that depend on the build tree are ignored.
+function(dgtex_golden_json name golden)
+  add_test(NAME ${name}
+    COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/compare_json.py
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/${golden} --ignore input,output,png
+            -- $<TARGET_FILE:dgtex_cli> ${ARGN})
+endfunction()
+dgtex_golden_json(cli_neighborhood_torus_golden neighborhood-torus.json neighborhood)
+dgtex_golden_json(cli_neighborhood_implicit_float_golden neighborhood-implicit-ellipsoid-float.json
+  neighborhood --surface implicit-ellipsoid --precision float)
+dgtex_golden_json(cli_tangents_spider_golden tangents-spider.json
+  tangents /usr/share/assimp/models/OBJ/spider.obj -o ${CMAKE_CURRENT_BINARY_DIR}/golden-spider.gltf)
+dgtex_golden_json(cli_curvature_spider_golden curvature-spider.json
+  curvature /usr/share/assimp/models/OBJ/spider.obj -o ${CMAKE_CURRENT_BINARY_DIR}/golden-spider.ply)

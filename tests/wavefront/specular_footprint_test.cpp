@@ -54,17 +54,6 @@ Neighborhood<S> in_precision(const Surface& surface, const Neighborhood<double>&
   return out;
 }
 
-template <class S>
-RayDifferentials<S> in_precision(const RayDifferentials<double>& r) {
-  RayDifferentials<S> out;
-  out.origin = r.origin.cast<S>();
-  out.direction = r.direction.cast<S>();
-  out.dorigin_dij = r.dorigin_dij.cast<S>();
-  out.ddirection_dij = r.ddirection_dij.cast<S>();
-  out.status = r.status;
-  return out;
-}
-
 /// specular_footprint() in S for a path traced in double.
 template <class S>
 TextureJacobian<S> footprint_in(const RayDifferentials<double>& r, const Path& p) {
@@ -78,7 +67,7 @@ TextureJacobian<S> footprint_in(const RayDifferentials<double>& r, const Path& p
     f.eta_t = S(e.eta_t);
     events.push_back(f);
   }
-  return specular_footprint<S>(in_precision<S>(r), std::span(events),
+  return specular_footprint<S>(r.template cast<S>(), std::span(events),
                                in_precision<S>(Sphere<S>{S(kEnv)}, p.target));
 }
 

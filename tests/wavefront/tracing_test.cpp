@@ -184,12 +184,7 @@ void expect_bundles_match(const Surface& surface, double v_lo, double v_hi, unsi
       ASSERT_LT((w.e1.cross(w.e2) - w.direction).norm(), 1e-12);  // right-handed frame
       // The same event in float (the float instantiation of the whole chain: neighbourhood,
       // interface, Igehy's update) against the double arbiter.
-      RayDifferentials<float> at_f;
-      at_f.origin = at.origin.cast<float>();
-      at_f.direction = at.direction.cast<float>();
-      at_f.dorigin_dij = at.dorigin_dij.cast<float>();
-      at_f.ddirection_dij = at.ddirection_dij.cast<float>();
-      at_f.status = at.status;
+      const RayDifferentials<float> at_f = at.cast<float>();
       const Neighborhood<float> nb_f = neighborhood_from_derivatives(
           surface.derivatives(u, v).template cast<float>(), Vec2<float>(float(u), float(v)));
       const Interface<float> s_f = facing_interface(nb_f, at_f.direction);

@@ -23,6 +23,12 @@ struct RayDifferentials {
   Mat23<S> ddirection_dij = Mat23<S>::Zero();  ///< Dd = ∂direction/∂(i,j)
   Status status = Status::ok;
   bool valid() const { return status == Status::ok; }
+  /// The same ray in another precision, status kept.
+  template <class T>
+  RayDifferentials<T> cast() const {
+    return {origin.template cast<T>(), direction.template cast<T>(), dorigin_dij.template cast<T>(),
+            ddirection_dij.template cast<T>(), status};
+  }
 };
 
 /// The camera's ray and its differentials at screen point (i, j) (§6, all §5.1 cases).

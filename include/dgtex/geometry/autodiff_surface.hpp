@@ -15,7 +15,7 @@
 // temporaries and must not outlive the statement. Write constants as T(0.3) (not 0.3) so the
 // same callable also works in float, where AutoDiff does not mix double and float. A float
 // surface's derivatives are evaluated in double and rounded (Eigen vectorises AutoDiff over
-// doubles, not floats: 1.5× faster, and more accurate).
+// doubles, not floats: faster, and more accurate).
 //
 // make_simd_surface(p) is the same surface, evaluated for the batched calls (neighborhoods(),
 // pixel_footprints()) simd_autodiff_width<S> points at a time: the callable is invoked with
@@ -121,8 +121,8 @@ UserSurface<F> make_surface(F p) {
 }
 
 /// The lanes make_simd_surface() evaluates at once: 8 floats or 4 doubles, two SSE2 registers
-/// or one AVX2 register a value (16 floats measured 1.3–1.5× slower: the nested AutoDiff's
-/// temporaries no longer fit the registers).
+/// or one AVX2 register a value (at 16 floats the nested AutoDiff's temporaries no longer fit
+/// the registers).
 template <class S>
 inline constexpr int simd_autodiff_width = sizeof(S) == 4 ? 8 : 4;
 
@@ -206,8 +206,7 @@ concept NestedOverLanes =
 
 /// sin or cos of a nested AutoDiff over lanes with one sincos of the lanes. Eigen's rule
 /// (f(x) = f(a) + f'(a) dx, applied at both levels) evaluates four: sin and cos of the inner
-/// value at each level, each a libmvec call in double (three quarters of a double batch's time,
-/// measured).
+/// value at each level, each a libmvec call in double (most of a double batch's time).
 template <bool Sine, class D>
 auto nested_sin_or_cos(const Eigen::AutoDiffScalar<D>& x) {
   using Inner = typename Eigen::AutoDiffScalar<D>::Real;  // AutoDiff1 over lanes
@@ -260,8 +259,8 @@ SimdAutoDiff2<S, W> simd_autodiff_variable(const S (&x)[N], int first, int index
 
 /// The derivatives of points [first, first + W) of a generic callable, on lanes. Flattened:
 /// the nested AutoDiff is layers of small functions over 32-byte values, and left as calls they
-/// cost 4–6× the arithmetic; not inlined into the loop over a block's groups, where two
-/// groups' temporaries interleaved would not fit the registers (both measured).
+/// cost several times the arithmetic; not inlined into the loop over a block's groups, where
+/// two groups' temporaries interleaved would not fit the registers.
 template <int W, class S, int N, class F>
 [[gnu::flatten, gnu::noinline]] void simd_autodiff_lanes(const F& p, const S (&u)[N],
                                                          const S (&v)[N], int first,

@@ -40,7 +40,7 @@ namespace detail {
 /// BezierPatch's derivatives for a whole block (block_size<S> points), compiled into the
 /// library (src/geometry/bezier_block.cpp) with an AVX2 instance picked at run time: inlined
 /// into the caller, its 216 multiply-adds per point ran at the baseline's two doubles (four
-/// floats) an instruction, 60 % of a batched double neighbourhood's time. The same arithmetic
+/// floats) an instruction and dominated a batched neighbourhood's time. The same arithmetic
 /// as BezierPatch::block_derivatives_here(), so the same bits under either level.
 template <class S>
 void bezier_block_derivatives(const BezierPatch<S>& patch, const S (&u)[block_size<S>],

@@ -34,10 +34,10 @@ struct SurfaceDerivatives {
 
 /// The number of points a batched kernel processes together: 16 floats and 8 doubles (two AVX2
 /// registers, four SSE2 ones), so that independent instruction chains hide each other's
-/// latency (one point's chain of square roots and divisions is latency-bound). Measured
-/// (bench/RESULTS.md): 16 floats against 8, 10–40 % faster batches; 8 doubles against 4, the
-/// sphere and torus batches 20–30 % faster with AVX2 and ~8 % at the baseline (the Bézier
-/// patch's contraction, slower at eight, runs in halves of four: src/geometry/bezier_block.cpp).
+/// latency (one point's chain of square roots and divisions is latency-bound); the smaller
+/// blocks were slower in every batch benchmark (bench/RESULTS.md). The Bézier patch's
+/// contraction, which spills at eight doubles, runs in halves of four
+/// (src/geometry/bezier_block.cpp).
 template <class S>
 inline constexpr int block_size = sizeof(S) == 4 ? 16 : 8;
 

@@ -44,6 +44,14 @@
 // │        j   │ ● │ centre (½,½)        x, y ∈ [−1, 1] map to i ∈ [0, W], j ∈ [0, H];       │
 // │        ▼   └───┘                     depth k ∈ [0, 1] runs near → far; the eye is at     │
 // │      (0,H)                           w = 0 (k = ±∞, §4).                                 │
+// │                                                                                          │
+// │ 9. TEXTURE SPACE.  (u, v) ∈ [0,1]² covers an image; u runs right along its columns and   │
+// │    v runs UP: v = 0 is the bottom row, v = 1 the top (as in OBJ and OpenGL; glTF's and   │
+// │    OpenImageIO's t runs down, t = 1 − v).  Texel (x, y) of a W×H image (row y = 0 at     │
+// │    the top) has its centre at ((x + ½)/W, 1 − (y + ½)/H).                                │
+// │                                                                                          │
+// │ 10. DERIVATIVE NAMES read d<out>_d<in>: duv_dij = ∂(u,v)/∂(i,j) (= J), dpdu = ∂p/∂u,     │
+// │    dorigin_dij, dndx, duvw_dij — the Jacobian of rule 2, its shape n(in)×m(out).         │
 // └──────────────────────────────────────────────────────────────────────────────────────────┘
 //
 // Scalars: core functions are templates on the scalar S (float for speed, double for accuracy;

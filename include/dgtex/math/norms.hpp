@@ -82,7 +82,7 @@ struct SingularValues {
 
 namespace detail {
 /// √(a² + b²) without overflow or underflow: for float through double, whose range holds the
-/// square of any float (several times faster than hypotf, which a texture lookup calls twice).
+/// square of any float (cheaper than hypotf's scaling, and a texture lookup calls it twice).
 template <class S>
 S hypot(S a, S b) {
   if constexpr (std::is_same_v<S, float>)

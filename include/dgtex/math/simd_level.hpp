@@ -2,7 +2,7 @@
 // generic x86-64 baseline (SSE2) so that it runs on every x86-64 CPU; the lane loops of its
 // batched neighbourhood and pixel-footprint kernels — neighborhoods(), pixel_footprints() —
 // are compiled a second time for AVX2 and picked at run time when the CPU has AVX2 (the
-// batched Texture::sample() runs its baseline instance only: an AVX2 one measured slower). Both
+// batched Texture::sample() runs its baseline instance only: see texture.cpp). Both
 // compute the same IEEE operations in the same order (the AVX2 instance does not use FMA, so no
 // multiply-adds are fused that the baseline rounds twice), so their results are bit-identical; only
 // the SIMD width differs. One exception, before the kernels: in double, the built-in surfaces'

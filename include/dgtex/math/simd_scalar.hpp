@@ -31,7 +31,7 @@ bool sincos_floats_avx2(const float* x, float* s, float* c, int n);
 /// variant where sincos_floats_avx2() can, else Eigen's vectorised sin/cos (within 2 ulp of
 /// std::sin/cos, tested); Eigen 3.4 does not vectorise them for double, which goes through
 /// sincos_doubles(). Flattened: GCC otherwise leaves Eigen's small packet primitives (pmadd,
-/// pselect, …) as calls inside psincos, which made it 3× slower.
+/// pselect, …) as calls inside psincos, and the calls cost more than the arithmetic.
 template <class S, int N>
 [[gnu::flatten]] void sincos_block(const S (&x)[N], S (&s)[N], S (&c)[N]) {
   if constexpr (std::is_same_v<S, double>) {

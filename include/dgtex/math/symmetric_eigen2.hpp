@@ -22,8 +22,8 @@ struct SymmetricEigen2 {
 
 namespace detail {
 /// The closed form in plain scalars, for kernels that loop over points: inlined into such a
-/// loop, this vectorises; returning Eigen's Vec2 from inside the loop made the batched
-/// neighbourhood kernel 1.7× slower. (v0, v1) is the unit λ1 eigenvector.
+/// loop, this vectorises; returning Eigen's Vec2 from inside the loop stopped the batched
+/// neighbourhood kernel from vectorising. (v0, v1) is the unit λ1 eigenvector.
 template <class S>
 struct Eigen2Scalars {
   S lambda1, lambda2, v0, v1;

@@ -30,6 +30,7 @@ TriangleFrame triangle_frame(const std::array<Vec3<double>, 3>& p,
 struct TriangleHit {
   Neighborhood<double> surface;  ///< at the point; its normal on the shading normal's side
   Vec3<double> shading_normal = Vec3<double>::Zero();  ///< unit interpolated normal
+  Vec2<double> uv = Vec2<double>::Zero();              ///< interpolated UVs (zero without UVs)
 };
 
 /// The hit at barycentric coordinates (b1, b2) (vertex weights 1 − b1 − b2, b1, b2).

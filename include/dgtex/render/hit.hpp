@@ -16,8 +16,12 @@ struct SurfaceHit {
   /// The surface at the hit, world space. Invalid (position and uv only) at a sphere's pole,
   /// a cone's apex, a triangle with degenerate tangents.
   Neighborhood<double> surface;
-  /// Whether surface.uv and its tangents are the texture's (u, v); false for a mesh without
-  /// UVs, whose neighbourhood is over the triangle's barycentric coordinates.
+  /// The texture coordinates at the hit: surface.uv for exact shapes, the interpolated UVs on
+  /// meshes (zero for a mesh without UVs).
+  Vec2<double> uv = Vec2<double>::Zero();
+  /// Whether the surface's parameters are those (u, v), so that its tangents are ∂x/∂(u,v);
+  /// false on a triangle without usable UVs, whose neighbourhood is over its barycentric
+  /// coordinates (it still shades and reflects; its texture lookups have no derivatives).
   bool surface_uv = true;
   Vec3<double> object_position = Vec3<double>::Zero();   ///< for the §11 maps and solid textures
   Vec3<double> geometric_normal = Vec3<double>::Zero();  ///< unit; outward on closed shapes

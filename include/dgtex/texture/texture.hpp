@@ -1,9 +1,8 @@
 // A filtered texture: an Image's MIP pyramid and summed-area table, and one lookup API for
 // every filter, driven by the footprint J = ∂(u,v)/∂(i,j) of the footprint module.
 //
-// Texture coordinates: (u, v) ∈ [0,1]² covers the image; u → x (columns, left to right) and v
-// upwards: v = 0 is the bottom row, v = 1 the top (so the spherical map's north, v → 1, is the
-// top of an equirectangular image). Texel (x, y) has its centre at ((x + ½)/W, 1 − (y + ½)/H).
+// Texture coordinates follow conventions.hpp rule 9 (v up: the spherical map's north, v → 1,
+// is the top of an equirectangular image).
 //
 // MIP pyramid: level l has size max(1, ⌈W/2^l⌉) × max(1, ⌈H/2^l⌉); each level is made from the
 // one below with a separable tent filter two output texels wide, mapped continuously so that

@@ -1,0 +1,79 @@
+// The MIP pyramid (texture.hpp): levels made by a separable tent filter.
+#include "dgtex/texture/texture.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "texel_kernels.hpp"
+
+namespace dgtex {
+
+using namespace texture_detail;
+
+namespace {
+
+/// One separable pass: resamples `src` along x (axis 0) or y (axis 1) to `m` texels with a tent
+/// two output texels wide, centred continuously on each output texel.
+Image downsample_axis(const Image& src, int axis, int m, Wrap wrap) {
+  const int n = axis == 0 ? src.width : src.height;
+  Image out = make_image(axis == 0 ? m : src.width, axis == 0 ? src.height : m, src.channels);
+  const double s = double(n) / m;  // input texels per output texel
+  std::vector<std::pair<int, double>> taps;
+  for (int k = 0; k < m; ++k) {
+    const double c = (k + 0.5) * s;  // output centre in input coordinates
+    taps.clear();
+    double total = 0;
+    for (int i = int(std::floor(c - s)); i <= int(std::ceil(c + s)); ++i) {
+      const double w = std::max(0.0, 1 - std::abs(i + 0.5 - c) / s);
+      if (w > 0) taps.push_back({i, w}), total += w;
+    }
+    const int other = axis == 0 ? src.height : src.width;
+    for (int o = 0; o < other; ++o)
+      for (int ch = 0; ch < src.channels; ++ch) {
+        double acc = 0;
+        for (const auto& [i, w] : taps) {
+          const int j = wrap_index(i, n, wrap);
+          if (j < 0) continue;  // black border
+          acc += w * (axis == 0 ? src.at(j, o, ch) : src.at(o, j, ch));
+        }
+        (axis == 0 ? out.at(k, o, ch) : out.at(o, k, ch)) = float(acc / total);
+      }
+  }
+  return out;
+}
+
+}  // namespace
+
+Mat2<float> jacobian_in_texels(const Mat2<float>& j, int width, int height) {
+  Mat2<float> t = j;
+  t.col(0) *= float(width);
+  t.col(1) *= -float(height);  // v up, rows down
+  return t;
+}
+
+Texture::Texture(Image base, Wrap wrap) : wrap_(wrap) {
+  if (base.empty()) throw std::invalid_argument("Texture: empty image");
+  levels_.push_back(std::move(base));
+  while (levels_.back().width > 1 || levels_.back().height > 1) {
+    const Image& prev = levels_.back();
+    const int w = std::max(1, (prev.width + 1) / 2), h = std::max(1, (prev.height + 1) / 2);
+    Image x = prev.width == w ? prev : downsample_axis(prev, 0, w, wrap);
+    levels_.push_back(x.height == h ? x : downsample_axis(x, 1, h, wrap));
+  }
+  for (const Image& im : levels_)
+    level_width_.push_back(float(im.width)), level_height_.push_back(float(im.height));
+}
+
+Eigen::Array4f Texture::texel(int l, int x, int y) const {
+  const Image& im = levels_[std::size_t(l)];
+  Eigen::Array4f v = Eigen::Array4f::Zero();
+  const int xi = wrap_index(x, im.width, wrap_), yi = wrap_index(y, im.height, wrap_);
+  if (xi < 0 || yi < 0) return v;
+  for (int c = 0; c < im.channels; ++c)
+    v(c) = im.at(xi, yi, c);
+  return v;
+}
+
+}  // namespace dgtex
