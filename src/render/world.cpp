@@ -1,5 +1,7 @@
 #include "dgtex/render/world.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -191,26 +193,43 @@ WorldLoad World::load(const Scene& scene) {
   auto impl = std::make_unique<Impl>();
   impl->scene = scene;
   impl->materials = scene.materials;
-  for (const TextureDesc& t : scene.textures) {
+  // Textures are independent: decoded and their pyramids built in parallel, then taken in
+  // the scene's order (so errors and warnings come out as from a sequential load).
+  struct Loaded {
+    Texture texture;
+    std::string error, warning;
+  };
+  std::vector<Loaded> loaded(scene.textures.size());
+  tbb::parallel_for(std::size_t(0), scene.textures.size(), [&](std::size_t k) {
+    const TextureDesc& t = scene.textures[k];
+    Loaded& l = loaded[k];
     if (t.kind != TextureDesc::Kind::image) {
-      impl->textures.emplace_back(rasterize(t), t.wrap);
-      continue;
+      l.texture = Texture(rasterize(t), t.wrap);
+      return;
     }
     ImageLoad img = load_image(t.path, t.transfer);
-    if (!img.ok()) {
-      if (!t.fallback) {
-        out.error = scene.source + ": textures." + t.name + ": " + img.error;
-        return out;
-      }
-      TextureDesc stand_in = t;
-      stand_in.kind = *t.fallback;
-      impl->warnings.push_back("texture " + t.name + ": " + img.error +
-                               " (is assimp-testmodels installed?); using a procedural " +
-                               (stand_in.kind == TextureDesc::Kind::checker ? "checker" : "grid"));
-      impl->textures.emplace_back(rasterize(stand_in), t.wrap);
-      continue;
+    if (img.ok()) {
+      l.texture = Texture(std::move(img.image), t.wrap);
+      return;
     }
-    impl->textures.emplace_back(std::move(img.image), t.wrap);
+    if (!t.fallback) {
+      l.error = scene.source + ": textures." + t.name + ": " + img.error;
+      return;
+    }
+    TextureDesc stand_in = t;
+    stand_in.kind = *t.fallback;
+    l.warning = "texture " + t.name + ": " + img.error +
+                " (is assimp-testmodels installed?); using a procedural " +
+                (stand_in.kind == TextureDesc::Kind::checker ? "checker" : "grid");
+    l.texture = Texture(rasterize(stand_in), t.wrap);
+  });
+  for (Loaded& l : loaded) {
+    if (!l.error.empty()) {
+      out.error = l.error;
+      return out;
+    }
+    if (!l.warning.empty()) impl->warnings.push_back(l.warning);
+    impl->textures.push_back(std::move(l.texture));
   }
 
   std::vector<detail::MeshData> meshes;
@@ -264,15 +283,22 @@ WorldLoad World::load(const Scene& scene) {
     // File materials: one renderer material per textured MTL material.
     std::vector<int> file_material(mesh.materials.size(), obj.material);
     if (obj.file_materials) {
+      // Loaded and their pyramids built in parallel, as the scene's textures are.
+      std::vector<ImageLoad> images(mesh.materials.size());
+      std::vector<Texture> textures(mesh.materials.size());
+      tbb::parallel_for(std::size_t(0), mesh.materials.size(), [&](std::size_t f) {
+        if (mesh.materials[f].diffuse_texture.empty()) return;
+        images[f] = load_image(mesh.materials[f].diffuse_texture);
+        if (images[f].ok()) textures[f] = Texture(std::move(images[f].image), Wrap::repeat);
+      });
       for (std::size_t f = 0; f < mesh.materials.size(); ++f) {
         const auto& mm = mesh.materials[f];
         if (mm.diffuse_texture.empty()) continue;
-        ImageLoad img = load_image(mm.diffuse_texture);
-        if (!img.ok()) {
-          out.error = where(scene, k) + "material " + mm.name + ": " + img.error;
+        if (!images[f].ok()) {
+          out.error = where(scene, k) + "material " + mm.name + ": " + images[f].error;
           return out;
         }
-        impl->textures.emplace_back(std::move(img.image), Wrap::repeat);
+        impl->textures.push_back(std::move(textures[f]));
         MaterialDesc md = scene.materials[std::size_t(obj.material)];
         md.name = (obj.name.empty() ? "mesh" : obj.name) + "/" + mm.name;
         md.texture = int(impl->textures.size()) - 1;

@@ -3,6 +3,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
@@ -54,10 +55,25 @@ ImageLoad load_image(const std::string& path, Transfer transfer) {
     decode = space == "sRGB" || (integer && space != "Linear" && space != "linear");
   if (decode) {
     const int colour = channels == 2 || channels == 4 ? channels - 1 : channels;  // not alpha
+    // 8-bit data has 256 values: decode them once, from the very floats OpenImageIO made of
+    // them, and look the texels up (the same bits as decoding each texel, without a powf each).
+    std::array<float, 256> as_float{}, linear{};
+    const bool table = spec.format.basetype == OIIO::TypeDesc::UINT8;
+    if (table) {
+      std::array<unsigned char, 256> bytes;
+      for (int k = 0; k < 256; ++k)
+        bytes[std::size_t(k)] = static_cast<unsigned char>(k);
+      OIIO::convert_pixel_values(OIIO::TypeDesc::UINT8, bytes.data(), OIIO::TypeDesc::FLOAT,
+                                 as_float.data(), 256);
+      for (int k = 0; k < 256; ++k)
+        linear[std::size_t(k)] = srgb_to_linear(as_float[std::size_t(k)]);
+    }
     for (std::size_t p = 0; p < std::size_t(im.width) * im.height; ++p)
       for (int c = 0; c < colour; ++c) {
         float& t = im.texels[p * channels + c];
-        t = srgb_to_linear(t);
+        const long k = table ? std::lrint(t * 255) : -1;
+        t = k >= 0 && k < 256 && as_float[std::size_t(k)] == t ? linear[std::size_t(k)]
+                                                               : srgb_to_linear(t);
       }
   }
   for (float& t : im.texels)

@@ -15,32 +15,39 @@ using namespace texture_detail;
 namespace {
 
 /// One separable pass: resamples `src` along x (axis 0) or y (axis 1) to `m` texels with a tent
-/// two output texels wide, centred continuously on each output texel.
+/// two output texels wide, centred continuously on each output texel. The taps (wrapped source
+/// indices and weights) are worked out once per output texel, then applied row by row in
+/// memory order.
 Image downsample_axis(const Image& src, int axis, int m, Wrap wrap) {
   const int n = axis == 0 ? src.width : src.height;
   Image out = make_image(axis == 0 ? m : src.width, axis == 0 ? src.height : m, src.channels);
   const double s = double(n) / m;  // input texels per output texel
-  std::vector<std::pair<int, double>> taps;
+  struct Tap {
+    int index;  ///< wrapped source index along the axis (black border taps are left out)
+    double weight;
+  };
+  std::vector<std::vector<Tap>> taps(static_cast<std::size_t>(m));
+  std::vector<double> total(static_cast<std::size_t>(m), 0.0);
   for (int k = 0; k < m; ++k) {
     const double c = (k + 0.5) * s;  // output centre in input coordinates
-    taps.clear();
-    double total = 0;
     for (int i = int(std::floor(c - s)); i <= int(std::ceil(c + s)); ++i) {
       const double w = std::max(0.0, 1 - std::abs(i + 0.5 - c) / s);
-      if (w > 0) taps.push_back({i, w}), total += w;
+      if (!(w > 0)) continue;
+      total[std::size_t(k)] += w;  // black taps count in the total: the border is black
+      const int j = wrap_index(i, n, wrap);
+      if (j >= 0) taps[std::size_t(k)].push_back({j, w});
     }
-    const int other = axis == 0 ? src.height : src.width;
-    for (int o = 0; o < other; ++o)
-      for (int ch = 0; ch < src.channels; ++ch) {
-        double acc = 0;
-        for (const auto& [i, w] : taps) {
-          const int j = wrap_index(i, n, wrap);
-          if (j < 0) continue;  // black border
-          acc += w * (axis == 0 ? src.at(j, o, ch) : src.at(o, j, ch));
-        }
-        (axis == 0 ? out.at(k, o, ch) : out.at(o, k, ch)) = float(acc / total);
-      }
   }
+  const int channels = src.channels;
+  const int other = axis == 0 ? src.height : src.width;
+  for (int o = 0; o < other; ++o)
+    for (int k = 0; k < m; ++k)
+      for (int ch = 0; ch < channels; ++ch) {
+        double acc = 0;
+        for (const Tap& t : taps[std::size_t(k)])
+          acc += t.weight * (axis == 0 ? src.at(t.index, o, ch) : src.at(o, t.index, ch));
+        (axis == 0 ? out.at(k, o, ch) : out.at(o, k, ch)) = float(acc / total[std::size_t(k)]);
+      }
   return out;
 }
 
