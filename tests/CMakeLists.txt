@@ -27,6 +27,8 @@ dgtex_test(geometry_test
   geometry/bad_input_test.cpp)
 dgtex_test(mapping_test
   mapping/functional_maps_test.cpp)
+dgtex_test(io_test
+  io/atomic_file_test.cpp)
 
 # The include graph against docs/architecture.md's layers, and a check that the check fails on
 # a tree that breaks them.

@@ -29,7 +29,8 @@ Ellipse<S> Footprint<S>::ellipse() const {
   int e = 0;
   const S largest = duv_dij.cwiseAbs().maxCoeff();
   if (largest > S(0) && largest < std::numeric_limits<S>::infinity()) std::frexp(largest, &e);
-  const Mat2<S> j = duv_dij * std::ldexp(S(1), -e);
+  const Mat2<S> j =
+      duv_dij.unaryExpr([e](S x) { return std::ldexp(x, -e); });  // 2^−e can overflow S
   const detail::EllipseScalars<S> k = detail::ellipse_scalars(j(0, 0), j(0, 1), j(1, 0), j(1, 1));
   Ellipse<S> out;
   out.major_diameter = std::ldexp(k.major, e);

@@ -462,10 +462,7 @@ Neighborhood<S> neighborhood_from_normal_field(const Vec3<S>& position, Vec2<S> 
     detail::make_invalid(nb, nb.status, position, uv);
     return nb;
   }
-  if (sign < S(0)) {
-    nb = flip_orientation(nb);
-    nb.flipped = false;  // the rule here is "on the field's side", which it now is
-  }
+  if (sign < S(0)) nb = flip_orientation(nb);  // to the field's side: `flipped` says so
   return nb;
 }
 

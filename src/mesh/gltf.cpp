@@ -6,7 +6,7 @@
 #include "dgtex/mesh/mesh.hpp"
 #include "loaded_mesh.hpp"
 
-#include "internal/atomic_file.hpp"
+#include "dgtex/io/atomic_file.hpp"
 
 namespace dgtex {
 
@@ -240,13 +240,13 @@ std::string save_gltf(const Mesh& m, const std::vector<Vec4<double>>& tangents,
   model.defaultScene = 0;
   const bool binary = path.size() > 4 && path.substr(path.size() - 4) == ".glb";
   tinygltf::TinyGLTF writer;
-  const std::string tmp = detail::temporary_sibling(path);  // atomically: then a rename
+  const std::string tmp = temporary_sibling(path);  // atomically: then a rename
   if (!writer.WriteGltfSceneToFile(&model, tmp, true, true, true, binary)) {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
     return path + ": cannot write";
   }
-  return detail::commit_file(tmp, path);
+  return commit_file(tmp, path);
 }
 
 MeshLoad load_gltf(const std::string& path) {

@@ -15,8 +15,8 @@
 #include <optional>
 #include <sstream>
 
+#include "dgtex/io/atomic_file.hpp"
 #include "dgtex/mesh/mesh.hpp"
-#include "internal/atomic_file.hpp"
 #include "loaded_mesh.hpp"
 
 namespace dgtex {
@@ -365,7 +365,7 @@ std::string save_ply(const std::string& path, const Mesh& mesh,
   }
   for (const auto& t : mesh.triangles)
     out << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
-  return detail::write_text_atomically(path, out.str());
+  return write_text_atomically(path, out.str());
 }
 
 }  // namespace dgtex

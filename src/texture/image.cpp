@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "internal/atomic_file.hpp"
+#include "dgtex/io/atomic_file.hpp"
 
 namespace dgtex {
 
@@ -85,16 +85,17 @@ ImageLoad load_image(const std::string& path, Transfer transfer) {
   return out;
 }
 
-std::string save_image(const Image& im, const std::string& path) {
+std::string save_image(const Image& im, const std::string& path, Transfer transfer) {
   if (im.empty()) return path + ": empty image";
   if (im.texels.size() != std::size_t(im.width) * im.height * im.channels)
     return path + ": image size does not match its texels";
   auto out = OIIO::ImageOutput::create(path);
   if (!out) return path + ": cannot write (" + OIIO::geterror() + ")";
   // Float formats keep linear values; everything else gets 8-bit sRGB.
-  const bool encode = !(path.ends_with(".exr") || path.ends_with(".hdr"));
+  const bool integer = !(path.ends_with(".exr") || path.ends_with(".hdr"));
+  const bool encode = integer && transfer != Transfer::linear;
   OIIO::ImageSpec spec(im.width, im.height, im.channels,
-                       encode ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+                       integer ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
   if (!im.channel_names.empty()) {
     if (int(im.channel_names.size()) != im.channels) return path + ": channel names do not match";
     spec.channelnames = im.channel_names;
@@ -111,7 +112,7 @@ std::string save_image(const Image& im, const std::string& path) {
     spec.attribute("oiio:ColorSpace", "sRGB");
   }
   // Atomically: a temporary sibling with the same extension, then a rename over `path`.
-  const std::string tmp = detail::temporary_sibling(path);
+  const std::string tmp = temporary_sibling(path);
   if (!out->open(tmp, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, data.data()) ||
       !out->close()) {
     const std::string e = out->geterror();
@@ -119,7 +120,7 @@ std::string save_image(const Image& im, const std::string& path) {
     std::filesystem::remove(tmp, ec);
     return path + ": cannot write (" + e + ")";
   }
-  return detail::commit_file(tmp, path);
+  return commit_file(tmp, path);
 }
 
 }  // namespace dgtex

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
+#include <limits>
 #include <numbers>
 
 #include "support/finite_differences.hpp"
@@ -59,6 +60,46 @@ TEST(Footprint, EllipseMatchesBruteForceAndSVD) {
     EXPECT_NEAR(f.circle_diameter(Norm::sigma1), sv(0), 1e-12 * sv(0));
     EXPECT_NEAR(f.circle_diameter(Norm::sqrt_area), std::sqrt(sv(0) * sv(1)), 1e-12 * sv(0));
   }
+}
+
+template <class S>
+class FootprintScaleTest : public ::testing::Test {};
+TYPED_TEST_SUITE(FootprintScaleTest, test::Scalars);
+
+TYPED_TEST(FootprintScaleTest, EllipseKeepsHugeTinySingularAndZeroJacobians) {
+  // The ellipse of s·J0 is s times J0's (Eigen's SVD in double) for s across S's whole range —
+  // subnormal entries, entries whose squares overflow — and a rank-1 J has σ₂ = 0, J = 0 has
+  // nothing but zeros: never Inf or NaN.
+  using S = TypeParam;
+  const double tol = test::tolerance<S>(1e-13, 2e-6);
+  auto g = test::rng(233);
+  const double lo = std::log2(double(std::numeric_limits<S>::denorm_min())) + 30;
+  const double hi = std::log2(double(std::numeric_limits<S>::max())) - 4;
+  for (int k = 0; k < 1000; ++k) {
+    const TextureJacobian<double> j0 = random_jacobian(g);
+    const int e = int(test::uniform(g, lo, hi));
+    Footprint<S> f;
+    f.duv_dij = j0.duv_dij.unaryExpr([e](double x) { return S(std::ldexp(x, e)); });
+    f.status = Status::ok;
+    const Eigen::Vector2d sv =
+        Eigen::JacobiSVD<Eigen::Matrix2d>(f.duv_dij.template cast<double>()).singularValues();
+    const Ellipse<S> el = f.ellipse();
+    ASSERT_TRUE(std::isfinite(el.major_diameter) && std::isfinite(el.minor_diameter)) << e;
+    ASSERT_NEAR(double(el.major_diameter) / sv(0), 1, tol) << "scale 2^" << e;
+    ASSERT_NEAR(double(el.minor_diameter) / sv(0), sv(1) / sv(0), tol) << "scale 2^" << e;
+    ASSERT_NEAR(double(el.major_axis.norm()), 1, tol);
+  }
+  Footprint<S> rank1;
+  rank1.duv_dij << S(3), S(4), S(6), S(8);
+  rank1.status = Status::ok;
+  EXPECT_NEAR(double(rank1.ellipse().major_diameter), std::sqrt(125.0), 1e-5);
+  EXPECT_EQ(rank1.ellipse().minor_diameter, S(0));
+  Footprint<S> zero;
+  zero.status = Status::ok;
+  const Ellipse<S> z = zero.ellipse();
+  EXPECT_EQ(z.major_diameter, S(0));
+  EXPECT_EQ(z.minor_diameter, S(0));
+  EXPECT_TRUE(z.major_axis.allFinite() && z.minor_axis.allFinite());
 }
 
 TEST(Footprint, NoDerivativesIsAnExplicitState) {

@@ -209,6 +209,7 @@ TYPED_TEST(NeighborhoodTest, NormalFieldNeighborhoodOfASphereIsTheSphere) {
     const Neighborhood<S> in =
         neighborhood_from_normal_field(d.position, Vec2<S>(u, v), t, Mat23<S>(-dn), Vec3<S>(-out));
     ASSERT_TRUE(in.valid());
+    EXPECT_TRUE(in.flipped);
     EXPECT_LE((in.normal + ref.normal).norm(), S(tol));
     EXPECT_NEAR(double(in.mean_curvature), 1 / R, tol);
     EXPECT_NEAR(double(in.gaussian_curvature), 1 / (R * R), tol);

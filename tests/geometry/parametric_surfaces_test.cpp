@@ -93,6 +93,8 @@ TEST(ParametricSurfaces, UvOfWrapsAngleIntoTheUnitInterval) {
   const double u = s.uv_of(Vec3<double>(1, -1e-9, 0))(0);
   EXPECT_GT(u, 0.999999);
   EXPECT_LT(u, 1);
+  EXPECT_EQ(s.uv_of(Vec3<double>(1, -1e-300, 0))(0), 0);  // u + 1 rounds to 1: the seam
+  EXPECT_EQ(Sphere<float>{1}.uv_of(Vec3<float>(1, -1e-30f, 0))(0), 0.0f);
   // Off the sphere radially: the same (u, v); past a pole: v clamps to [0, 1].
   EXPECT_LT((s.uv_of(Vec3<double>(0, 3, 0)) - Vec2<double>(0.25, 0.5)).norm(), 1e-15);
   EXPECT_EQ(s.uv_of(Vec3<double>(0, 0, 1.5))(1), 1);

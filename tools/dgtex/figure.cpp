@@ -1,6 +1,6 @@
 #include "figure.hpp"
 
-#include <OpenImageIO/imageio.h>
+#include "dgtex/texture/image.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -58,13 +58,10 @@ std::string write_raster(const Figure& f, const std::string& path) {
         }
     }
   }
-  auto out = OIIO::ImageOutput::create(path);
-  if (!out) return "cannot write " + path + ": " + OIIO::geterror();
-  const OIIO::ImageSpec spec(f.width, f.height, 3, OIIO::TypeDesc::UINT8);
-  if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, rgb.data()) ||
-      !out->close())
-    return "cannot write " + path + ": " + out->geterror();
-  return {};
+  // Display values already: written as they are, atomically, by the image module.
+  Image im = make_image(f.width, f.height, 3);
+  im.texels = std::move(rgb);
+  return save_image(im, path, Transfer::linear);
 }
 
 }  // namespace dgtex::cli

@@ -1,12 +1,12 @@
 #include "footprint_command.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <numbers>
 #include <random>
 
 #include "dgtex/footprint/footprint.hpp"
+#include "dgtex/io/atomic_file.hpp"
 #include "figure.hpp"
 
 namespace dgtex::cli {
@@ -179,9 +179,8 @@ CLI::App* add_footprint_command(CLI::App& app, FootprintOptions& o) {
 int run_footprint(const FootprintOptions& o) {
   const Figure fig = draw(cases());
   const std::string svg = o.output + ".svg", png = o.output + ".png";
-  std::ofstream(svg) << to_svg(fig);
-  if (!std::ifstream(svg)) {
-    std::cerr << "dgtex footprint: cannot write " << svg << '\n';
+  if (const std::string err = write_text_atomically(svg, to_svg(fig)); !err.empty()) {
+    std::cerr << "dgtex footprint: " << err << '\n';
     return 1;
   }
   if (const std::string err = write_raster(fig, png); !err.empty()) {

@@ -147,8 +147,9 @@ Mat3<S> normal_gradient(const Neighborhood<S>& nb);
 /// with derivatives ∂n/∂(u,v) (rows ∂n/∂u, ∂n/∂v) rather than by second derivatives: a mesh
 /// triangle with interpolated vertex normals (§2, §3), where D = −sym(T ∂n/∂(u,v)ᵀ)
 /// (D_ij = −x_i·n_j). The normal is x_u × x_v normalised, turned to the side of `side` (the
-/// field's normal); K, H, κ and the principal directions as for any neighbourhood. Hessian
-/// rows are zero (unknown). Invalid as neighborhood_from_derivatives() is.
+/// field's normal; `flipped` is then true); K, H, κ and the principal directions as for any
+/// neighbourhood. Hessian rows are zero (unknown). Invalid as neighborhood_from_derivatives()
+/// is.
 template <class S>
 Neighborhood<S> neighborhood_from_normal_field(const Vec3<S>& position, Vec2<S> uv,
                                                const Mat23<S>& tangents, const Mat23<S>& dn_duv,

@@ -25,11 +25,13 @@ namespace detail {
 template <class S>
 inline constexpr S two_pi = S(2) * std::numbers::pi_v<S>;
 
-/// The turn fraction of the angle of (x, y) about the z axis, in [0, 1): u of φ = 2πu.
+/// The turn fraction of the angle of (x, y) about the z axis, in [0, 1): u of φ = 2πu. (An
+/// angle just below the seam whose u + 1 rounds to 1 is the seam itself, 0.)
 template <class S>
 S turn_of(S y, S x) {
-  const S u = std::atan2(y, x) / two_pi<S>;
-  return u < S(0) ? u + S(1) : u;
+  S u = std::atan2(y, x) / two_pi<S>;
+  if (u < S(0)) u += S(1);
+  return u < S(1) ? u : S(0);
 }
 }  // namespace detail
 
@@ -61,7 +63,7 @@ struct Plane {
                    T(origin(2)) + u * edge_u(2) + v * edge_v(2));
   }
   /// The (u, v) of a point on the plane: position()'s inverse (the point's projection onto
-  /// the plane, for a point off it).
+  /// the plane, for a point off it). The edges must span a plane.
   Vec2<S> uv_of(const Vec3<S>& x) const {
     const Vec3<S> r = x - origin;
     const S g00 = edge_u.squaredNorm(), g01 = edge_u.dot(edge_v), g11 = edge_v.squaredNorm();

@@ -5,8 +5,9 @@
 //
 // Every hit is described by a SurfaceHit (hit.hpp) in world space: the surface's Neighborhood
 // and what shading adds to it. Mesh hits use the interpolated vertex normal; their W is the
-// derivative of that interpolated normal over the triangle, so reflected ray differentials
-// follow the same smooth normal field the reflection itself uses.
+// shape operator of that normal field over the triangle (its derivative, symmetrised: §3's
+// D = −sym(T ∂n/∂(u,v)ᵀ)), so reflected ray differentials follow the smooth normal field the
+// reflection itself uses, less its (small) twist.
 #pragma once
 
 #include <memory>

@@ -47,9 +47,12 @@ struct ImageLoad {
 /// says it is linear, and keeps float data as is.
 ImageLoad load_image(const std::string& path, Transfer transfer = Transfer::automatic);
 
-/// Writes `image` (linear) to `path`; 8/16-bit formats get the sRGB encoding. Returns an error
-/// message naming the file, or an empty string.
-std::string save_image(const Image& image, const std::string& path);
+/// Writes `image` (linear) to `path`, atomically (dgtex/io/atomic_file.hpp); 8-bit formats get
+/// the sRGB encoding (Transfer::automatic or srgb), or the values as they are (linear: for
+/// pictures already in display values, such as figures). Float formats (EXR, HDR) keep linear
+/// values. Returns an error message naming the file, or an empty string.
+std::string save_image(const Image& image, const std::string& path,
+                       Transfer transfer = Transfer::automatic);
 
 /// The sRGB transfer functions (IEC 61966-2-1).
 float srgb_to_linear(float encoded);

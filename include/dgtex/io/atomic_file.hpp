@@ -1,7 +1,7 @@
-// Outputs are written atomically: to a temporary sibling of the target (same directory, same
-// extension, so that a writer that picks the format by extension still sees it), then renamed
-// over the target. A failed or interrupted write never leaves a half-written file under the
-// target's name, and never destroys what was there.
+// Every file dgtex writes is written atomically: to a temporary sibling of the target (same
+// directory, same extension, so that a writer that picks the format by extension still sees it),
+// then renamed over the target. A failed or interrupted write never leaves a half-written file
+// under the target's name, and never destroys what was there.
 #pragma once
 
 #include <unistd.h>
@@ -12,7 +12,7 @@
 #include <string>
 #include <system_error>
 
-namespace dgtex::detail {
+namespace dgtex {
 
 /// "dir/.name.tmp<pid>-<n>.ext" for "dir/name.ext".
 inline std::string temporary_sibling(const std::string& path) {
@@ -56,4 +56,4 @@ inline std::string write_text_atomically(const std::string& path, const std::str
   return commit_file(tmp, path);
 }
 
-}  // namespace dgtex::detail
+}  // namespace dgtex
