@@ -2,7 +2,7 @@
 
 #include <limits>
 
-#include "integrator.hpp"
+#include "path_aov.hpp"
 
 namespace dgtex::render {
 

@@ -28,6 +28,21 @@ double fresnel(double cos_i, double cos_t, double eta_i, double eta_t) {
   return (rs * rs + rp * rp) / 2;
 }
 
+/// The ray leaving a specular event at `s`: `event()`'s, with its differentials — or, where the
+/// surface has no W (a pole) or the event fails (focus, grazing), the ray from `x` along
+/// `direction` without them, saying why.
+template <class Event>
+RayDifferentials<double> onward(const Interface<double>& s, const Vec3<double>& x,
+                                const Vec3<double>& direction, Event&& event) {
+  Status why = s.status;
+  if (s.valid()) {
+    const RayDifferentials<double> r = event();
+    if (r.valid()) return r;
+    why = r.status;
+  }
+  return without_derivatives(x, direction, why);
+}
+
 double epsilon(const Vec3<double>& p) {
   return 1e-4 * (1 + p.cwiseAbs().maxCoeff());
 }
@@ -60,10 +75,7 @@ Color Integrator::radiance(const RayDifferentials<double>& ray, int depth, doubl
                                                          : hit.shading_normal;
   const Vec3<double>& x = hit.surface.position;
   const auto reflected = [&]() {
-    RayDifferentials<double> r = s.valid() ? reflect(at, s) : at;
-    if (!s.valid() || !r.valid())
-      r = without_derivatives(x, reflect_direction(d, n), s.valid() ? r.status : s.status);
-    return r;
+    return onward(s, x, reflect_direction(d, n), [&] { return reflect(at, s); });
   };
   if (m.kind == MaterialDesc::Kind::mirror) {
     const double w = weight * m.color.maxCoeff();
@@ -78,9 +90,8 @@ Color Integrator::radiance(const RayDifferentials<double>& ray, int depth, doubl
   if (!rf.valid || weight * f > 1e-3)
     c += f * radiance(reflected(), depth + 1, weight * f, rf.valid ? nullptr : aov);
   if (rf.valid) {
-    RayDifferentials<double> r = s.valid() ? refract(at, s, eta_i, eta_t) : at;
-    if (!s.valid() || !r.valid())
-      r = without_derivatives(x, rf.direction, s.valid() ? r.status : s.status);
+    const RayDifferentials<double> r =
+        onward(s, x, rf.direction, [&] { return refract(at, s, eta_i, eta_t); });
     c += (1 - f) * radiance(r, depth + 1, weight * (1 - f), aov);
   }
   return m.color.cwiseProduct(c);

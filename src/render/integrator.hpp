@@ -1,30 +1,12 @@
 // Private to the renderer: the integrator — radiance along a ray with its differentials through
-// mirrors and glass to diffuse shading — and what it reports for the AOVs.
+// mirrors and glass to diffuse shading, filling the pixel's AOV record on the way.
 #pragma once
 
-#include <limits>
-
 #include "dgtex/camera/wavefront.hpp"
-#include "dgtex/footprint/footprint.hpp"
-#include "dgtex/render/aov.hpp"
 #include "dgtex/render/world.hpp"
+#include "path_aov.hpp"
 
 namespace dgtex::render::detail {
-
-/// What the AOVs report for one pixel (see Aov).
-struct PathAov {
-  bool textured = false;  ///< a diffuse surface was reached
-  Vec2<double> uv = Vec2<double>::Zero();
-  Footprint<double> footprint;  ///< J there (invalid: no derivatives)
-  double lod = 0;
-  bool primary = false;  ///< anything was hit
-  Vec3<double> normal = Vec3<double>::Zero();
-  double depth = std::numeric_limits<double>::infinity();
-  double gaussian = 0, mean = 0;
-};
-
-/// Writes the requested AOVs of one pixel as consecutive floats (aov_channels() order).
-void write_aov(const PathAov& a, const std::vector<Aov>& aovs, float* out);
 
 class Integrator {
  public:

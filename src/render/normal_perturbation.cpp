@@ -12,16 +12,6 @@ double luminance(const Color& c) {
 
 }  // namespace
 
-TextureSample lookup(const Texture& t, const Vec2<double>& uv, const TextureJacobian<double>& j,
-                     const FilterOptions& options) {
-  return t.sample(uv.cast<float>(), make_footprint(j.cast<float>()), options);
-}
-
-Color rgb(const TextureSample& s, int channels) {
-  if (channels <= 2) return Color::Constant(s.value(0));
-  return Color(s.value(0), s.value(1), s.value(2));
-}
-
 Vec3<double> perturbed_normal(const World& world, const SurfaceHit& hit, const TexCoords& tc,
                               const MaterialDesc& m, const FilterOptions& options,
                               const Vec3<double>& n) {

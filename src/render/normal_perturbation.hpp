@@ -7,12 +7,6 @@
 
 namespace dgtex::render::detail {
 
-/// The texture lookup every shading step makes: J as the footprint, in float.
-TextureSample lookup(const Texture& t, const Vec2<double>& uv, const TextureJacobian<double>& j,
-                     const FilterOptions& options);
-/// A lookup's first three channels (one channel: grey).
-Color rgb(const TextureSample& s, int channels);
-
 /// The shading normal `n` after the material's bump or normal map (unchanged without one, or
 /// without tangents).
 Vec3<double> perturbed_normal(const World& world, const SurfaceHit& hit, const TexCoords& tc,

@@ -63,4 +63,14 @@ TexCoords texture_coords(const SurfaceHit& hit, const RayDifferentials<double>& 
   return tc;
 }
 
+TextureSample lookup(const Texture& t, const Vec2<double>& uv, const TextureJacobian<double>& j,
+                     const FilterOptions& options) {
+  return t.sample(uv.cast<float>(), make_footprint(j.cast<float>()), options);
+}
+
+Color rgb(const TextureSample& s, int channels) {
+  if (channels <= 2) return Color::Constant(s.value(0));
+  return Color(s.value(0), s.value(1), s.value(2));
+}
+
 }  // namespace dgtex::render::detail

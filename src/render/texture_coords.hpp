@@ -1,12 +1,14 @@
 // Private to the renderer: a diffuse hit's texture coordinates and footprint — the data path's
 // hit → J stage (footprint/ray_jacobian.hpp) for the surface's own (u,v) and for the §11 maps,
-// then the material's (u,v) scale and offset and the wrap's period.
+// then the material's (u,v) scale and offset and the wrap's period; and the lookup over that
+// footprint that every shading step (albedo, bump and normal maps) makes.
 #pragma once
 
 #include "dgtex/camera/wavefront.hpp"
 #include "dgtex/footprint/footprint.hpp"
 #include "dgtex/render/hit.hpp"
 #include "dgtex/render/scene.hpp"
+#include "dgtex/texture/texture.hpp"
 
 namespace dgtex::render::detail {
 
@@ -24,5 +26,11 @@ struct TexCoords {
 TexCoords texture_coords(const SurfaceHit& hit, const RayDifferentials<double>& at,
                          const MaterialDesc& m, const Mat3<double>& object_from_world,
                          const Wrap* wrap);
+
+/// The lookup at (u,v) over the footprint J defines, in the texture's float precision.
+TextureSample lookup(const Texture& t, const Vec2<double>& uv, const TextureJacobian<double>& j,
+                     const FilterOptions& options);
+/// A lookup's first three channels (one channel: grey).
+Color rgb(const TextureSample& s, int channels);
 
 }  // namespace dgtex::render::detail

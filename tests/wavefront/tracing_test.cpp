@@ -199,7 +199,7 @@ void expect_bundles_match(const Surface& surface, double v_lo, double v_hi, unsi
       ++done;
     }
     EXPECT_EQ(done, 1000);
-    EXPECT_LE(worst_float, 1e-4) << "float events";  // measured ≤ 3e-6
+    EXPECT_LE(worst_float, 1e-4) << "float events";  // float rounding through one event
     ::testing::Test::RecordProperty(std::string("worst_q_") + name(mode), std::to_string(worst_q));
     ::testing::Test::RecordProperty(std::string("worst_float_") + name(mode),
                                     std::to_string(worst_float));
