@@ -1,5 +1,8 @@
 cmake_minimum_required(VERSION 3.25)
-project(dgtex VERSION 0.1.0 LANGUAGES CXX
+# The version is written once, in include/dgtex/version.hpp.
+file(STRINGS include/dgtex/version.hpp dgtex_version_line REGEX "define DGTEX_VERSION_STRING")
+string(REGEX MATCH "[0-9]+\\.[0-9]+\\.[0-9]+" dgtex_version "${dgtex_version_line}")
+project(dgtex VERSION ${dgtex_version} LANGUAGES CXX
         DESCRIPTION "Differential geometry of texture mapping and shading")
 
 option(DGTEX_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
@@ -8,6 +11,7 @@ option(DGTEX_BUILD_TOOLS "Build the dgtex command line" ${PROJECT_IS_TOP_LEVEL})
 option(DGTEX_BUILD_EXAMPLES "Build the example programs (examples/)" ${PROJECT_IS_TOP_LEVEL})
 option(DGTEX_WERROR "Treat warnings in dgtex's own code as errors" OFF)
 option(DGTEX_BUILD_FUZZERS "Build the libFuzzer targets (Clang only)" OFF)
+option(DGTEX_PYTHON "Build the Python package (import dgtex) when pybind11 and Python are found" ON)
 option(DGTEX_NATIVE "Optimise for the building machine's CPU (-march=native); not portable" OFF)
 if(DGTEX_NATIVE)
   add_compile_options(-march=native)
@@ -48,6 +52,9 @@ add_subdirectory(src)
 
 if(DGTEX_BUILD_TOOLS)
   add_subdirectory(tools/dgtex)
+endif()
+if(DGTEX_PYTHON)
+  add_subdirectory(python)
 endif()
 if(DGTEX_BUILD_TESTS)
   enable_testing()

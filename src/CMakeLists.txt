@@ -93,6 +93,7 @@ add_library(dgtex_render
   render/mesh_preview.cpp
   render/mesh_scene.cpp
   render/normal_perturbation.cpp
+  render/overrides.cpp
   render/patches.cpp
   render/renderer.cpp
   render/scene_json.cpp

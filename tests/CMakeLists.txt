@@ -13,7 +13,8 @@ dgtex_test(math_test
   math/norms_test.cpp
   math/small_matrix_test.cpp
   math/simd_level_test.cpp
-  math/simd_scalar_test.cpp)
+  math/simd_scalar_test.cpp
+  math/status_test.cpp)
 # The environment's say over the SIMD level (dgtex/math/simd_level.hpp), in a process of its own.
 add_test(NAME math_test_simd_baseline
   COMMAND math_test --gtest_filter=SimdLevelTest.TheEnvironmentCanAskForTheBaseline)
@@ -87,3 +88,26 @@ dgtex_test(render_test
   render/renderer_test.cpp)
 target_link_libraries(render_test PRIVATE dgtex::render PkgConfig::OIIO)
 target_compile_definitions(render_test PRIVATE DGTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The Python package's tests (tests/python/, pytest): one CTest test per file, with the package
+# from the build tree, the CLI and the C++ texture sampler to compare against, and the
+# interpreter the package was built for.
+if(TARGET dgtex_python)
+  add_executable(sample_texture_tool python/sample_texture_tool.cpp)
+  target_link_libraries(sample_texture_tool PRIVATE dgtex::dgtex dgtex_build_options)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(t ${python_tests})
+    get_filename_component(name ${t} NAME_WE)
+    add_test(NAME python_${name}
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t})
+    set_tests_properties(python_${name} PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${DGTEX_PYTHON_BUILD_DIR};PYTHONDONTWRITEBYTECODE=1;DGTEX_CLI=$<TARGET_FILE:dgtex_cli>;DGTEX_SAMPLE_TOOL=$<TARGET_FILE:sample_texture_tool>;DGTEX_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
+  endforeach()
+  # cmake --install of the package alone into a fresh prefix, then import it from there.
+  add_test(NAME python_install
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+      -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/python_install_prefix
+      -DPYTHON=${Python3_EXECUTABLE} -DSITE=${DGTEX_PYTHON_INSTALL_DIR}
+      -DVERSION=${PROJECT_VERSION}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/python/install_test.cmake)
+endif()

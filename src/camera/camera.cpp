@@ -111,6 +111,29 @@ ScreenPoint<S> project(const Camera<S>& camera, const Vec3<S>& world) {
   return p;
 }
 
+template <class S>
+std::optional<Camera<S>> look_at_perspective(const Vec3<S>& eye, const Vec3<S>& target,
+                                             const Vec3<S>& up, S fov_y, int width, int height,
+                                             S near, S far) {
+  const std::optional<Mat4<S>> view = look_at_view(eye, target, up);
+  if (!view || width <= 0 || height <= 0) return std::nullopt;
+  return make_camera<S>(Mat4<S>::Identity(), *view,
+                        perspective_projection(fov_y, S(width) / S(height), near, far),
+                        screen_map<S>(width, height), width, height);
+}
+
+template <class S>
+std::optional<Camera<S>> look_at_orthographic(const Vec3<S>& eye, const Vec3<S>& target,
+                                              const Vec3<S>& up, S view_height, int width,
+                                              int height, S near, S far) {
+  const std::optional<Mat4<S>> view = look_at_view(eye, target, up);
+  if (!view || width <= 0 || height <= 0) return std::nullopt;
+  const S aspect = S(width) / S(height);
+  return make_camera<S>(Mat4<S>::Identity(), *view,
+                        orthographic_projection(view_height * aspect, view_height, near, far),
+                        screen_map<S>(width, height), width, height);
+}
+
 #define DGTEX_INSTANTIATE(S)                                                                     \
   template Camera<S> make_camera(const Mat4<S>&, int, int);                                      \
   template Camera<S> make_camera(const Mat4<S>&, const Mat4<S>&, const Mat4<S>&, const Mat4<S>&, \
@@ -120,7 +143,11 @@ ScreenPoint<S> project(const Camera<S>& camera, const Vec3<S>& world) {
   template Mat4<S> orthographic_projection(S, S, S, S);                                          \
   template Mat4<S> oblique(Mat4<S>, S, S);                                                       \
   template Mat4<S> screen_map(int, int);                                                         \
-  template ScreenPoint<S> project(const Camera<S>&, const Vec3<S>&);
+  template ScreenPoint<S> project(const Camera<S>&, const Vec3<S>&);                             \
+  template std::optional<Camera<S>> look_at_perspective(const Vec3<S>&, const Vec3<S>&,          \
+                                                        const Vec3<S>&, S, int, int, S, S);      \
+  template std::optional<Camera<S>> look_at_orthographic(const Vec3<S>&, const Vec3<S>&,         \
+                                                         const Vec3<S>&, S, int, int, S, S);
 DGTEX_INSTANTIATE(float)
 DGTEX_INSTANTIATE(double)
 #undef DGTEX_INSTANTIATE

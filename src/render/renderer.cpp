@@ -34,14 +34,11 @@ double unit(std::uint32_t h) {
 }
 
 Camera<double> make_scene_camera(const CameraDesc& c) {
-  const Mat4<double> view = *look_at_view(c.eye, c.target, c.up);  // checked by the parser
-  const double aspect = double(c.width) / c.height;
-  const Mat4<double> projection =
-      c.projection == CameraDesc::Projection::perspective
-          ? perspective_projection(c.fov_y_degrees * std::numbers::pi / 180, aspect, 0.01, 1e4)
-          : orthographic_projection(c.ortho_height * aspect, c.ortho_height, 0.01, 1e4);
-  return make_camera<double>(Mat4<double>::Identity(), view, projection,
-                             screen_map<double>(c.width, c.height), c.width, c.height);
+  // (The parser has checked the look-at frame and the size.)
+  return c.projection == CameraDesc::Projection::perspective
+             ? *look_at_perspective(c.eye, c.target, c.up, c.fov_y_degrees * std::numbers::pi / 180,
+                                    c.width, c.height)
+             : *look_at_orthographic(c.eye, c.target, c.up, c.ortho_height, c.width, c.height);
 }
 
 }  // namespace

@@ -13,8 +13,9 @@
 namespace dgtex {
 
 Image make_image(int width, int height, int channels) {
-  if (width <= 0 || height <= 0 || channels < 1 || channels > 4)
-    throw std::invalid_argument("make_image: need positive sizes and 1-4 channels");
+  if (width <= 0 || height <= 0 || channels < 1 || channels > kMaxImageChannels)
+    throw std::invalid_argument("make_image: need positive sizes and 1-" +
+                                std::to_string(kMaxImageChannels) + " channels");
   Image im;
   im.width = width, im.height = height, im.channels = channels;
   im.texels.assign(std::size_t(width) * height * channels, 0.0f);
@@ -29,7 +30,7 @@ float linear_to_srgb(float l) {
   return l <= 0.0031308f ? 12.92f * l : 1.055f * std::pow(l, 1 / 2.4f) - 0.055f;
 }
 
-ImageLoad load_image(const std::string& path, Transfer transfer) {
+ImageLoad load_image(const std::string& path, Transfer transfer, ImageUse use) {
   ImageLoad out;
   auto in = OIIO::ImageInput::open(path);
   if (!in) {
@@ -41,8 +42,18 @@ ImageLoad load_image(const std::string& path, Transfer transfer) {
     out.error = path + ": empty image";
     return out;
   }
-  const int channels = std::min(spec.nchannels, 4);  // extra channels are dropped
+  const int channels = use == ImageUse::texture ? std::min(spec.nchannels, 4) : spec.nchannels;
+  // The header's size against a budget before anything is allocated: a hostile or corrupt
+  // header must not become a multi-gigabyte allocation (or an overflowing size).
+  if (channels > kMaxImageChannels ||
+      double(spec.width) * double(spec.height) * channels > double(kMaxImageValues)) {
+    out.error = path + ": " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + "x" +
+                std::to_string(spec.nchannels) + " is over the " +
+                std::to_string(kMaxImageValues >> 20) + " Mi-value budget of an image";
+    return out;
+  }
   Image im = make_image(spec.width, spec.height, channels);
+  im.channel_names.assign(spec.channelnames.begin(), spec.channelnames.begin() + channels);
   if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, im.texels.data())) {
     out.error = path + ": cannot read pixels (" + in->geterror() + ")";
     return out;
@@ -54,7 +65,7 @@ ImageLoad load_image(const std::string& path, Transfer transfer) {
   if (transfer == Transfer::automatic)
     decode = space == "sRGB" || (integer && space != "Linear" && space != "linear");
   if (decode) {
-    const int colour = channels == 2 || channels == 4 ? channels - 1 : channels;  // not alpha
+    const int colour = colour_channels(channels);
     // 8-bit data has 256 values: decode them once, from the very floats OpenImageIO made of
     // them, and look the texels up (the same bits as decoding each texel, without a powf each).
     std::array<float, 256> as_float{}, linear{};
@@ -77,7 +88,7 @@ ImageLoad load_image(const std::string& path, Transfer transfer) {
       }
   }
   for (float& t : im.texels)
-    if (!std::isfinite(t)) {
+    if (use == ImageUse::texture && !std::isfinite(t)) {
       out.error = path + ": non-finite texel values";
       return out;
     }
@@ -103,7 +114,7 @@ std::string save_image(const Image& im, const std::string& path, Transfer transf
   }
   std::vector<float> data = im.texels;
   if (encode) {
-    const int colour = im.channels == 2 || im.channels == 4 ? im.channels - 1 : im.channels;
+    const int colour = colour_channels(im.channels);
     for (std::size_t p = 0; p < std::size_t(im.width) * im.height; ++p)
       for (int c = 0; c < colour; ++c) {
         float& t = data[p * im.channels + c];

@@ -62,6 +62,7 @@ Mat2<float> jacobian_in_texels(const Mat2<float>& j, int width, int height) {
 
 Texture::Texture(Image base, Wrap wrap) : wrap_(wrap) {
   if (base.empty()) throw std::invalid_argument("Texture: empty image");
+  if (base.channels > 4) throw std::invalid_argument("Texture: more than 4 channels");
   levels_.push_back(std::move(base));
   while (levels_.back().width > 1 || levels_.back().height > 1) {
     const Image& prev = levels_.back();

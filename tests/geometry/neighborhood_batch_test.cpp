@@ -176,6 +176,64 @@ TYPED_TEST(NeighborhoodBatchTest, TheBlockKernelEqualsTheOnePointKernel) {
   });
 }
 
+TYPED_TEST(NeighborhoodBatchTest, TheArrayFormEqualsTheOnePointKernel) {
+  // Derivatives handed over as six arrays (how the Python package passes numpy's), a length
+  // that is not a multiple of the block, invalid points mixed in, (u, v) carried through.
+  using S = TypeParam;
+  test::for_each_surface<S>(
+      [](const char* name, const auto& surface, const auto&, double v_lo, double v_hi) {
+        const std::vector<Vec2<S>> uv = points<S>(v_lo, v_hi);
+        std::vector<Vec3<S>> p, pu, pv, puu, puv, pvv;
+        for (const Vec2<S>& x : uv) {
+          const SurfaceDerivatives<S> d = surface.derivatives(x(0), x(1));
+          p.push_back(d.position), pu.push_back(d.dpdu), pv.push_back(d.dpdv);
+          puu.push_back(d.d2pdu2), puv.push_back(d.d2pdudv), pvv.push_back(d.d2pdv2);
+        }
+        const DerivativeArrays<S> arrays{p, pu, pv, puu, puv, pvv};
+        std::vector<Neighborhood<S>> out(uv.size());
+        neighborhoods_from_derivatives(arrays, std::span<const Vec2<S>>(uv), std::span(out));
+        for (std::size_t k = 0; k < uv.size(); ++k) {
+          SCOPED_TRACE(testing::Message() << name << " point " << k);
+          const Neighborhood<S> one = neighborhood_from_derivatives(
+              SurfaceDerivatives<S>{p[k], pu[k], pv[k], puu[k], puv[k], pvv[k]}, uv[k]);
+          ASSERT_EQ(out[k].status, one.status);
+          const double tol = 4 * std::numeric_limits<S>::epsilon();
+          EXPECT_TRUE(close(out[k].normal, one.normal, tol));
+          EXPECT_TRUE(close(out[k].metric, one.metric, tol));
+          EXPECT_TRUE(close(out[k].curvature, one.curvature, tol));
+          EXPECT_NEAR(out[k].kappa1, one.kappa1, tol * (1 + std::abs(one.kappa1)));
+          EXPECT_NEAR(out[k].mean_curvature, one.mean_curvature,
+                      tol * (1 + std::abs(one.mean_curvature)));
+          if (one.valid()) {
+            EXPECT_EQ(out[k].uv, uv[k]);
+          }
+        }
+        // Without (u, v): every uv is (0, 0), the geometry unchanged.
+        neighborhoods_from_derivatives(arrays, std::span<const Vec2<S>>(), std::span(out));
+        EXPECT_EQ(out[3].uv, Vec2<S>(0, 0));
+      });
+}
+
+TYPED_TEST(NeighborhoodBatchTest, TheArrayFormRejectsMismatchedLengths) {
+  using S = TypeParam;
+  const std::vector<Vec3<S>> five(5, Vec3<S>(1, 0, 0)), four(4, Vec3<S>(0, 1, 0));
+  std::vector<Neighborhood<S>> out(5);
+  const std::vector<Vec2<S>> uv(5, Vec2<S>(0, 0)), uv4(4, Vec2<S>(0, 0));
+  EXPECT_THROW(
+      neighborhoods_from_derivatives(DerivativeArrays<S>{five, five, four, five, five, five},
+                                     std::span<const Vec2<S>>(uv), std::span(out)),
+      std::length_error);
+  EXPECT_THROW(
+      neighborhoods_from_derivatives(DerivativeArrays<S>{five, five, five, five, five, five},
+                                     std::span<const Vec2<S>>(uv4), std::span(out)),
+      std::length_error);
+  std::vector<Neighborhood<S>> short_out(4);
+  EXPECT_THROW(
+      neighborhoods_from_derivatives(DerivativeArrays<S>{five, five, five, five, five, five},
+                                     std::span<const Vec2<S>>(uv), std::span(short_out)),
+      std::length_error);
+}
+
 TYPED_TEST(NeighborhoodBatchTest, TheAvx2InstanceEqualsTheBaselineBitForBit) {
   // neighborhoods() under every SIMD level this CPU has (dgtex/math/simd_level.hpp), on every
   // surface, invalid points included: the same operations at another width, so the same bits.

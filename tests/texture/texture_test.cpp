@@ -522,6 +522,40 @@ TEST(Image, RoundTripsAndErrorsNameTheFile) {
   EXPECT_NE(save_image(Image{}, dir + "/empty.png"), "");
 }
 
+TEST(Image, DataImagesKeepEveryChannelAndNonFiniteValues) {
+  // A data image (the renderer's AOVs: NaN where there is none, more than 4 channels) reads
+  // back whole only when asked; as a texture it is refused.
+  const std::string path = ::testing::TempDir() + "/nan.exr";
+  Image im = make_image(3, 2, 6);
+  im.at(1, 0, 0) = std::numeric_limits<float>::quiet_NaN();
+  im.at(2, 1, 0) = std::numeric_limits<float>::infinity();
+  ASSERT_EQ(save_image(im, path), "");
+  const ImageLoad refused = load_image(path);
+  EXPECT_FALSE(refused.ok());
+  EXPECT_NE(refused.error.find("non-finite"), std::string::npos);
+  const ImageLoad kept = load_image(path, Transfer::automatic, ImageUse::data);
+  ASSERT_TRUE(kept.ok()) << kept.error;
+  EXPECT_EQ(kept.image.channels, 6);
+  EXPECT_TRUE(std::isnan(kept.image.at(1, 0, 0)));
+  EXPECT_EQ(kept.image.at(2, 1, 0), std::numeric_limits<float>::infinity());
+  EXPECT_EQ(kept.image.at(0, 0, 0), 0.0f);
+  im.at(1, 0, 0) = im.at(2, 1, 0) = 0;
+  im.at(0, 1, 5) = 7;
+  ASSERT_EQ(save_image(im, path), "");
+  EXPECT_EQ(load_image(path).image.channels, 4);  // a texture: the first four
+  EXPECT_EQ(load_image(path, Transfer::automatic, ImageUse::data).image.at(0, 1, 5), 7.0f);
+}
+
+TEST(Image, AHeaderOverTheBudgetIsAnErrorNotAnAllocation) {
+  // A 70000² RGB PPM header with no pixels: 14.7·10⁹ values asked for, refused before reading.
+  const std::string path = ::testing::TempDir() + "/huge.ppm";
+  std::ofstream(path, std::ios::binary) << "P6\n70000 70000\n255\n";
+  const ImageLoad l = load_image(path);
+  ASSERT_FALSE(l.ok());
+  EXPECT_NE(l.error.find("huge.ppm"), std::string::npos) << l.error;
+  EXPECT_NE(l.error.find("budget"), std::string::npos) << l.error;
+}
+
 TEST(Image, LoadsTheRealTexturesOfAssimpTestmodels) {
   // Installed by scripts/install-deps (Debian's assimp-testmodels).
   const std::string earth = "/usr/share/assimp/models/LWO/LWO2/MappingModes/earthSpherical.jpg";

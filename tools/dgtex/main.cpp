@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "curvature_command.hpp"
+#include "dgtex/version.hpp"
 #include "footprint_command.hpp"
 #include "neighborhood_command.hpp"
 #include "render_command.hpp"
@@ -14,6 +15,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"dgtex: the differential geometry of texture mapping and shading"};
   app.require_subcommand(0, 1);
+  app.set_version_flag("--version", std::string("dgtex ") + dgtex::version);
   int code = 0;
   // Each subcommand runs from its callback; with none, the app's own runs the default job.
   dgtex::cli::NeighborhoodOptions neighborhood;

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "dgtex/math/norms.hpp"
+#include "dgtex/render/overrides.hpp"
 #include "dgtex/render/renderer.hpp"
 #include "dgtex/render/scene_json.hpp"
 
@@ -64,27 +65,15 @@ int run_render(const RenderOptions& o) {
     return 1;
   }
   Scene& scene = parsed.scene;
-  if (o.width) scene.camera.width = *o.width;
-  if (o.height) scene.camera.height = *o.height;
-  if (o.spp) scene.render.spp = *o.spp;
   // Command-line filter settings apply to every material, including those with their own.
-  const auto apply = [&](FilterOptions& f) {
-    if (o.filter) f.filter = *parse_name(kFilterNames, *o.filter);  // checked by CLI11
-    if (o.norm) f.norm = *parse_name(kNormNames, *o.norm);
-    if (o.fast_ewa && f.filter == Filter::ewa) {  // (its anisotropy bound: EWA's only)
-      const FilterOptions fast = FilterOptions::fast_ewa();
-      f.ewa_cutoff = fast.ewa_cutoff;
-      f.ewa_minor_texels = fast.ewa_minor_texels;
-      f.max_anisotropy = fast.max_anisotropy;
-    }
-    if (o.max_aniso) f.max_anisotropy = *o.max_aniso;
-    if (o.lod_bias) f.lod_bias = *o.lod_bias;
-    if (o.ewa_cutoff) f.ewa_cutoff = *o.ewa_cutoff;
-    if (o.ewa_minor_texels) f.ewa_minor_texels = *o.ewa_minor_texels;
-  };
-  apply(scene.render.filter);
-  for (MaterialDesc& m : scene.materials)
-    if (m.filter) apply(*m.filter);
+  SceneOverrides over;
+  over.width = o.width, over.height = o.height, over.spp = o.spp;
+  if (o.filter) over.filter = parse_name(kFilterNames, *o.filter);  // checked by CLI11
+  if (o.norm) over.norm = parse_name(kNormNames, *o.norm);
+  over.fast_ewa = o.fast_ewa;
+  over.max_anisotropy = o.max_aniso, over.lod_bias = o.lod_bias;
+  over.ewa_cutoff = o.ewa_cutoff, over.ewa_minor_texels = o.ewa_minor_texels;
+  apply_overrides(scene, over);
   WorldLoad loaded = World::load(scene);
   if (!loaded.ok()) {
     std::cerr << "dgtex render: " << loaded.error << '\n';

@@ -64,6 +64,19 @@ Mat4<S> oblique(Mat4<S> projection, S c20, S c21);
 template <class S>
 Mat4<S> screen_map(int width, int height);
 
+/// The whole camera A = V·C·S of an eye at `eye` looking at `target` (look_at_view) for a
+/// width × height image: perspective with vertical field of view `fov_y` (radians), or
+/// orthographic `view_height` world units tall; aspect = width/height. What a scene file's camera
+/// and dgtex.Camera.look_at() build. nullopt when look_at_view() is, or for a size ≤ 0.
+template <class S>
+std::optional<Camera<S>> look_at_perspective(const Vec3<S>& eye, const Vec3<S>& target,
+                                             const Vec3<S>& up, S fov_y, int width, int height,
+                                             S near = S(0.01), S far = S(1e4));
+template <class S>
+std::optional<Camera<S>> look_at_orthographic(const Vec3<S>& eye, const Vec3<S>& target,
+                                              const Vec3<S>& up, S view_height, int width,
+                                              int height, S near = S(0.01), S far = S(1e4));
+
 /// The screen position of pixel (col, row)'s centre: (col + ½, row + ½).
 template <class S>
 Vec2<S> pixel_center(int col, int row) {

@@ -113,6 +113,52 @@ void neighborhoods(const Surface& surface, std::span<const Vec2<std::type_identi
   }
 }
 
+/// Derivatives handed over as six arrays of N rows each — a surface evaluated elsewhere (numpy,
+/// a GPU, another library) — rather than by a surface type.
+template <class S>
+struct DerivativeArrays {
+  std::span<const Vec3<S>> position, dpdu, dpdv, d2pdu2, d2pdudv, d2pdv2;
+};
+
+/// The neighbourhood of every row k of `d` into out[k], at uv[k] (or (0, 0) when uv is empty):
+/// the batched kernel, block_size<S> rows at a time, equal to neighborhood_from_derivatives()
+/// of each row (status for status, value for value to rounding). std::length_error when the
+/// arrays' lengths differ or out is shorter.
+template <class S>
+void neighborhoods_from_derivatives(const DerivativeArrays<std::type_identity_t<S>>& d,
+                                    std::span<const Vec2<std::type_identity_t<S>>> uv,
+                                    std::span<Neighborhood<S>> out) {
+  const std::size_t count_all = d.position.size();
+  for (const auto* a : {&d.dpdu, &d.dpdv, &d.d2pdu2, &d.d2pdudv, &d.d2pdv2})
+    if (a->size() != count_all)
+      throw std::length_error("neighborhoods_from_derivatives: " + std::to_string(count_all) +
+                              " positions but " + std::to_string(a->size()) + " of a derivative");
+  if (!uv.empty() && uv.size() != count_all)
+    throw std::length_error("neighborhoods_from_derivatives: " + std::to_string(count_all) +
+                            " positions but " + std::to_string(uv.size()) + " (u, v)");
+  detail::check_room("neighborhoods_from_derivatives", count_all, out.size());
+  constexpr int n = block_size<S>;
+  S u[n], v[n];
+  DerivativeBlock<S, n> block;
+  for (std::size_t first = 0; first < count_all; first += n) {
+    const int count = int(std::min<std::size_t>(n, count_all - first));
+    for (int k = 0; k < n; ++k) {  // a short last block repeats its first row
+      const std::size_t r = first + std::size_t(k < count ? k : 0);
+      for (int c = 0; c < 3; ++c) {
+        block.position[c][k] = d.position[r](c);
+        block.dpdu[c][k] = d.dpdu[r](c);
+        block.dpdv[c][k] = d.dpdv[r](c);
+        block.d2pdu2[c][k] = d.d2pdu2[r](c);
+        block.d2pdudv[c][k] = d.d2pdudv[r](c);
+        block.d2pdv2[c][k] = d.d2pdv2[r](c);
+      }
+      u[k] = uv.empty() ? S(0) : uv[r](0);
+      v[k] = uv.empty() ? S(0) : uv[r](1);
+    }
+    neighborhoods_from_derivatives(block, u, v, count, out.data() + first);
+  }
+}
+
 /// The same neighbourhood with the opposite normal: n, D, H and every κ change sign, the
 /// principal curvatures swap order (κ1' = −κ2) and with them their directions; K is unchanged.
 template <class S>

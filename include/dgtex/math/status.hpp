@@ -4,6 +4,8 @@
 
 #include <string_view>
 
+#include "dgtex/math/enum_names.hpp"
+
 namespace dgtex {
 
 enum class Status {
@@ -22,6 +24,25 @@ enum class Status {
   focus,   ///< a wavefront transferred onto a focus or caustic: 1 − dκ = 0 (§12)
   missed,  ///< a traced ray hit nothing
 };
+
+/// Each status's identifier (the Python package's dgtex.Status names; JSON uses to_string()).
+inline constexpr std::array<NamedValue<Status>, 14> kStatusNames{{
+    {"ok", Status::ok},
+    {"non_finite_input", Status::non_finite_input},
+    {"degenerate_tangents", Status::degenerate_tangents},
+    {"zero_gradient", Status::zero_gradient},
+    {"singular", Status::singular},
+    {"pole", Status::pole},
+    {"non_finite_result", Status::non_finite_result},
+    {"no_derivatives", Status::no_derivatives},
+    {"behind_eye", Status::behind_eye},
+    {"at_infinity", Status::at_infinity},
+    {"edge_on", Status::edge_on},
+    {"total_internal_reflection", Status::total_internal_reflection},
+    {"focus", Status::focus},
+    {"missed", Status::missed},
+}};
+static_assert(kStatusNames.back().value == Status::missed, "a Status without a name");
 
 /// A short English phrase for messages and JSON ("degenerate tangents", ...).
 std::string_view to_string(Status s);

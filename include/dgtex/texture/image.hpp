@@ -1,7 +1,8 @@
-// Images for texturing: linear-light float texels, 1–4 interleaved channels, any size, read and
-// written through OpenImageIO (PNG, JPEG, EXR, TIFF, HDR; 8/16-bit and float). 8- and 16-bit
-// images and anything tagged sRGB are decoded from sRGB to linear on load (filtering must
-// happen in linear light) and encoded back on save for 8/16-bit formats.
+// Images for texturing and data: linear-light float texels, interleaved channels (1–4 for a
+// texture, up to 64 for data such as AOVs), any size within a budget, read and written through
+// OpenImageIO (PNG, JPEG, EXR, TIFF, HDR; 8/16-bit and float). 8- and 16-bit images and anything
+// tagged sRGB are decoded from sRGB to linear on load (filtering must happen in linear light) and
+// encoded back on save for 8/16-bit formats.
 #pragma once
 
 #include <array>
@@ -28,7 +29,8 @@ struct Image {
   bool empty() const { return width == 0 || height == 0 || channels == 0; }
 };
 
-/// An image in memory, zero-filled. Sizes must be positive and channels 1–4.
+/// An image in memory, zero-filled. Sizes must be positive and channels 1–64 (a Texture takes
+/// 1–4).
 Image make_image(int width, int height, int channels);
 
 enum class Transfer { automatic, srgb, linear };
@@ -43,9 +45,20 @@ struct ImageLoad {
   bool ok() const { return error.empty(); }
 };
 
+/// The largest image load_image() allocates: width × height × channels floats (4 GiB), and at
+/// most 64 channels; a file whose header asks for more is an error, not an allocation.
+inline constexpr std::size_t kMaxImageValues = std::size_t(1) << 30;
+inline constexpr int kMaxImageChannels = 64;
+
+/// What an image is loaded for: a texture (at most 4 channels, extra ones dropped; NaN or ±Inf
+/// texels are an error, since every filter needs finite texels), or data such as the
+/// renderer's AOV EXRs (every channel, NaN where there is none, kept as is).
+enum class ImageUse { texture, data };
+
 /// Reads `path`. Transfer::automatic decodes sRGB for 8/16-bit integer data unless the file
 /// says it is linear, and keeps float data as is.
-ImageLoad load_image(const std::string& path, Transfer transfer = Transfer::automatic);
+ImageLoad load_image(const std::string& path, Transfer transfer = Transfer::automatic,
+                     ImageUse use = ImageUse::texture);
 
 /// Writes `image` (linear) to `path`, atomically (dgtex/io/atomic_file.hpp); 8-bit formats get
 /// the sRGB encoding (Transfer::automatic or srgb), or the values as they are (linear: for
@@ -55,6 +68,12 @@ std::string save_image(const Image& image, const std::string& path,
                        Transfer transfer = Transfer::automatic);
 
 /// The sRGB transfer functions (IEC 61966-2-1).
+/// The channels a transfer function applies to: all but the alpha of a 2- or 4-channel image
+/// (alpha is linear coverage whatever the colour's encoding).
+constexpr int colour_channels(int channels) {
+  return channels == 2 || channels == 4 ? channels - 1 : channels;
+}
+
 float srgb_to_linear(float encoded);
 float linear_to_srgb(float linear);
 

@@ -1,0 +1,27 @@
+// The per-module binding functions module.cpp calls, and the batch classes shared between them.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include "arrays.hpp"
+#include "dgtex/camera/wavefront.hpp"
+#include "dgtex/geometry/neighborhood.hpp"
+
+namespace dgtex::python {
+
+using Neighborhoods = Batch<Neighborhood>;
+using Rays = Batch<RayDifferentials>;
+
+void bind_geometry(py::module_& m);
+void bind_camera(py::module_& m);
+void bind_footprint(py::module_& m);
+void bind_wavefront(py::module_& m);
+void bind_texture(py::module_& m);
+void bind_mesh(py::module_& m);
+void bind_render(py::module_& m);
+
+/// A Vec3 from a length-3 sequence or array (for parameters such as eye, origin): ValueError
+/// naming `name` otherwise, and for anything not finite.
+Vec3<double> vec3(py::handle obj, const char* name);
+
+}  // namespace dgtex::python

@@ -1,0 +1,235 @@
+// texture/: images through OpenImageIO, and footprint-filtered lookups (§1.10–1.12).
+#include <pybind11/stl.h>
+
+#include <filesystem>
+#include <memory>
+
+#include "bindings.hpp"
+#include "dgtex/math/enum_names.hpp"
+#include "dgtex/texture/filter_options.hpp"
+#include "dgtex/texture/image.hpp"
+#include "dgtex/texture/texture.hpp"
+#include "footprint.hpp"
+
+namespace dgtex::python {
+
+namespace {
+
+template <class E, std::size_t N>
+E named(const std::array<NamedValue<E>, N>& table, const std::string& name, const char* what) {
+  if (const auto v = parse_name(table, name)) return *v;
+  std::string names;
+  for (const auto& v : table)
+    names += (names.empty() ? "" : ", ") + std::string(v.name);
+  throw py::value_error(std::string(what) + ": expected one of " + names + ", got '" + name + "'");
+}
+
+/// (H, W) or (H, W, C ≤ 4) numbers as an Image (row 0 at the top), checked finite.
+Image image_from_array(py::handle obj, const char* name) {
+  const py::array probe = py::array::ensure(obj);
+  if (!probe || (probe.ndim() != 2 && probe.ndim() != 3))
+    throw py::value_error(std::string(name) + ": expected an image array (H, W) or (H, W, C)");
+  const py::ssize_t h = probe.shape(0), w = probe.shape(1);
+  const py::ssize_t c = probe.ndim() == 3 ? probe.shape(2) : 1;
+  if (c < 1 || c > 4) throw py::value_error(std::string(name) + ": expected 1 to 4 channels");
+  if (h < 1 || w < 1 || h > 1 << 16 || w > 1 << 16)
+    throw py::value_error(std::string(name) + ": expected 1 … 65536 texels a side");
+  const Array<float> a =
+      probe.ndim() == 3 ? input<float>(obj, name, {w, c}, h) : input<float>(obj, name, {w}, h);
+  Image im = make_image(int(w), int(h), int(c));
+  std::copy(a.data(), a.data() + a.size(), im.texels.begin());
+  for (float t : im.texels)
+    if (!std::isfinite(t)) throw py::value_error(std::string(name) + ": non-finite texel values");
+  return im;
+}
+
+/// An Image as a (H, W, C) float32 array that views it.
+py::array image_array(std::shared_ptr<const Image> im) {
+  if (im->empty()) return py::array_t<float>({0, 0, 0});
+  const auto s = py::ssize_t(sizeof(float));
+  py::array a(py::dtype::of<float>(), std::vector<py::ssize_t>{im->height, im->width, im->channels},
+              std::vector<py::ssize_t>{im->width * im->channels * s, im->channels * s, s},
+              im->texels.data(), detail::keep_alive(im));
+  detail::make_read_only(a);
+  return a;
+}
+
+Transfer transfer_of(const py::object& srgb) {
+  if (srgb.is_none()) return Transfer::automatic;
+  return srgb.cast<bool>() ? Transfer::srgb : Transfer::linear;
+}
+
+struct PyTexture {
+  std::shared_ptr<const Texture> texture;
+  std::string source;
+};
+
+FilterOptions options(const std::string& filter, const std::string& norm, float max_anisotropy,
+                      float lod_bias, float ewa_sigma, float ewa_cutoff, float ewa_minor_texels) {
+  FilterOptions o;
+  o.filter = named(kFilterNames, filter, "filter");
+  o.norm = named(kNormNames, norm, "norm");
+  if (!(max_anisotropy >= 1 && max_anisotropy <= 1024))
+    throw py::value_error("max_anisotropy: expected 1 … 1024");
+  if (!(lod_bias >= -16 && lod_bias <= 16)) throw py::value_error("lod_bias: expected -16 … 16");
+  if (!(ewa_sigma > 0 && ewa_sigma <= 4)) throw py::value_error("ewa_sigma: expected (0, 4]");
+  if (!(ewa_cutoff >= 1 && ewa_cutoff <= 3)) throw py::value_error("ewa_cutoff: expected 1 … 3");
+  if (!(ewa_minor_texels >= 0.25f && ewa_minor_texels <= 4))
+    throw py::value_error("ewa_minor_texels: expected 0.25 … 4");
+  o.max_anisotropy = max_anisotropy, o.lod_bias = lod_bias, o.ewa_sigma = ewa_sigma;
+  o.ewa_cutoff = ewa_cutoff, o.ewa_minor_texels = ewa_minor_texels;
+  return o;
+}
+
+py::object sample(const PyTexture& t, py::handle uv_obj, py::handle j_obj, const FilterOptions& o,
+                  bool details) {
+  const Array<float> uv = input<float>(uv_obj, "uv", {2});
+  const std::vector<TextureJacobian<float>> j = jacobians_of<float>(j_obj);
+  if (j.size() != std::size_t(uv.shape(0)))
+    throw py::value_error("J: " + std::to_string(j.size()) + " Jacobians for " +
+                          std::to_string(uv.shape(0)) + " (u, v)");
+  std::vector<TextureLookup> lookups(j.size());
+  const float* in = uv.data();
+  for (std::size_t k = 0; k < j.size(); ++k)
+    lookups[k] = {Vec2<float>(in[2 * k], in[2 * k + 1]), j[k]};
+  auto out = std::make_shared<std::vector<TextureSample>>(j.size());
+  {
+    py::gil_scoped_release unlocked;
+    t.texture->sample(std::span<const TextureLookup>(lookups), std::span(*out), o);
+  }
+  const py::array values = field_view(
+      out, [](const TextureSample& s) -> const auto& { return s.value; });
+  py::object first = values[py::make_tuple(py::slice(py::none(), py::none(), py::none()),
+                                           py::slice(0, t.texture->channels(), 1))];
+  if (!details) return first;
+  return py::make_tuple(first,
+                        field_view(
+                            out, [](const TextureSample& s) -> const auto& { return s.lod; }),
+                        status_codes(*out, [](const TextureSample& s) { return s.status; }));
+}
+
+}  // namespace
+
+void bind_texture(py::module_& m) {
+  py::class_<PyTexture>(m, "Texture",
+                        "A filtered texture: an image's MIP pyramid and summed-area table, "
+                        "sampled over each lookup's footprint. (u, v) has v up: v = 1 is the "
+                        "image's top row.")
+      .def(py::init([](py::object source, const std::string& wrap, py::object srgb) {
+             const Wrap w = named(kWrapNames, wrap, "wrap");
+             PyTexture t;
+             if (py::isinstance<py::str>(source) ||
+                 py::isinstance(source, py::module_::import("os").attr("PathLike"))) {
+               t.source = py::str(py::module_::import("os").attr("fspath")(source));
+               ImageLoad l = load_image(t.source, transfer_of(srgb));
+               if (!l.ok()) throw py::value_error(l.error);
+               t.texture = std::make_shared<const Texture>(std::move(l.image), w);
+             } else {
+               Image im = image_from_array(source, "image");
+               if (transfer_of(srgb) == Transfer::srgb)
+                 for (std::size_t p = 0; p < std::size_t(im.width) * im.height; ++p)
+                   for (int c = 0; c < colour_channels(im.channels); ++c)
+                     im.texels[p * im.channels + c] =
+                         srgb_to_linear(im.texels[p * im.channels + c]);
+               t.source = "<array>";
+               t.texture = std::make_shared<const Texture>(std::move(im), w);
+             }
+             return t;
+           }),
+           py::arg("image"), py::arg("wrap") = "repeat", py::arg("srgb") = py::none(),
+           "image: a path (PNG, JPEG, EXR, TIFF, HDR through OpenImageIO) or an (H, W) / (H, W, "
+           "C) array (row 0 at the top, C ≤ 4). srgb: None decodes 8/16-bit and sRGB-tagged "
+           "files (arrays are linear); True decodes from sRGB; False takes values as linear.")
+      .def_property_readonly("width", [](const PyTexture& t) { return t.texture->level(0).width; })
+      .def_property_readonly("height",
+                             [](const PyTexture& t) { return t.texture->level(0).height; })
+      .def_property_readonly("channels", [](const PyTexture& t) { return t.texture->channels(); })
+      .def_property_readonly(
+          "levels", [](const PyTexture& t) { return t.texture->levels(); },
+          "MIP levels, the base included")
+      .def_property_readonly(
+          "wrap",
+          [](const PyTexture& t) { return std::string(name_of(kWrapNames, t.texture->wrap())); })
+      .def(
+          "level",
+          [](const PyTexture& t, int l) {
+            if (l < 0 || l >= t.texture->levels())
+              throw py::value_error("level: expected 0 … " +
+                                    std::to_string(t.texture->levels() - 1));
+            // The texture is immutable and shared: the view keeps it alive.
+            std::shared_ptr<const Image> im(t.texture, &t.texture->level(l));
+            return image_array(im);
+          },
+          py::arg("l"), "MIP level l as a read-only (H, W, C) float32 array (linear)")
+      .def(
+          "sample",
+          [](const PyTexture& t, py::handle uv, py::handle j, const std::string& filter,
+             const std::string& norm, float max_anisotropy, float lod_bias, float ewa_sigma,
+             float ewa_cutoff, float ewa_minor_texels, bool details) {
+            return sample(t, uv, j,
+                          options(filter, norm, max_anisotropy, lod_bias, ewa_sigma, ewa_cutoff,
+                                  ewa_minor_texels),
+                          details);
+          },
+          py::arg("uv"), py::arg("J"), py::arg("filter") = "ewa", py::arg("norm") = "sigma1",
+          py::arg("max_anisotropy") = FilterOptions{}.max_anisotropy,
+          py::arg("lod_bias") = FilterOptions{}.lod_bias,
+          py::arg("ewa_sigma") = FilterOptions{}.ewa_sigma,
+          py::arg("ewa_cutoff") = FilterOptions{}.ewa_cutoff,
+          py::arg("ewa_minor_texels") = FilterOptions{}.ewa_minor_texels,
+          py::arg("details") = false,
+          "Filtered lookups at uv (N, 2) over the footprints J (an (N, 2, 2) array, or a "
+          "Jacobians or Footprints batch) → (N, channels) float32, linear. filter: 'nearest', "
+          "'bilinear', 'trilinear', 'aniso', 'sat', 'ewa' (the CLI's names and knobs). A lookup "
+          "with non-finite uv is zero (status non_finite_input); with an invalid J, bilinear "
+          "at level 0 (status no_derivatives), never a silent zero footprint. details=True "
+          "returns (values, lod (N,), status (N,) uint8).")
+      .def("__repr__", [](const PyTexture& t) {
+        return "<dgtex.Texture " + t.source + " " + std::to_string(t.texture->level(0).width) +
+               "x" + std::to_string(t.texture->level(0).height) + "x" +
+               std::to_string(t.texture->channels()) + ">";
+      });
+
+  m.def(
+      "load_image",
+      [](py::object path, const std::string& transfer, bool data,
+         bool channel_names) -> py::object {
+        const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
+        const Transfer t = named(kTransferNames, transfer, "transfer");
+        ImageLoad l;
+        {
+          py::gil_scoped_release unlocked;
+          l = load_image(p, t, data ? ImageUse::data : ImageUse::texture);
+        }
+        if (!l.ok()) throw py::value_error(l.error);
+        const std::vector<std::string> names = l.image.channel_names;
+        py::array a = image_array(std::make_shared<const Image>(std::move(l.image)));
+        if (channel_names) return py::make_tuple(a, names);
+        return a;
+      },
+      py::arg("path"), py::arg("transfer") = "auto", py::arg("data") = false,
+      py::arg("channel_names") = false,
+      "An image file as a read-only (H, W, C) float32 array, linear (transfer 'auto' decodes "
+      "8/16-bit and sRGB-tagged files; 'srgb' always; 'linear' never). As a texture (the "
+      "default): at most 4 channels, NaN/Inf refused; data=True: every channel, NaN/Inf kept "
+      "(a render's AOV EXR, NaN where there is none). channel_names=True returns (array, "
+      "names): EXR files keep their channels in name order after R, G, B, A.");
+  m.def(
+      "save_image",
+      [](py::object path, py::handle array, const std::string& transfer) {
+        const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
+        const Image im = image_from_array(array, "image");
+        const Transfer t = named(kTransferNames, transfer, "transfer");
+        std::string e;
+        {
+          py::gil_scoped_release unlocked;
+          e = save_image(im, p, t);
+        }
+        if (!e.empty()) throw py::value_error(e);
+      },
+      py::arg("path"), py::arg("image"), py::arg("transfer") = "auto",
+      "Writes a linear (H, W, C) image atomically: EXR/HDR as float, other formats as 8-bit "
+      "sRGB (transfer 'linear': 8-bit without encoding)");
+}
+
+}  // namespace dgtex::python

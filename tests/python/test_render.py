@@ -1,0 +1,66 @@
+"""dgtex.render() against the CLI's output for the same scene and settings."""
+import numpy as np
+import pytest
+
+import dgtex
+from conftest import run
+
+
+def test_the_built_in_scene_equals_the_cli_render(tmp_path, cli):
+    out = tmp_path / "cli.exr"
+    code, _, err = run([cli, "render", "-q", "-o", str(out), "--width", "96", "--height", "54",
+                        "--spp", "2", "--aov", "uv,jacobian"])
+    assert code == 0, err
+    image, aovs = dgtex.render(width=96, height=54, spp=2, aovs=["uv", "jacobian"])
+    assert image.shape == (54, 96, 3) and image.dtype == np.float32
+    assert set(aovs) == {"uv", "jacobian"}
+    with pytest.raises(ValueError, match="non-finite"):  # uv and J are NaN off the textures
+        dgtex.load_image(out)
+    cli_exr, names = dgtex.load_image(out, transfer="linear", data=True, channel_names=True)
+    assert cli_exr.shape == (54, 96, 9)
+    channel = {n: cli_exr[..., k] for k, n in enumerate(names)}
+    np.testing.assert_array_equal(np.stack([channel[c] for c in "RGB"], axis=-1), image)
+    assert np.isnan(aovs["uv"][0, 0]).all()  # the sky: no texture
+    np.testing.assert_array_equal(np.stack([channel["uv.u"], channel["uv.v"]], -1), aovs["uv"])
+    np.testing.assert_array_equal(
+        np.stack([channel["jacobian." + c] for c in ("dudi", "dvdi", "dudj", "dvdj")], -1),
+        aovs["jacobian"])
+    assert image.max() > 0.1  # something was rendered
+    # Depth: the first hit's ray distance, +inf where the ray hits nothing (the sky).
+    _, d = dgtex.render(width=96, height=54, spp=2, aovs="depth,normal")
+    z = d["depth"][..., 0]
+    assert d["normal"].shape == (54, 96, 3)
+    assert np.isinf(z[0]).all() and np.isfinite(z[-1]).all() and (z[-1] > 0).all()
+
+
+def test_a_dict_scene_with_a_filter_override(tmp_path, cli):
+    scene = dgtex.default_scene()
+    scene["camera"]["width"], scene["camera"]["height"] = 64, 36
+    path = tmp_path / "scene.json"
+    import json
+    path.write_text(json.dumps(scene))
+    out = tmp_path / "cli.exr"
+    code, _, err = run([cli, "render", str(path), "-q", "-o", str(out), "--filter", "trilinear",
+                        "--norm", "heckbert"])
+    assert code == 0, err
+    from_dict, _ = dgtex.render(scene, filter="trilinear", norm="heckbert")
+    from_file, _ = dgtex.render(str(path), filter="trilinear", norm="heckbert")
+    np.testing.assert_array_equal(from_dict, from_file)
+    np.testing.assert_array_equal(dgtex.load_image(out, transfer="linear"), from_dict)
+
+
+def test_bad_scenes_and_settings_say_what(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"camera": {"width": -3}}')
+    with pytest.raises(ValueError, match="bad.json:1:"):
+        dgtex.render(str(bad))
+    with pytest.raises(ValueError, match="<scene>:1:"):
+        dgtex.render({"camera": {"fov_y_degrees": "wide"}})
+    with pytest.raises(ValueError, match="spp: expected 1"):
+        dgtex.render(spp=0)
+    with pytest.raises(ValueError, match="aovs: expected one of uv"):
+        dgtex.render(width=8, height=8, aovs=["albedo"])
+    with pytest.raises(ValueError, match="filter: expected one of"):
+        dgtex.render(width=8, height=8, filter="gauss")
+    with pytest.raises(ValueError, match="scene: expected None, a path or a dict"):
+        dgtex.render(42)
