@@ -41,7 +41,8 @@ pybind11_add_module(dgtex_python MODULE NO_EXTRAS
   src/wavefront.cpp
   src/texture.cpp
   src/mesh.cpp
-  src/render.cpp)
+  src/render.cpp
+  src/timing.cpp)
 set_target_properties(dgtex_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${DGTEX_PYTHON_PACKAGE_DIR})
 target_link_libraries(dgtex_python PRIVATE dgtex::dgtex dgtex::render dgtex_build_options)

@@ -19,6 +19,7 @@ void bind_wavefront(py::module_& m);
 void bind_texture(py::module_& m);
 void bind_mesh(py::module_& m);
 void bind_render(py::module_& m);
+void bind_timing(py::module_& m);
 
 /// A Vec3 from a length-3 sequence or array (for parameters such as eye, origin): ValueError
 /// naming `name` otherwise, and for anything not finite.

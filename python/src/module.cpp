@@ -29,4 +29,5 @@ PYBIND11_MODULE(_core, m) {
   python::bind_texture(m);
   python::bind_mesh(m);
   python::bind_render(m);
+  python::bind_timing(m);
 }

@@ -1,6 +1,8 @@
 // texture/: images through OpenImageIO, and footprint-filtered lookups (§1.10–1.12).
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <memory>
 
@@ -81,21 +83,81 @@ FilterOptions options(const std::string& filter, const std::string& norm, float 
   return o;
 }
 
+/// Writes lookups[0, count) for rows [first, first + count) of uv (N, 2) and J (N, 2, 2),
+/// straight from the arrays' memory (a row of J with anything not finite: non_finite_input).
+void pack(const float* uv, const float* j, std::size_t first, std::size_t count,
+          TextureLookup* lookups) {
+  uv += 2 * first, j += 4 * first;
+  for (std::size_t k = 0; k < count; ++k, uv += 2, j += 4) {
+    TextureLookup& l = lookups[k];
+    l.uv = Vec2<float>(uv[0], uv[1]);
+    l.j.duv_dij << j[0], j[1], j[2], j[3];
+    const bool finite =
+        std::isfinite(j[0]) && std::isfinite(j[1]) && std::isfinite(j[2]) && std::isfinite(j[3]);
+    l.j.status = finite ? Status::ok : Status::non_finite_input;
+    if (!finite) l.j.duv_dij.setZero();
+  }
+}
+
+/// uv and J checked: J an (N, 2, 2) array (`array` set) or a batch (`batch` filled).
+struct LookupInput {
+  Array<float> uv, array;
+  std::vector<TextureJacobian<float>> batch;
+  std::size_t size() const { return std::size_t(uv.shape(0)); }
+};
+LookupInput lookup_input(py::handle uv_obj, py::handle j_obj) {
+  LookupInput in;
+  in.uv = input<float>(uv_obj, "uv", {2});
+  std::size_t nj;
+  if (py::isinstance<Jacobians>(j_obj) || py::isinstance<Footprints>(j_obj)) {
+    in.batch = jacobians_of<float>(j_obj);
+    nj = in.batch.size();
+  } else {
+    in.array = input<float>(j_obj, "J", {2, 2});
+    nj = std::size_t(in.array.shape(0));
+  }
+  if (nj != in.size())
+    throw py::value_error("J: " + std::to_string(nj) + " Jacobians for " +
+                          std::to_string(in.size()) + " (u, v)");
+  return in;
+}
+
+/// The lookups, all built (the C++ caller's form, for the timing baseline).
+std::vector<TextureLookup> all_lookups(const LookupInput& in) {
+  std::vector<TextureLookup> lookups(in.size());
+  if (in.batch.empty() && in.size())
+    pack(in.uv.data(), in.array.data(), 0, in.size(), lookups.data());
+  for (std::size_t k = 0; k < in.batch.size(); ++k)
+    lookups[k] = {Vec2<float>(in.uv.data()[2 * k], in.uv.data()[2 * k + 1]), in.batch[k]};
+  return lookups;
+}
+
+/// Texture::sample() over all of `in` into out: an array J is packed a chunk at a time (so the
+/// lookups stay in cache between packing and sampling rather than going out to memory and
+/// back), a batch's all at once.
+void sample_into(const Texture& t, const LookupInput& in, const FilterOptions& o,
+                 TextureSample* out) {
+  if (!in.batch.empty() || !in.size()) {
+    const std::vector<TextureLookup> lookups = all_lookups(in);
+    t.sample(std::span<const TextureLookup>(lookups), std::span(out, lookups.size()), o);
+    return;
+  }
+  constexpr std::size_t kChunk = 2048;  // 56 KiB of lookups: within L2
+  TextureLookup chunk[kChunk];
+  for (std::size_t first = 0; first < in.size(); first += kChunk) {
+    const std::size_t count = std::min(kChunk, in.size() - first);
+    pack(in.uv.data(), in.array.data(), first, count, chunk);
+    t.sample(std::span<const TextureLookup>(chunk, count), std::span(out + first, count), o);
+  }
+}
+
 py::object sample(const PyTexture& t, py::handle uv_obj, py::handle j_obj, const FilterOptions& o,
                   bool details) {
-  const Array<float> uv = input<float>(uv_obj, "uv", {2});
-  const std::vector<TextureJacobian<float>> j = jacobians_of<float>(j_obj);
-  if (j.size() != std::size_t(uv.shape(0)))
-    throw py::value_error("J: " + std::to_string(j.size()) + " Jacobians for " +
-                          std::to_string(uv.shape(0)) + " (u, v)");
-  std::vector<TextureLookup> lookups(j.size());
-  const float* in = uv.data();
-  for (std::size_t k = 0; k < j.size(); ++k)
-    lookups[k] = {Vec2<float>(in[2 * k], in[2 * k + 1]), j[k]};
-  auto out = std::make_shared<std::vector<TextureSample>>(j.size());
+  const LookupInput in = lookup_input(uv_obj, j_obj);
+  auto out = std::make_shared<std::vector<TextureSample>>(in.size());
   {
     py::gil_scoped_release unlocked;
-    t.texture->sample(std::span<const TextureLookup>(lookups), std::span(*out), o);
+    sample_into(*t.texture, in, o, out->data());
   }
   const py::array values = field_view(
       out, [](const TextureSample& s) -> const auto& { return s.value; });
@@ -106,6 +168,23 @@ py::object sample(const PyTexture& t, py::handle uv_obj, py::handle j_obj, const
                         field_view(
                             out, [](const TextureSample& s) -> const auto& { return s.lod; }),
                         status_codes(*out, [](const TextureSample& s) { return s.status; }));
+}
+
+/// Best seconds of the C++ batched Texture::sample() on lookups already built, the output
+/// allocated per call (bench/python/bench_bindings.py's baseline).
+double time_sample(const PyTexture& t, py::handle uv_obj, py::handle j_obj, const FilterOptions& o,
+                   int repeats) {
+  const std::vector<TextureLookup> lookups = all_lookups(lookup_input(uv_obj, j_obj));
+  py::gil_scoped_release unlocked;
+  double best = 1e300;
+  for (int r = 0; r < std::max(1, repeats); ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<TextureSample> out(lookups.size());
+    t.texture->sample(std::span<const TextureLookup>(lookups), std::span(out), o);
+    best = std::min(best,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return best;
 }
 
 }  // namespace
@@ -184,6 +263,15 @@ void bind_texture(py::module_& m) {
           "with non-finite uv is zero (status non_finite_input); with an invalid J, bilinear "
           "at level 0 (status no_derivatives), never a silent zero footprint. details=True "
           "returns (values, lod (N,), status (N,) uint8).")
+      .def(
+          "_time_sample",
+          [](const PyTexture& t, py::handle uv, py::handle j, const std::string& filter,
+             int repeats) {
+            FilterOptions o;
+            o.filter = named(kFilterNames, filter, "filter");
+            return time_sample(t, uv, j, o, repeats);
+          },
+          py::arg("uv"), py::arg("J"), py::arg("filter"), py::arg("repeats"))
       .def("__repr__", [](const PyTexture& t) {
         return "<dgtex.Texture " + t.source + " " + std::to_string(t.texture->level(0).width) +
                "x" + std::to_string(t.texture->level(0).height) + "x" +

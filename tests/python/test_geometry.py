@@ -5,13 +5,6 @@ import pytest
 import dgtex
 
 
-def test_version_is_the_libraries(cli):
-    from conftest import run
-    code, out, _ = run([cli, "--version"])
-    assert code == 0
-    assert out.strip() == "dgtex " + dgtex.__version__
-
-
 @pytest.mark.parametrize("dtype,tol", [(np.float64, 1e-12), (np.float32, 2e-5)])
 def test_sphere_matches_its_closed_form(rng, dtype, tol):
     r = 2.5

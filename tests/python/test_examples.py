@@ -1,0 +1,16 @@
+"""The Python example runs, checks its J against the renderer's, and writes its figure."""
+import os
+import subprocess
+import sys
+
+
+def test_footprint_ellipses_example(tmp_path, source_dir):
+    out = tmp_path / "figure.png"
+    p = subprocess.run([sys.executable, os.path.join(source_dir, "examples", "python",
+                                                     "footprint_ellipses.py"), str(out)],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert "72 footprints" in p.stdout
+    data = out.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20000
+    assert [f.name for f in tmp_path.iterdir()] == ["figure.png"]  # no temporary left behind
