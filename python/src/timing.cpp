@@ -46,8 +46,8 @@ double time_from_derivatives(const std::array<py::handle, 6>& d, int repeats) {
 void bind_timing(py::module_& m) {
   m.def(
       "_time_neighborhoods_from_derivatives",
-      [](py::handle P, py::handle Pu, py::handle Pv, py::handle Puu, py::handle Puv,
-         py::handle Pvv, int repeats) {
+      [](py::handle P, py::handle Pu, py::handle Pv, py::handle Puu, py::handle Puv, py::handle Pvv,
+         int repeats) {
         const std::array<py::handle, 6> d{P, Pu, Pv, Puu, Puv, Pvv};
         return is_float32(P) ? time_from_derivatives<float>(d, repeats)
                              : time_from_derivatives<double>(d, repeats);
