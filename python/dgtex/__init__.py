@@ -58,7 +58,8 @@ def status_message(code):
     """The library's phrase for a status code ("degenerate tangents (x_u × x_v = 0)", …)."""
     return _core._status_phrases[int(code)]
 
-NORMS = ("L1", "Linf", "heckbert", "sigma1", "area")
+NORMS = ("L1", "Linf", "heckbert", "sigma1", "area")  # the filters' LOD norms (the CLI's --norm)
+MEASURES = NORMS + ("sigma2", "seed_printed_l2_incorrect")  # everything dgtex.norm() takes
 FILTERS = ("nearest", "bilinear", "trilinear", "aniso", "sat", "ewa")
 AOVS = ("uv", "jacobian", "sigma", "lod", "normal", "depth", "curvature")
 
@@ -107,7 +108,7 @@ def render(scene=None, *, width=None, height=None, spp=None, filter=None, norm=N
 
 
 __all__ = [
-    "AOVS", "BezierPatch", "BilinearPatch", "Camera", "Cone", "Cylinder", "FILTERS",
+    "AOVS", "MEASURES", "BezierPatch", "BilinearPatch", "Camera", "Cone", "Cylinder", "FILTERS",
     "Footprints", "Jacobians", "Mesh", "NORMS", "Neighborhoods", "Plane", "RayDifferentials",
     "ScreenPoints", "Sphere", "Status", "Texture", "Torus", "advance", "curvature",
     "default_scene", "footprints", "jacobian_at_hit", "load_image", "load_mesh",

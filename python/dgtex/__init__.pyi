@@ -17,6 +17,7 @@ WrapName = Literal["repeat", "clamp", "mirror", "black"]
 AovName = Literal["uv", "jacobian", "sigma", "lod", "normal", "depth", "curvature"]
 
 NORMS: tuple[str, ...]
+MEASURES: tuple[str, ...]
 FILTERS: tuple[str, ...]
 AOVS: tuple[str, ...]
 
@@ -175,7 +176,7 @@ def pixel_footprints(camera: Camera, surface: Surface, ij: ArrayLike, uv: ArrayL
 @overload
 def pixel_footprints(camera: Camera, surface: Surface, ij: ArrayLike, uv: ArrayLike,
                      neighborhoods: Literal[True]) -> tuple[Footprints, Neighborhoods]: ...
-def norm(J: ArrayLike, kind: NormName = "sigma1") -> np.ndarray: ...
+def norm(J: ArrayLike, kind: Union[NormName, Literal["sigma2", "seed_printed_l2_incorrect"]] = "sigma1") -> np.ndarray: ...
 
 def advance(rays: RayDifferentials, t: Union[float, ArrayLike]) -> RayDifferentials: ...
 def reflect(rays: RayDifferentials, hits: Neighborhoods) -> RayDifferentials: ...

@@ -7,6 +7,9 @@
 #include "dgtex/footprint/ray_jacobian.hpp"
 #include "dgtex/math/enum_names.hpp"
 #include "dgtex/math/norms.hpp"
+
+#include <limits>
+#include <optional>
 #include "footprint.hpp"
 #include "surfaces.hpp"
 
@@ -147,18 +150,39 @@ py::object pixel_footprints_of(const PyCamera& cam, py::handle surface, py::hand
   return py::cast(out);
 }
 
-Norm norm_named(const std::string& kind) {
-  if (const auto n = parse_name(kNormNames, kind)) return *n;
+/// A §13 measure of J by name: a Norm of kNormNames, or the two that are not norms but §13
+/// lists — σ₂ and the seed's printed "L2" (2×2 only; NaN where its radicand is negative).
+struct Measure {
+  std::optional<Norm> norm;
+  bool sigma2 = false, seed_l2 = false;
+};
+
+Measure measure_named(const std::string& kind) {
+  if (const auto n = parse_name(kNormNames, kind)) return {*n};
+  if (kind == "sigma2") return {std::nullopt, true, false};
+  if (kind == "seed_printed_l2_incorrect") return {std::nullopt, false, true};
   std::string names;
   for (const auto& v : kNormNames)
-    names += (names.empty() ? "" : ", ") + std::string(v.name);
-  throw py::value_error("kind: expected one of " + names + ", got '" + kind + "'");
+    names += std::string(v.name) + ", ";
+  throw py::value_error("kind: expected one of " + names +
+                        "sigma2, seed_printed_l2_incorrect, got '" + kind + "'");
+}
+
+template <class S, class M>
+S measure(const M& m, const Measure& kind) {
+  if (kind.norm) return norm(m, *kind.norm);
+  if (kind.sigma2) return sigma2(m);
+  if constexpr (M::ColsAtCompileTime == 2)
+    return seed_printed_l2_incorrect(Mat2<S>(m)).value_or(std::numeric_limits<S>::quiet_NaN());
+  return std::numeric_limits<S>::quiet_NaN();
 }
 
 template <class S>
-py::array norms(py::handle j_obj, Norm kind) {
+py::array norms(py::handle j_obj, const Measure& kind) {
   const py::array probe = py::array::ensure(j_obj);
   const bool solid = probe && probe.ndim() == 3 && probe.shape(2) == 3;
+  if (solid && kind.seed_l2)
+    throw py::value_error("kind: seed_printed_l2_incorrect is defined for (N, 2, 2) J only");
   const Array<S> j = solid ? input<S>(j_obj, "J", {2, 3}) : input<S>(j_obj, "J", {2, 2});
   const py::ssize_t n = j.shape(0);
   py::array_t<S> out(n);
@@ -169,10 +193,10 @@ py::array norms(py::handle j_obj, Norm kind) {
     for (py::ssize_t k = 0; k < n; ++k) {
       if (solid) {
         const Mat23<S> m = Eigen::Map<const Eigen::Matrix<S, 2, 3, Eigen::RowMajor>>(d + 6 * k);
-        o[k] = norm(m, kind);
+        o[k] = measure<S>(m, kind);
       } else {
         const Mat2<S> m = Eigen::Map<const Eigen::Matrix<S, 2, 2, Eigen::RowMajor>>(d + 4 * k);
-        o[k] = norm(m, kind);
+        o[k] = measure<S>(m, kind);
       }
     }
   }
@@ -256,12 +280,14 @@ void bind_footprint(py::module_& m) {
   m.def(
       "norm",
       [](py::handle j, const std::string& kind) {
-        const Norm n = norm_named(kind);
+        const Measure n = measure_named(kind);
         return is_float32(j) ? norms<float>(j, n) : norms<double>(j, n);
       },
       py::arg("J"), py::arg("kind") = "sigma1",
       "‖J‖ of every (N, 2, 2) or (N, 2, 3) Jacobian under a §13 norm: 'L1', 'Linf', "
-      "'heckbert', 'sigma1', 'area' (√|det|)");
+      "'heckbert', 'sigma1', 'area' (√|det|); and 'sigma2' (J's smaller singular value) and "
+      "'seed_printed_l2_incorrect' (the seed's printed L2 formula, kept under a name that "
+      "says so: formulas.md §13; 2×2 only, NaN where it is undefined)");
 }
 
 }  // namespace dgtex::python

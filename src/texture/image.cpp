@@ -53,7 +53,8 @@ ImageLoad load_image(const std::string& path, Transfer transfer, ImageUse use) {
     return out;
   }
   Image im = make_image(spec.width, spec.height, channels);
-  im.channel_names.assign(spec.channelnames.begin(), spec.channelnames.begin() + channels);
+  if (int(spec.channelnames.size()) >= channels)
+    im.channel_names.assign(spec.channelnames.begin(), spec.channelnames.begin() + channels);
   if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, im.texels.data())) {
     out.error = path + ": cannot read pixels (" + in->geterror() + ")";
     return out;

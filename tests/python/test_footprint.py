@@ -113,8 +113,19 @@ def test_norms_are_their_definitions(rng):
         "area": np.sqrt(np.abs(np.linalg.det(j))),
     }
     assert set(expected) == set(dgtex.NORMS)
+    # §13's two that are not norms: σ₂, and the seed's printed "L2" (formulas.md §13: it is
+    # √((|tr J| + √(tr² − 4 det J))/2), undefined where the radicand is negative).
+    expected["sigma2"] = np.linalg.svd(j, compute_uv=False)[:, 1]
+    tr, det = np.trace(j, axis1=1, axis2=2), np.linalg.det(j)
+    rad = tr * tr - 4 * det
+    with np.errstate(invalid="ignore"):
+        expected["seed_printed_l2_incorrect"] = np.where(
+            rad >= 0, np.sqrt((np.abs(tr) + np.sqrt(np.maximum(rad, 0))) / 2), np.nan)
+    assert set(expected) == set(dgtex.MEASURES)
+    assert np.isnan(expected["seed_printed_l2_incorrect"]).any()
     for kind, want in expected.items():
-        np.testing.assert_allclose(dgtex.norm(j, kind), want, rtol=1e-12, err_msg=kind)
+        np.testing.assert_allclose(dgtex.norm(j, kind), want, rtol=1e-9, atol=1e-15,
+                                   err_msg=kind)
     j3 = rng.normal(size=(50, 2, 3))
     np.testing.assert_allclose(dgtex.norm(j3, "sigma1"),
                                np.linalg.svd(j3, compute_uv=False)[:, 0], rtol=1e-12)

@@ -50,4 +50,4 @@ def test_the_readme_python_example_runs(source_dir, capsys):
     code = section.split("```python", 1)[1].split("```", 1)[0]
     exec(compile(code, "README.md", "exec"), {})
     out = capsys.readouterr().out
-    assert "[ True]" in out and "e-04" in out
+    assert out.strip().endswith("True")

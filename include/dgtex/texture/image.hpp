@@ -67,13 +67,13 @@ ImageLoad load_image(const std::string& path, Transfer transfer = Transfer::auto
 std::string save_image(const Image& image, const std::string& path,
                        Transfer transfer = Transfer::automatic);
 
-/// The sRGB transfer functions (IEC 61966-2-1).
 /// The channels a transfer function applies to: all but the alpha of a 2- or 4-channel image
 /// (alpha is linear coverage whatever the colour's encoding).
 constexpr int colour_channels(int channels) {
   return channels == 2 || channels == 4 ? channels - 1 : channels;
 }
 
+/// The sRGB transfer functions (IEC 61966-2-1).
 float srgb_to_linear(float encoded);
 float linear_to_srgb(float linear);
 
