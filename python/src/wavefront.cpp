@@ -25,12 +25,7 @@ Rays advance_all(const Rays& in_batch, py::handle t_obj) {
   {
     py::gil_scoped_release unlocked;
     for (py::ssize_t k = 0; k < n; ++k) {
-      const S tk = scalar ? t0 : t.data()[k];
-      const auto& r = in[std::size_t(k)];
-      o[std::size_t(k)] = !r.valid() ? r
-                          : std::isfinite(tk)
-                              ? advance(r, tk)
-                              : failed<RayDifferentials<S>>(Status::non_finite_input);
+      o[std::size_t(k)] = advance(in[std::size_t(k)], scalar ? t0 : t.data()[k]);
     }
   }
   return out;

@@ -16,12 +16,41 @@ Camera<S> make_camera(const Mat4<S>& a, int width, int height) {
     c.status = Status::non_finite_input;
     return c;
   }
-  const Eigen::FullPivLU<Mat4<S>> lu(a);
+  // Invertibility on the equilibrated matrix A' = R·A·C (R, C diagonal powers of two that
+  // bring every row, then every column, to a largest entry in [½, 1)): A's rows and columns mix
+  // world units, depth ranges and pixel counts (a 1920-pixel screen map next to a 0.1 near
+  // plane), and the LU's threshold, relative to the largest pivot, would call a well-conditioned
+  // float camera singular. The scaling is exact, so A⁻¹ = C·A'⁻¹·R loses nothing.
+  Mat4<S> scaled = a;
+  Vec4<S> row_scale = Vec4<S>::Ones(), col_scale = Vec4<S>::Ones();
+  for (int r = 0; r < 4; ++r) {
+    int e = 0;
+    const S m = scaled.row(r).cwiseAbs().maxCoeff();
+    if (!(m > S(0))) {
+      c.status = Status::singular;  // a zero row
+      return c;
+    }
+    std::frexp(m, &e);
+    row_scale(r) = std::ldexp(S(1), -e);
+    scaled.row(r) *= row_scale(r);
+  }
+  for (int k = 0; k < 4; ++k) {
+    int e = 0;
+    const S m = scaled.col(k).cwiseAbs().maxCoeff();
+    if (!(m > S(0))) {
+      c.status = Status::singular;
+      return c;
+    }
+    std::frexp(m, &e);
+    col_scale(k) = std::ldexp(S(1), -e);
+    scaled.col(k) *= col_scale(k);
+  }
+  const Eigen::FullPivLU<Mat4<S>> lu(scaled);
   if (!lu.isInvertible()) {
     c.status = Status::singular;
     return c;
   }
-  c.world_from_screen = lu.inverse();
+  c.world_from_screen = col_scale.asDiagonal() * lu.inverse() * row_scale.asDiagonal();
   if (!all_finite<S>(c.world_from_screen)) c.status = Status::singular;
   return c;
 }
@@ -107,6 +136,11 @@ ScreenPoint<S> project(const Camera<S>& camera, const Vec3<S>& world) {
   }
   p.ij = Vec2<S>(q(0) / q(3), q(1) / q(3));
   p.k = q(2) / q(3);
+  if (!all_finite<S>(q, p.ij, p.k)) {  // a finite point so far out that x·A overflows
+    ScreenPoint<S> overflowed;
+    overflowed.status = Status::non_finite_result;
+    return overflowed;
+  }
   if (q(3) < S(0)) p.status = Status::behind_eye;
   return p;
 }

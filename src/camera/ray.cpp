@@ -122,6 +122,11 @@ Ray<S> ray_through_world_point(const Camera<S>& camera, const Vec3<S>& x0) {
   ray.origin = x0;
   ray.ray_case = b23 == S(0) ? RayCase::parallel : RayCase::perspective;
   const S len = direction.norm();
+  if (!std::isfinite(ws) || !std::isfinite(len)) {  // a finite x0 so far out that it overflows
+    Ray<S> overflowed;
+    overflowed.status = Status::non_finite_result;
+    return overflowed;
+  }
   if (!(ws > S(0)) || !(len > S(0))) {
     ray.status = ws == S(0) ? Status::at_infinity : Status::behind_eye;
     if (len > S(0) && std::isfinite(len)) ray.direction = direction / len;

@@ -91,7 +91,9 @@ std::optional<S> camera_wavefront_curvature(const Camera<S>& camera, Vec2<S> ij)
   const S b23 = b(2, 3);
   const Vec3<S> p0 = c.template head<3>() / c(3);
   const Vec3<S> g = b.template block<1, 3>(2, 0) - b23 * p0;  // §6: g = b_2 − b23 p0
-  return b23 / g.norm();
+  const S kappa = b23 / g.norm();
+  if (!std::isfinite(kappa)) return std::nullopt;  // a non-finite or overflowing (i, j)
+  return kappa;
 }
 
 #define DGTEX_INSTANTIATE(S)                                                         \

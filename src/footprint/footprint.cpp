@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "dgtex/math/finite.hpp"
 #include "dgtex/math/symmetric_eigen2.hpp"
 
 namespace dgtex {
@@ -44,7 +45,21 @@ template <class S>
 Footprint<S> make_footprint(const TextureJacobian<S>& j) {
   Footprint<S> f;
   f.status = j.status;
-  if (j.valid()) f.duv_dij = j.duv_dij;
+  if (!j.valid()) return f;
+  // Valid means every size derived from it is finite. Entries up to max/4 keep every sum and
+  // σ₁ (≤ 2 max|J|) in range; beyond that (rare), the derived sizes are checked themselves.
+  const S largest = j.duv_dij.cwiseAbs().maxCoeff();
+  if (!(largest <= std::numeric_limits<S>::max() / 4)) {
+    if (!all_finite<S>(j.duv_dij)) return failed<Footprint<S>>(Status::non_finite_input);
+    Footprint<S> probe;
+    probe.duv_dij = j.duv_dij;
+    const Ellipse<S> e = probe.ellipse();
+    const Eigen::Matrix<S, 2, 1> row_sums = j.duv_dij.cwiseAbs().rowwise().sum();
+    if (!all_finite<S>(probe.rectangle(), row_sums, e.major_diameter, e.minor_diameter,
+                       norm_heckbert(j.duv_dij), sqrt_area_scale(j.duv_dij)))
+      return failed<Footprint<S>>(Status::non_finite_result);
+  }
+  f.duv_dij = j.duv_dij;
   return f;
 }
 

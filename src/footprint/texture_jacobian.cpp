@@ -151,9 +151,14 @@ Mat23<S> slide_onto_surface(const Mat23<S>& x, const Vec3<S>& d, const Vec3<S>& 
   // Grazing: the slide distance (X nᵀ)/(d·n) is unbounded.
   const bool usable =
       std::abs(dn) > S(64) * std::numeric_limits<S>::epsilon() * d.norm() * n.norm();
-  if (ok) *ok = usable;
-  if (!usable) return Mat23<S>::Zero();
-  return x - (x * n.transpose()) * (d / dn);  // outer product (2×1)(1×3)
+  if (!usable) {
+    if (ok) *ok = false;
+    return Mat23<S>::Zero();
+  }
+  const Mat23<S> slid = x - (x * n.transpose()) * (d / dn);  // outer product (2×1)(1×3)
+  const bool finite = all_finite<S>(slid);  // (a non-finite X, d or n, or an overflow)
+  if (ok) *ok = finite;
+  return finite ? slid : Mat23<S>::Zero();
 }
 
 template <class S>

@@ -37,10 +37,13 @@ RayDifferentials<S> finish(RayDifferentials<S> out) {
 
 template <class S>
 RayDifferentials<S> advance(const RayDifferentials<S>& r, S t) {
+  if (!std::isfinite(t)) return failed<RayDifferentials<S>>(Status::non_finite_input);
   RayDifferentials<S> out = r;
   out.origin = r.origin + t * r.direction;
   out.dorigin_dij = transfer(r, t);
-  return out;
+  // A ray without differentials (the renderer's onward rays) still moves, status kept; a valid
+  // one stays valid only while everything is finite.
+  return r.valid() ? finish(out) : out;
 }
 
 template <class S>

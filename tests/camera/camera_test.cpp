@@ -129,5 +129,52 @@ TEST(Camera, ProjectReportsPointsBehindAndAtTheEye) {
             Status::non_finite_input);
 }
 
+TEST(Camera, FloatCamerasAreInvertedOnTheirScaledMatrix) {
+  // Issue #26's camera, a 1920×1080 perspective at near 0.1, far 1000, was reported singular in
+  // float (the LU's threshold is relative to the largest pivot, ~1000 from the screen map), as
+  // were 54 of its 4800 random cameras. This one and 4800 random ones: valid, and B = A⁻¹ to
+  // float precision.
+  auto g = test::rng(2026);
+  for (int k = 0; k <= 4800; ++k) {
+    Vec3<double> eye(0, -20, 0), target(0, 0, 0);
+    double fov = 0.8, near = 0.1, far = 1000;
+    int w = 1920, h = 1080;
+    if (k > 0) {
+      eye = test::uniform_vector<3>(g, -50, 50);
+      target = test::uniform_vector<3>(g, -5, 5);
+      fov = test::uniform(g, 0.2, 2.5), near = test::uniform(g, 0.01, 1);
+      far = near * test::uniform(g, 10, 1e5);
+      w = int(test::uniform(g, 16, 4096)), h = int(test::uniform(g, 16, 4096));
+    }
+    const auto cf =
+        look_at_perspective<float>(eye.cast<float>(), target.cast<float>(), Vec3<float>(0, 0, 1),
+                                   float(fov), w, h, float(near), float(far));
+    const auto cd =
+        look_at_perspective<double>(eye, target, Vec3<double>(0, 0, 1), fov, w, h, near, far);
+    ASSERT_TRUE(cf && cd);
+    ASSERT_TRUE(cf->valid()) << "camera " << k;
+    // B·A = I to float precision, normwise: ‖BA − I‖ ≤ c ε ‖B‖‖A‖, what a backward-stable
+    // inverse gives (the depth column of a far/near = 10⁵ camera is ill-conditioned in any
+    // precision; what must not happen is "singular").
+    const Mat4<double> a = cf->screen_from_world.cast<double>();
+    const Mat4<double> b = cf->world_from_screen.cast<double>();
+    const auto inf_norm = [](const Mat4<double>& m) {
+      return m.cwiseAbs().rowwise().sum().maxCoeff();
+    };
+    ASSERT_LE(inf_norm(b * a - Mat4<double>::Identity()), 64 * 6e-8 * inf_norm(b) * inf_norm(a))
+        << "camera " << k;
+  }
+}
+
+TEST(Camera, APointSoFarOutThatItOverflowsIsNotValid) {
+  const auto cam = look_at_perspective<double>(Vec3<double>(0, 0, -5), Vec3<double>(0, 0, 0),
+                                               Vec3<double>(0, 1, 0), 1.0, 64, 64);
+  ASSERT_TRUE(cam && cam->valid());
+  const ScreenPoint<double> p = project(*cam, Vec3<double>(1e308, 1e308, 1e308));
+  EXPECT_EQ(p.status, Status::non_finite_result);
+  EXPECT_TRUE(std::isfinite(p.ij(0)) && std::isfinite(p.k) && std::isfinite(p.w));
+  EXPECT_TRUE(project(*cam, Vec3<double>(1e3, 2e3, 1e4)).valid());
+}
+
 }  // namespace
 }  // namespace dgtex

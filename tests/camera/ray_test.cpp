@@ -155,5 +155,15 @@ TEST(RayTest, BadInputs) {
             Status::behind_eye);
 }
 
+TEST(RayBadInput, AWorldPointSoFarOutThatItOverflowsIsNotValid) {
+  const auto cam = look_at_perspective<double>(Vec3<double>(0, 0, -5), Vec3<double>(0, 0, 0),
+                                               Vec3<double>(0, 1, 0), 1.0, 64, 64);
+  ASSERT_TRUE(cam && cam->valid());
+  const Ray<double> r = ray_through_world_point(*cam, Vec3<double>(1e308, -1e308, 1e308));
+  EXPECT_EQ(r.status, Status::non_finite_result);
+  EXPECT_TRUE(r.direction.allFinite() && r.origin.allFinite());
+  EXPECT_TRUE(ray_through_world_point(*cam, Vec3<double>(1, 2, 30)).valid());
+}
+
 }  // namespace
 }  // namespace dgtex

@@ -132,5 +132,17 @@ TEST(WavefrontTest, ReverseInfiniteCameraStartsAtTheEye) {
   EXPECT_NEAR(wavefront_curvature(r, 4.0).q(0, 0), -0.25, 1e-12);
 }
 
+TEST(WavefrontBadInput, AnInfinitePixelHasNoCurvature) {
+  const auto cam = look_at_perspective<double>(Vec3<double>(0, 0, -5), Vec3<double>(0, 0, 0),
+                                               Vec3<double>(0, 1, 0), 1.0, 64, 64);
+  ASSERT_TRUE(cam && cam->valid());
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(camera_wavefront_curvature(*cam, Vec2<double>(inf, 3)).has_value());
+  EXPECT_FALSE(camera_wavefront_curvature(*cam, Vec2<double>(std::nan(""), 3)).has_value());
+  const auto k = camera_wavefront_curvature(*cam, Vec2<double>(32, 32));
+  ASSERT_TRUE(k.has_value());
+  EXPECT_TRUE(std::isfinite(*k));
+}
+
 }  // namespace
 }  // namespace dgtex

@@ -2,9 +2,11 @@
 // correspondences and NaN — each a documented status, never NaN in a "valid" result.
 #include <gtest/gtest.h>
 
+#include "dgtex/footprint/footprint.hpp"
 #include "dgtex/footprint/ray_jacobian.hpp"
 #include "dgtex/footprint/texture_jacobian.hpp"
 #include "footprint/ray_cast.hpp"
+#include "support/finite_differences.hpp"
 
 namespace dgtex {
 namespace {
@@ -118,6 +120,52 @@ TEST(JacobianBadInput, DefaultJacobianHasNoDerivatives) {
   const TextureJacobian<float> j;
   EXPECT_FALSE(j.valid());
   EXPECT_EQ(j.status, Status::no_derivatives);
+}
+
+TEST(FootprintBadInput, AValidFootprintHasFiniteSizesEverywhere) {
+  // A J marked ok but holding NaN, or so large that its sums overflow, is not a valid
+  // footprint; up to that, every size derived from a valid one is finite.
+  const double nan = std::numeric_limits<double>::quiet_NaN(),
+               big = std::numeric_limits<double>::max();
+  TextureJacobian<double> j;
+  j.status = Status::ok;
+  j.duv_dij << nan, 0, 0, 1;
+  EXPECT_EQ(make_footprint(j).status, Status::non_finite_input);
+  j.duv_dij << 1.7e308, 1.7e308, 0, 0;  // the L1 row sum overflows
+  EXPECT_EQ(make_footprint(j).status, Status::non_finite_result);
+  auto g = test::rng(31);
+  for (int k = 0; k < 2000; ++k) {
+    const double scale = std::ldexp(1.0, int(test::uniform(g, -1000, 1024)));
+    j.duv_dij << test::uniform(g, -1, 1), test::uniform(g, -1, 1), test::uniform(g, -1, 1),
+        test::uniform(g, -1, 1);
+    j.duv_dij *= std::min(scale, big);
+    const Footprint<double> f = make_footprint(j);
+    if (!f.valid()) {
+      EXPECT_EQ(f.status, Status::non_finite_result);
+      EXPECT_TRUE(f.duv_dij.isZero());
+      continue;
+    }
+    const Ellipse<double> e = f.ellipse();
+    ASSERT_TRUE(f.parallelogram().allFinite() && f.rectangle().allFinite()) << k;
+    ASSERT_TRUE(std::isfinite(e.major_diameter) && std::isfinite(e.minor_diameter)) << k;
+    for (const Norm n : {Norm::l1, Norm::linf, Norm::heckbert, Norm::sigma1, Norm::sqrt_area})
+      ASSERT_TRUE(std::isfinite(f.circle_diameter(n))) << k << " " << to_string(n);
+  }
+}
+
+TEST(FootprintBadInput, SlidingNonFiniteDifferentialsIsNotUsable) {
+  const double inf = std::numeric_limits<double>::infinity();
+  Mat23<double> x;
+  x << inf, 0, 0, 0, 1, 0;
+  bool ok = true;
+  const Mat23<double> xh =
+      slide_onto_surface(x, Vec3<double>(0, 0, 1), Vec3<double>(0, 0, -1), &ok);
+  EXPECT_FALSE(ok);
+  EXPECT_TRUE(xh.isZero());
+  x(0, 0) = 1;
+  EXPECT_TRUE(
+      slide_onto_surface(x, Vec3<double>(0, 0, 1), Vec3<double>(0, 0, -1), &ok).allFinite());
+  EXPECT_TRUE(ok);
 }
 
 }  // namespace

@@ -229,5 +229,29 @@ TEST(SpecularEvents, ImplicitAndParametricInterfacesAgree) {
   }
 }
 
+TEST(RayDifferentialBadInput, AdvancingByANonFiniteDistanceIsNotValid) {
+  RayDifferentials<double> r;
+  r.direction = Vec3<double>(0, 0, 1);
+  r.dorigin_dij << 1, 0, 0, 0, 1, 0;
+  r.ddirection_dij << 0.1, 0, 0, 0, 0.1, 0;
+  r.status = Status::ok;
+  for (const double t : {std::nan(""), std::numeric_limits<double>::infinity()}) {
+    const RayDifferentials<double> a = advance(r, t);
+    EXPECT_EQ(a.status, Status::non_finite_input);
+    EXPECT_TRUE(a.origin.allFinite() && a.dorigin_dij.allFinite());
+  }
+  EXPECT_EQ(advance(r, 1e308 * 10.0 / 10.0 * 1e10).status, Status::non_finite_input);  // inf
+  r.ddirection_dij(0, 0) = 1e300;
+  EXPECT_EQ(advance(r, 1e300).status, Status::non_finite_result);  // X + t Dd overflows
+  const RayDifferentials<double> moved = advance(r, 2.0);
+  EXPECT_TRUE(moved.valid());
+  EXPECT_EQ(moved.origin, Vec3<double>(0, 0, 2));
+  // A ray without differentials still moves, its status kept (the renderer's onward rays).
+  RayDifferentials<double> bare = r;
+  bare.status = Status::no_derivatives;
+  EXPECT_EQ(advance(bare, 3.0).origin, Vec3<double>(0, 0, 3));
+  EXPECT_EQ(advance(bare, 3.0).status, Status::no_derivatives);
+}
+
 }  // namespace
 }  // namespace dgtex

@@ -13,7 +13,9 @@
 
 namespace dgtex {
 
-/// The ray moved a distance t along itself: origin + t d, X + t Dd.
+/// The ray moved a distance t along itself: origin + t d, X + t Dd. non_finite_input for a
+/// non-finite t; a valid ray whose result overflows is non_finite_result; a ray without
+/// differentials (invalid) still moves, its status kept.
 template <class S>
 RayDifferentials<S> advance(const RayDifferentials<S>& r, S t);
 
