@@ -77,7 +77,9 @@ py::tuple render_scene(const std::optional<std::string>& text,
     throw py::value_error("ewa_cutoff: expected 1 … 3");
   if (o.ewa_minor_texels && !(*o.ewa_minor_texels >= 0.25f && *o.ewa_minor_texels <= 4))
     throw py::value_error("ewa_minor_texels: expected 0.25 … 4");
-  if (threads < 0) throw py::value_error("threads: expected ≥ 0 (0: all cores)");
+  if (threads < 0 || threads > render::max_threads())
+    throw py::value_error("threads: expected 0 (all cores) … " +
+                          std::to_string(render::max_threads()) + " (16 per core)");
   RenderSettings settings;
   settings.threads = threads;
   for (const std::string& a : aov_names)

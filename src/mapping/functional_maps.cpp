@@ -5,6 +5,8 @@
 #include <limits>
 #include <numbers>
 
+#include "dgtex/math/finite.hpp"
+
 namespace dgtex {
 
 namespace {
@@ -97,8 +99,11 @@ MapSample<S> cube_map(const Vec3<S>& x) {
   m.uv = Vec2<S>(S(0.5) + sc / (2 * ma), S(0.5) + tc / (2 * ma));  // §11.4
   m.duv_dxyz(f.s_axis, 0) = f.s_sign / (2 * ma);
   m.duv_dxyz(f.t_axis, 1) = f.t_sign / (2 * ma);
-  m.duv_dxyz(axis, 0) = -sc * dma / (2 * ma * ma);
-  m.duv_dxyz(axis, 1) = -tc * dma / (2 * ma * ma);
+  // (sc/ma)/ma, not sc/ma²: the square of a tiny |x| underflows while the derivative, ≤ 1/(2|x|),
+  // is representable.
+  m.duv_dxyz(axis, 0) = -(sc / ma) * dma / (2 * ma);
+  m.duv_dxyz(axis, 1) = -(tc / ma) * dma / (2 * ma);
+  if (!all_finite<S>(m.uv, m.duv_dxyz)) return failed<MapSample<S>>(Status::non_finite_result);
   return m;
 }
 

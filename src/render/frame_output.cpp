@@ -1,9 +1,10 @@
+#include "dgtex/io/extension.hpp"
 #include "dgtex/render/renderer.hpp"
 
 namespace dgtex::render {
 
 std::string save_frame(const Frame& frame, const std::string& path) {
-  const bool exr = path.ends_with(".exr");
+  const bool exr = has_extension(path, ".exr");
   if (!exr && !frame.aovs.empty()) return path + ": AOVs need an .exr output";
   if (!exr || frame.aovs.empty()) {
     Image color = frame.color;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <mutex>
+#include <thread>
 
 #include "dgtex/camera/camera.hpp"
 #include "integrator.hpp"
@@ -42,6 +43,10 @@ Camera<double> make_scene_camera(const CameraDesc& c) {
 }
 
 }  // namespace
+
+int max_threads() {
+  return 16 * std::max(1, int(std::thread::hardware_concurrency()));
+}
 
 Frame render_frame(const World& world, const RenderSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
@@ -111,7 +116,8 @@ Frame render_frame(const World& world, const RenderSettings& settings) {
     }
     report.unlock();
   };
-  tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
+  tbb::task_arena arena(settings.threads > 0 ? std::min(settings.threads, max_threads())
+                                             : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
                       [&](const tbb::blocked_range<int>& r) {

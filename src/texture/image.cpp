@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "dgtex/io/atomic_file.hpp"
+#include "dgtex/io/extension.hpp"
 
 namespace dgtex {
 
@@ -104,7 +105,7 @@ std::string save_image(const Image& im, const std::string& path, Transfer transf
   auto out = OIIO::ImageOutput::create(path);
   if (!out) return path + ": cannot write (" + OIIO::geterror() + ")";
   // Float formats keep linear values; everything else gets 8-bit sRGB.
-  const bool integer = !(path.ends_with(".exr") || path.ends_with(".hdr"));
+  const bool integer = !(has_extension(path, ".exr") || has_extension(path, ".hdr"));
   const bool encode = integer && transfer != Transfer::linear;
   OIIO::ImageSpec spec(im.width, im.height, im.channels,
                        integer ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);

@@ -219,5 +219,26 @@ TEST(FunctionalMaps, TangentsAreSingularWhereTheMapDegenerates) {
   EXPECT_EQ(bad.tangents, Mat23<double>::Zero());
 }
 
+TEST(FunctionalMaps, TheCubeMapOfATinyPointIsExactOrNotValid) {
+  // uv is scale-invariant and ∂uv/∂x scales as 1/|x|: at |x| = 1e-161 (where |x|² underflows)
+  // both are exact multiples of the unit point's; below ~1e-308 the derivative overflows and
+  // the sample says so instead of holding inf.
+  const Vec3<double> unit(0.3, -1, 0.55);
+  const MapSample<double> one = cube_map(unit);
+  ASSERT_TRUE(one.valid());
+  const double s = 1e-161;
+  const MapSample<double> tiny = cube_map<double>(unit * s);
+  ASSERT_TRUE(tiny.valid());
+  EXPECT_EQ(tiny.face, one.face);
+  EXPECT_NEAR(tiny.uv(0), one.uv(0), 1e-15);
+  EXPECT_NEAR(tiny.uv(1), one.uv(1), 1e-15);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 2; ++c)
+      EXPECT_NEAR(tiny.duv_dxyz(r, c) * s, one.duv_dxyz(r, c), 1e-14);
+  const MapSample<double> denormal = cube_map<double>(unit * 1e-320);
+  EXPECT_FALSE(denormal.valid());
+  EXPECT_TRUE(denormal.duv_dxyz.allFinite() && denormal.uv.allFinite());
+}
+
 }  // namespace
 }  // namespace dgtex

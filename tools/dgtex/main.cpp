@@ -3,7 +3,10 @@
 // With no subcommand it runs its main job: `dgtex render` of the built-in scene, written to
 // dgtex-render.png (the path is printed).
 #include <CLI/CLI.hpp>
+#include <exception>
 #include <iostream>
+#include <new>
+#include <string>
 
 #include "curvature_command.hpp"
 #include "dgtex/version.hpp"
@@ -41,11 +44,23 @@ int main(int argc, char** argv) {
   app.callback([&] {
     if (app.get_subcommands().empty()) code = dgtex::cli::run_render(render);  // the default job
   });
+  // Nothing escapes: a usage error is exit 2; running out of memory or any other exception is
+  // exit 1 with what was running, never an abort.
+  const auto running = [&] {
+    const auto subs = app.get_subcommands();
+    return subs.empty() ? std::string("render") : subs.front()->get_name();
+  };
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int usage = app.exit(e);
     return usage == 0 ? 0 : 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "dgtex " << running() << ": out of memory\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "dgtex " << running() << ": " << e.what() << '\n';
+    return 1;
   }
   return code;
 }

@@ -1,14 +1,33 @@
 #include "render_command.hpp"
 
+#include <unistd.h>
+
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
+#include "dgtex/io/extension.hpp"
 #include "dgtex/math/norms.hpp"
 #include "dgtex/render/overrides.hpp"
 #include "dgtex/render/renderer.hpp"
 #include "dgtex/render/scene_json.hpp"
 
 namespace dgtex::cli {
+
+namespace {
+/// NaN passes CLI11's Range (every comparison with it is false): refused here first.
+const CLI::Validator kFinite(
+    [](std::string& text) -> std::string {
+      try {
+        std::size_t used = 0;
+        const double v = std::stod(text, &used);
+        if (used == text.size() && std::isfinite(v)) return {};
+      } catch (const std::exception&) {
+      }
+      return "not a finite number: " + text;
+    },
+    "FINITE");
+}  // namespace
 
 CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
   CLI::App* cmd = app.add_subcommand(
@@ -22,13 +41,17 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
   cmd->add_option("--norm", o.norm, "Norm that sizes the trilinear LOD (formulas.md §13)")
       ->check(CLI::IsMember(all_names(kNormNames)));
   cmd->add_option("--max-aniso", o.max_aniso, "Largest anisotropy honoured (aniso, ewa)")
+      ->check(kFinite)
       ->check(CLI::Range(1.0f, 1024.0f));
   cmd->add_option("--lod-bias", o.lod_bias, "Added to every LOD (log2)")
+      ->check(kFinite)
       ->check(CLI::Range(-16.0f, 16.0f));
   cmd->add_option("--ewa-cutoff", o.ewa_cutoff, "EWA's Gaussian truncated at this many sigma")
+      ->check(kFinite)
       ->check(CLI::Range(1.0f, 3.0f));
   cmd->add_option("--ewa-minor-texels", o.ewa_minor_texels,
                   "EWA's level: where the Gaussian's minor sigma spans this many texels")
+      ->check(kFinite)
       ->check(CLI::Range(0.25f, 4.0f));
   cmd->add_flag("--fast-ewa", o.fast_ewa,
                 "EWA's speed settings (FilterOptions::fast_ewa(): cutoff 2, minor texels 0.5, "
@@ -38,8 +61,8 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
       ->check(CLI::Range(1, 16384));
   cmd->add_option("--height", o.height, "Image height (overrides the scene's)")
       ->check(CLI::Range(1, 16384));
-  cmd->add_option("--threads", o.threads, "Worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", o.threads, "Worker threads (0: all cores; at most 16 per core)")
+      ->check(CLI::Range(0, render::max_threads()));
   cmd->add_option("--aov", o.aovs,
                   "AOVs as EXR channels: uv,jacobian,sigma,lod,normal,depth,curvature")
       ->delimiter(',')
@@ -55,7 +78,7 @@ int run_render(const RenderOptions& o) {
     std::cout << default_scene_json() << '\n';
     return 0;
   }
-  if (!o.aovs.empty() && !o.output.ends_with(".exr")) {
+  if (!o.aovs.empty() && !has_extension(o.output, ".exr")) {
     std::cerr << "dgtex render: --aov needs an .exr output (got " << o.output << ")\n";
     return 2;
   }
@@ -83,7 +106,7 @@ int run_render(const RenderOptions& o) {
     std::cerr << "dgtex render: warning: " << w << '\n';
   RenderSettings settings;
   settings.threads = o.threads;
-  settings.progress = !o.quiet;
+  settings.progress = !o.quiet && isatty(STDERR_FILENO);  // no \r updates into a log file
   for (const std::string& a : o.aovs)
     settings.aovs.push_back(*parse_aov(a));
   const Frame frame = render_frame(*loaded.world, settings);

@@ -28,8 +28,12 @@
 
 namespace dgtex::render {
 
+/// The most worker threads a render takes: 16 per core (more only costs; oneTBB itself
+/// crashed at 65537). render_frame() caps RenderSettings::threads at it.
+int max_threads();
+
 struct RenderSettings {
-  int threads = 0;        ///< 0: all cores
+  int threads = 0;        ///< 0: all cores; at most max_threads()
   bool progress = false;  ///< a progress bar on stderr once a render passes a second
   std::vector<Aov> aovs;
   /// Render only pixels x ∈ [x0, x1), y ∈ [y0, y1) (the rest stays black), e.g. a crop for a
