@@ -37,6 +37,7 @@ class Status(enum.IntEnum):
     total_internal_reflection = 11
     focus = 12
     missed = 13
+    invalid_parameter = 14
 
 def status_message(code: int) -> str:
     """The library's phrase for a status code."""

@@ -2,10 +2,21 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <limits>
+#include <numbers>
 
 #include "dgtex/math/finite.hpp"
 
 namespace dgtex {
+
+namespace {
+/// What a builder given parameters outside their range returns: all NaN, so that any camera
+/// made from it is invalid (non_finite_input) rather than quietly wrong.
+template <class S>
+Mat4<S> not_a_matrix() {
+  return Mat4<S>::Constant(std::numeric_limits<S>::quiet_NaN());
+}
+}  // namespace
 
 template <class S>
 Camera<S> make_camera(const Mat4<S>& a, int width, int height) {
@@ -84,6 +95,9 @@ std::optional<Mat4<S>> look_at_view(const Vec3<S>& eye, const Vec3<S>& target, c
 
 template <class S>
 Mat4<S> perspective_projection(S fov_y, S aspect, S near, S far) {
+  if (!(fov_y > S(0) && fov_y < std::numbers::pi_v<S>) || !(aspect > S(0)) || !(near > S(0)) ||
+      !(far > near) || !std::isfinite(aspect) || !std::isfinite(far))
+    return not_a_matrix<S>();
   const S c11 = S(1) / std::tan(fov_y / 2);
   Mat4<S> c = Mat4<S>::Zero();
   c(0, 0) = c11 / aspect;
@@ -96,6 +110,9 @@ Mat4<S> perspective_projection(S fov_y, S aspect, S near, S far) {
 
 template <class S>
 Mat4<S> orthographic_projection(S width, S height, S near, S far) {
+  if (!(width > S(0)) || !(height > S(0)) || !(far > near) || !std::isfinite(width) ||
+      !std::isfinite(height) || !std::isfinite(near) || !std::isfinite(far))
+    return not_a_matrix<S>();
   Mat4<S> c = Mat4<S>::Zero();
   c(0, 0) = S(2) / width;
   c(1, 1) = S(2) / height;
@@ -114,6 +131,7 @@ Mat4<S> oblique(Mat4<S> projection, S c20, S c21) {
 
 template <class S>
 Mat4<S> screen_map(int width, int height) {
+  if (width <= 0 || height <= 0) return not_a_matrix<S>();
   const S hw = S(width) / 2, hh = S(height) / 2;
   Mat4<S> s = Mat4<S>::Identity();
   s(0, 0) = hw, s(1, 1) = hh;

@@ -32,6 +32,8 @@ std::string_view to_string(Status s) {
       return "wavefront at a focus or caustic";
     case Status::missed:
       return "the ray hit nothing";
+    case Status::invalid_parameter:
+      return "a parameter outside its documented range";
   }
   return "unknown status";
 }

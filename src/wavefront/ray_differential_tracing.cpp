@@ -63,6 +63,8 @@ RayDifferentials<S> reflect(const RayDifferentials<S>& r, const Interface<S>& s)
 
 template <class S>
 RayDifferentials<S> refract(const RayDifferentials<S>& r, const Interface<S>& s, S eta_i, S eta_t) {
+  if (!(eta_i > S(0)) || !(eta_t > S(0)) || !std::isfinite(eta_i) || !std::isfinite(eta_t))
+    return failed<RayDifferentials<S>>(Status::invalid_parameter);  // not "total reflection"
   if (!r.valid()) return failed<RayDifferentials<S>>(r.status);
   if (!s.valid()) return failed<RayDifferentials<S>>(s.status);
   const Refraction<S> t = refract_direction(r.direction, s.normal, eta_i, eta_t);

@@ -1,5 +1,7 @@
 #include "dgtex/wavefront/specular_footprint.hpp"
 
+#include <limits>
+
 namespace dgtex {
 
 namespace {
@@ -23,6 +25,12 @@ RayDifferentials<S> trace_specular(const RayDifferentials<S>& camera_ray,
       r.status = e.hit.status;
       return r;
     }
+    // A hit behind the ray's origin is not on it: the direct route says behind_eye, and so
+    // does this one (advancing by a negative t would flip J's sign and call it ok).
+    const S t = (e.hit.position - r.origin).dot(r.direction);
+    const S tolerance =
+        S(64) * std::numeric_limits<S>::epsilon() * (e.hit.position.norm() + r.origin.norm());
+    if (t < -tolerance) return failed<RayDifferentials<S>>(Status::behind_eye);
     r = advance_to(r, e.hit.position);
     const Interface<S> s = facing_interface(e.hit, r.direction);
     r = e.kind == SpecularEvent<S>::Kind::reflection ? reflect(r, s)

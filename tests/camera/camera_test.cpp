@@ -176,5 +176,33 @@ TEST(Camera, APointSoFarOutThatItOverflowsIsNotValid) {
   EXPECT_TRUE(project(*cam, Vec3<double>(1e3, 2e3, 1e4)).valid());
 }
 
+TEST(Camera, BuildersOutsideTheirRangeMakeNoCamera) {
+  // Once silently accepted: fov ≤ 0 or ≥ π, aspect ≤ 0, near ≤ 0, near ≥ far, negative sizes.
+  const Mat4<double> v =
+      *look_at_view<double>(Vec3<double>(0, 0, -5), Vec3<double>(0, 0, 0), Vec3<double>(0, 1, 0));
+  const Mat4<double> screen = screen_map<double>(64, 48);
+  const auto camera = [&](const Mat4<double>& c, const Mat4<double>& s) {
+    return make_camera<double>(Mat4<double>::Identity(), v, c, s, 64, 48);
+  };
+  EXPECT_TRUE(camera(perspective_projection<double>(1, 4.0 / 3, 0.1, 100), screen).valid());
+  for (const Mat4<double>& c : {perspective_projection<double>(-1, 4.0 / 3, 0.1, 100),
+                                perspective_projection<double>(3.2, 4.0 / 3, 0.1, 100),
+                                perspective_projection<double>(1, -1, 0.1, 100),
+                                perspective_projection<double>(1, 4.0 / 3, -0.1, 100),
+                                perspective_projection<double>(1, 4.0 / 3, 10, 1),
+                                orthographic_projection<double>(-2, 2, 0.1, 100),
+                                orthographic_projection<double>(2, 2, 5, 5)}) {
+    EXPECT_TRUE(c.array().isNaN().all());
+    EXPECT_EQ(camera(c, screen).status, Status::non_finite_input);
+  }
+  EXPECT_TRUE(screen_map<double>(-5, 10).array().isNaN().all());
+  EXPECT_EQ(
+      camera(perspective_projection<double>(1, 1, 0.1, 100), screen_map<double>(-5, 10)).status,
+      Status::non_finite_input);
+  EXPECT_FALSE(look_at_perspective<double>(Vec3<double>(0, 0, -5), Vec3<double>(0, 0, 0),
+                                           Vec3<double>(0, 1, 0), 1.0, 0, 48)
+                   .has_value());
+}
+
 }  // namespace
 }  // namespace dgtex

@@ -18,7 +18,7 @@ TEST(StatusTest, TheNameTableListsEveryStatusInOrder) {
     EXPECT_EQ(parse_name(kStatusNames, kStatusNames[k].name), kStatusNames[k].value);
     EXPECT_FALSE(to_string(kStatusNames[k].value).empty());
   }
-  EXPECT_EQ(kStatusNames.back().value, Status::missed);
+  EXPECT_EQ(kStatusNames.back().value, Status::invalid_parameter);
   EXPECT_EQ(name_of(kStatusNames, Status::edge_on), "edge_on");
 }
 

@@ -10,6 +10,8 @@
 #include <numbers>
 
 #include "dgtex/geometry/parametric_surfaces.hpp"
+#include "dgtex/wavefront/interface.hpp"
+#include "dgtex/wavefront/ray_differential_tracing.hpp"
 #include "dgtex/wavefront/specular_footprint.hpp"
 #include "footprint/ray_cast.hpp"
 
@@ -194,6 +196,29 @@ TEST(SpecularFootprint, FailuresSayWhere) {
   inside.direction = Vec3<double>(0.8, 1, 0).normalized();  // ~51° from the normal: > 41.8°
   EXPECT_EQ(specular_footprint<double>(inside, std::span(&exit, 1), target).status,
             Status::total_internal_reflection);
+}
+
+TEST(SpecularFootprint, AHitBehindTheRayIsBehindTheEye) {
+  // The mirror is behind the ray's origin: tracing through it used to advance by a negative t
+  // and return ok with a sign-flipped J; the direct route (jacobian_at_hit) says behind_eye.
+  RayDifferentials<double> r;
+  r.origin = Vec3<double>(0, 0, 5);
+  r.direction = Vec3<double>(0, 0, 1);  // away from the sphere
+  r.dorigin_dij << 0.01, 0, 0, 0, 0.01, 0;
+  r.status = Status::ok;
+  SpecularEvent<double> mirror;
+  mirror.hit = neighborhood(Sphere<double>{1}, 0.25, 0.75);
+  const Neighborhood<double> target = neighborhood(Sphere<double>{kEnv}, 0.5, 0.25);
+  EXPECT_EQ(trace_specular<double>(r, std::span(&mirror, 1)).status, Status::behind_eye);
+  EXPECT_EQ(specular_footprint<double>(r, std::span(&mirror, 1), target).status,
+            Status::behind_eye);
+  // Refraction indices that are not positive numbers are a parameter error, not total
+  // internal reflection.
+  r.direction = Vec3<double>(0, 0, -1);
+  const Interface<double> s =
+      facing_interface(neighborhood(Sphere<double>{1}, 0.3, 0.9), r.direction);
+  for (const double eta : {0.0, -1.5, std::nan("")})
+    EXPECT_EQ(refract(r, s, 1.0, eta).status, Status::invalid_parameter) << eta;
 }
 
 }  // namespace

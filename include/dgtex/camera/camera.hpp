@@ -48,10 +48,13 @@ std::optional<Mat4<S>> look_at_view(const Vec3<S>& eye, const Vec3<S>& target, c
 
 /// C: perspective with vertical field of view `fov_y` (radians), aspect = width/height,
 /// near and far distances (0 < near < far): k = 0 at z = near, k = 1 at z = far, w = z.
+/// Outside 0 < fov_y < π, aspect > 0, 0 < near < far < ∞: a matrix of NaN, so that a camera
+/// made from it is invalid (non_finite_input), never quietly wrong.
 template <class S>
 Mat4<S> perspective_projection(S fov_y, S aspect, S near, S far);
 
 /// C: orthographic over a width × height window (camera units), depth near..far → k ∈ [0,1].
+/// Sizes ≤ 0, near ≥ far or anything not finite: a matrix of NaN (as perspective_projection).
 template <class S>
 Mat4<S> orthographic_projection(S width, S height, S near, S far);
 
@@ -60,7 +63,8 @@ Mat4<S> orthographic_projection(S width, S height, S near, S far);
 template <class S>
 Mat4<S> oblique(Mat4<S> projection, S c20, S c21);
 
-/// S: NDC → screen for a W×H image (§7.1.1's diagonal D with d30 = W/2, d31 = H/2).
+/// S: NDC → screen for a W×H image (§7.1.1's diagonal D with d30 = W/2, d31 = H/2); a
+/// matrix of NaN for a size ≤ 0.
 template <class S>
 Mat4<S> screen_map(int width, int height);
 

@@ -21,12 +21,13 @@ enum class Status {
   at_infinity,          ///< w = 0: the point or the whole screen line is at infinity (§5.1 case 4)
   edge_on,              ///< the surface is seen edge-on: ∂(i,j)/∂(u,v) is singular (silhouette)
   total_internal_reflection,  ///< refraction impossible: the ray reflects totally (§12)
-  focus,   ///< a wavefront transferred onto a focus or caustic: 1 − dκ = 0 (§12)
-  missed,  ///< a traced ray hit nothing
+  focus,              ///< a wavefront transferred onto a focus or caustic: 1 − dκ = 0 (§12)
+  missed,             ///< a traced ray hit nothing
+  invalid_parameter,  ///< a parameter outside its documented range (η ≤ 0, a negative size, …)
 };
 
 /// Each status's identifier (the Python package's dgtex.Status names; JSON uses to_string()).
-inline constexpr std::array<NamedValue<Status>, 14> kStatusNames{{
+inline constexpr std::array<NamedValue<Status>, 15> kStatusNames{{
     {"ok", Status::ok},
     {"non_finite_input", Status::non_finite_input},
     {"degenerate_tangents", Status::degenerate_tangents},
@@ -41,8 +42,9 @@ inline constexpr std::array<NamedValue<Status>, 14> kStatusNames{{
     {"total_internal_reflection", Status::total_internal_reflection},
     {"focus", Status::focus},
     {"missed", Status::missed},
+    {"invalid_parameter", Status::invalid_parameter},
 }};
-static_assert(kStatusNames.back().value == Status::missed, "a Status without a name");
+static_assert(kStatusNames.back().value == Status::invalid_parameter, "a Status without a name");
 
 /// A short English phrase for messages and JSON ("degenerate tangents", ...).
 std::string_view to_string(Status s);

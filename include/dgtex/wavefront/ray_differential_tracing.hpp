@@ -24,7 +24,8 @@ RayDifferentials<S> advance(const RayDifferentials<S>& r, S t);
 template <class S>
 RayDifferentials<S> reflect(const RayDifferentials<S>& r, const Interface<S>& s);
 
-/// Refraction from index eta_i into eta_t at `s`; total_internal_reflection when impossible.
+/// Refraction from index eta_i into eta_t at `s`; total_internal_reflection when impossible;
+/// invalid_parameter for an index that is not a positive finite number.
 template <class S>
 RayDifferentials<S> refract(const RayDifferentials<S>& r, const Interface<S>& s, S eta_i, S eta_t);
 
