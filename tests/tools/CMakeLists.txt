@@ -151,3 +151,8 @@ add_test(NAME cli_curvature_of_a_directory_is_bad_input
   COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
           "-DARGS=curvature ${CMAKE_CURRENT_BINARY_DIR}/directory.ply -o ${CMAKE_CURRENT_BINARY_DIR}/dir-out.ply"
           -DEXPECTED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+add_test(NAME cli_curvature_outputs_are_all_or_nothing
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
+          -DMESH=/usr/share/assimp/models/OBJ/spider.obj
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/curvature_outputs
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/curvature_outputs.cmake)

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "dgtex/io/atomic_file.hpp"
 #include "dgtex/mesh/curvature.hpp"
 #include "dgtex/render/mesh_preview.hpp"
 #include "dgtex/texture/image.hpp"
@@ -20,7 +22,30 @@ CLI::App* add_curvature_command(CLI::App& app, CurvatureOptions& o) {
   return cmd;
 }
 
+namespace {
+/// Whether two paths name the same existing file (an output that would overwrite the input).
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  return std::filesystem::equivalent(a, b, ec) && !ec;
+}
+
+/// `message` with the temporary file's name replaced by the file it stands for.
+std::string naming(std::string message, const std::string& tmp, const std::string& path) {
+  for (std::size_t at = message.find(tmp); at != std::string::npos; at = message.find(tmp, at))
+    message.replace(at, tmp.size(), path), at += path.size();
+  return message;
+}
+}  // namespace
+
 int run_curvature(const CurvatureOptions& o) {
+  // An output that resolves to the input (or the PNG to the PLY) is a usage error: nothing is
+  // read or written.
+  if (same_file(o.input, o.output) ||
+      (!o.png.empty() &&
+       (same_file(o.input, o.png) || same_file(o.output, o.png) || o.png == o.output))) {
+    std::cerr << "dgtex curvature: an output is the input (or both outputs are one file)\n";
+    return 2;
+  }
   const MeshLoad l = load_mesh(o.input);
   if (!l.ok()) {
     std::cerr << "dgtex curvature: " << l.error << '\n';
@@ -54,18 +79,27 @@ int run_curvature(const CurvatureOptions& o) {
     for (std::size_t col = 0; col < columns.size(); ++col)
       columns[col].values.push_back(values[col]);
   }
-  if (const std::string e = save_ply(o.output, m, columns, rgb,
-                                     "dgtex curvature: kappa1 >= kappa2, H, K; colour = H");
-      !e.empty()) {
+  // The PLY and the PNG are all or nothing: both go to temporary siblings, and only when both
+  // are written are both renamed over their targets (on any failure, neither target changes).
+  const std::string ply_tmp = temporary_sibling(o.output);
+  const std::string png_tmp = o.png.empty() ? std::string() : temporary_sibling(o.png);
+  const auto fail = [&](const std::string& e) {
+    std::error_code ec;
+    std::filesystem::remove(ply_tmp, ec);
+    if (!png_tmp.empty()) std::filesystem::remove(png_tmp, ec);
     std::cerr << "dgtex curvature: " << e << '\n';
     return 1;
-  }
-  if (!o.png.empty()) {
-    if (const std::string e = save_image(render::mesh_preview(m, colours), o.png); !e.empty()) {
-      std::cerr << "dgtex curvature: " << e << '\n';
-      return 1;
-    }
-  }
+  };
+  if (const std::string e =
+          save_ply(ply_tmp, m, columns, rgb, "dgtex curvature: kappa1 >= kappa2, H, K; colour = H");
+      !e.empty())
+    return fail(naming(e, ply_tmp, o.output));
+  if (!o.png.empty())
+    if (const std::string e = save_image(render::mesh_preview(m, colours), png_tmp); !e.empty())
+      return fail(naming(e, png_tmp, o.png));
+  if (const std::string e = commit_file(ply_tmp, o.output); !e.empty()) return fail(e);
+  if (!o.png.empty())
+    if (const std::string e = commit_file(png_tmp, o.png); !e.empty()) return fail(e);
   nlohmann::ordered_json j;
   j["input"] = o.input;
   j["output"] = o.output;
