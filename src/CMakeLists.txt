@@ -95,6 +95,7 @@ add_library(dgtex_render
   render/normal_perturbation.cpp
   render/overrides.cpp
   render/patches.cpp
+  render/render_scene.cpp
   render/renderer.cpp
   render/scene_json.cpp
   render/texture_coords.cpp

@@ -58,6 +58,28 @@ py::array checked(py::handle obj, const char* name, std::initializer_list<py::ss
   return a;
 }
 
+double in_range(double x, KnobRange r, const char* name) {
+  if (r.contains(x)) return x;
+  auto text = [](double v) {
+    std::string t = std::to_string(v);  // trailing zeros off: "0.250000" → "0.25"
+    t.erase(t.find_last_not_of('0') + 1);
+    if (t.back() == '.') t.pop_back();
+    return t;
+  };
+  throw py::value_error(std::string(name) + ": expected " + (r.open_below ? "above " : "") +
+                        text(r.lo) + " … " + text(r.hi) + ", got " + text(x));
+}
+
+py::array image_view(const std::shared_ptr<const Image>& image, int first, int count) {
+  if (image->empty()) return py::array_t<float>(std::vector<py::ssize_t>{0, 0, count});
+  const auto s = py::ssize_t(sizeof(float));
+  py::array a(py::dtype::of<float>(), std::vector<py::ssize_t>{image->height, image->width, count},
+              std::vector<py::ssize_t>{image->width * image->channels * s, image->channels * s, s},
+              image->texels.data() + first, detail::keep_alive(image));
+  detail::make_read_only(a);
+  return a;
+}
+
 namespace detail {
 py::capsule keep_alive(std::shared_ptr<const void> owner) {
   return py::capsule(new std::shared_ptr<const void>(std::move(owner)),

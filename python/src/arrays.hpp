@@ -27,7 +27,10 @@
 #include <vector>
 
 #include "dgtex/math/conventions.hpp"
+#include "dgtex/math/enum_names.hpp"
 #include "dgtex/math/status.hpp"
+#include "dgtex/texture/filter_options.hpp"
+#include "dgtex/texture/image.hpp"
 
 namespace dgtex::python {
 
@@ -76,6 +79,27 @@ std::span<const T> rows(const Array<S>& a, std::vector<T>& storage) {
   return storage;
 }
 
+/// The value a name table spells `name`, else ValueError("what: expected one of a, b, …, got
+/// 'name'"): the library's own tables (kFilterNames, kWrapNames, …), so the Python names are the
+/// CLI's.
+template <class E, std::size_t N>
+E parse_choice(const std::array<NamedValue<E>, N>& table, const std::string& name,
+               const char* what) {
+  if (const auto v = parse_name(table, name)) return *v;
+  std::string names;
+  for (const std::string& n : all_names(table))
+    names += (names.empty() ? "" : ", ") + n;
+  throw py::value_error(std::string(what) + ": expected one of " + names + ", got '" + name + "'");
+}
+
+/// x itself when it lies in the documented range r (NaN never does), else
+/// ValueError("name: expected lo … hi, got x").
+double in_range(double x, KnobRange r, const char* name);
+
+/// Channels [first, first + count) of an image as a read-only (H, W, count) float32 view that
+/// keeps the image alive.
+py::array image_view(const std::shared_ptr<const Image>& image, int first, int count);
+
 /// A batch of one record type in one precision, owned jointly by every view made of it.
 template <template <class> class Rec>
 struct Batch {
@@ -89,6 +113,10 @@ struct Batch {
   }
   template <class S>
   Records<S>& get() {
+    return *std::get<std::shared_ptr<Records<S>>>(records);
+  }
+  template <class S>
+  const Records<S>& get() const {
     return *std::get<std::shared_ptr<Records<S>>>(records);
   }
   std::size_t size() const {
@@ -186,6 +214,40 @@ py::array valid_flags(const std::vector<Rec>& records, Get get) {
   auto* o = out.mutable_data();
   for (std::size_t k = 0; k < records.size(); ++k)
     o[k] = get(records[k]) == Status::ok;
+  return out;
+}
+
+/// Every row of `obj`, an (N, k) array read as the row type In (Vec2<S>, Vec3<S>), through the
+/// one-element stage `f` into a new batch of Rec<S>, with the GIL released: the shape of every
+/// per-element binding (camera rays, projections).
+template <template <class> class Rec, class S, class In, class F>
+Batch<Rec> map_rows(py::handle obj, const char* name, F&& f) {
+  const Array<S> a = input<S>(obj, name, {In::ColsAtCompileTime});
+  std::vector<In> storage;
+  const std::span<const In> in = rows<In>(a, storage);
+  Batch<Rec> out = Batch<Rec>::template make<S>(in.size());
+  auto& o = out.template get<S>();
+  {
+    py::gil_scoped_release unlocked;
+    for (std::size_t k = 0; k < in.size(); ++k)
+      o[k] = f(in[k]);
+  }
+  return out;
+}
+
+/// The same into an (N, m) array of S when the stage returns a row vector Out (Vec3<S>, …).
+template <class S, class In, class Out, class F>
+py::array map_rows_to_array(py::handle obj, const char* name, F&& f) {
+  const Array<S> a = input<S>(obj, name, {In::ColsAtCompileTime});
+  std::vector<In> storage;
+  const std::span<const In> in = rows<In>(a, storage);
+  py::array_t<S> out(std::vector<py::ssize_t>{py::ssize_t(in.size()), Out::ColsAtCompileTime});
+  S* o = out.mutable_data();
+  {
+    py::gil_scoped_release unlocked;
+    for (std::size_t k = 0; k < in.size(); ++k)
+      Eigen::Map<Out>(o + k * Out::ColsAtCompileTime) = f(in[k]);
+  }
   return out;
 }
 

@@ -53,35 +53,17 @@ void check_depths(double near, double far) {
 }
 
 template <class S>
-Rays ray_differentials(const PyCamera& cam, py::handle ij_obj) {
-  const Array<S> ij = input<S>(ij_obj, "ij", {2});
-  std::vector<Vec2<S>> storage;
-  const std::span<const Vec2<S>> pixels = rows<Vec2<S>>(ij, storage);
-  Rays out = Rays::make<S>(pixels.size());
-  auto& rays = out.get<S>();
+Rays ray_differentials(const PyCamera& cam, py::handle ij) {
   const Camera<S>& camera = cam.in<S>();
-  {
-    py::gil_scoped_release unlocked;
-    for (std::size_t k = 0; k < pixels.size(); ++k)
-      rays[k] = camera_ray_differentials(camera, pixels[k]);
-  }
-  return out;
+  return map_rows<RayDifferentials, S, Vec2<S>>(
+      ij, "ij", [&](const Vec2<S>& p) { return camera_ray_differentials(camera, p); });
 }
 
 template <class S>
-ScreenPoints project_points(const PyCamera& cam, py::handle x_obj) {
-  const Array<S> x = input<S>(x_obj, "points", {3});
-  std::vector<Vec3<S>> storage;
-  const std::span<const Vec3<S>> points = rows<Vec3<S>>(x, storage);
-  ScreenPoints out = ScreenPoints::make<S>(points.size());
-  auto& p = out.get<S>();
+ScreenPoints project_points(const PyCamera& cam, py::handle x) {
   const Camera<S>& camera = cam.in<S>();
-  {
-    py::gil_scoped_release unlocked;
-    for (std::size_t k = 0; k < points.size(); ++k)
-      p[k] = project(camera, points[k]);
-  }
-  return out;
+  return map_rows<ScreenPoint, S, Vec3<S>>(x, "points",
+                                           [&](const Vec3<S>& p) { return project(camera, p); });
 }
 
 }  // namespace

@@ -17,19 +17,15 @@ namespace dgtex::python {
 
 template <class S>
 std::vector<TextureJacobian<S>> jacobians_of(py::handle j) {
-  if (py::isinstance<Jacobians>(j)) {
-    const Jacobians& b = j.cast<const Jacobians&>();
-    if (b.float32() != std::is_same_v<S, float>) {  // the other precision: cast each
-      std::vector<TextureJacobian<S>> out;
-      std::visit(
-          [&](const auto& p) {
-            for (const auto& r : *p)
-              out.push_back(r.template cast<S>());
-          },
-          b.records);
-      return out;
-    }
-    return *std::get<std::shared_ptr<std::vector<TextureJacobian<S>>>>(b.records);
+  if (py::isinstance<Jacobians>(j)) {  // either precision: each cast to S
+    std::vector<TextureJacobian<S>> out;
+    std::visit(
+        [&](const auto& p) {
+          for (const auto& r : *p)
+            out.push_back(r.template cast<S>());
+        },
+        j.cast<const Jacobians&>().records);
+    return out;
   }
   if (py::isinstance<Footprints>(j)) {
     std::vector<TextureJacobian<S>> out;
@@ -43,12 +39,8 @@ std::vector<TextureJacobian<S>> jacobians_of(py::handle j) {
   }
   const Array<S> a = input<S>(j, "J", {2, 2});
   std::vector<TextureJacobian<S>> out(std::size_t(a.shape(0)));
-  for (py::ssize_t k = 0; k < a.shape(0); ++k) {
-    TextureJacobian<S>& t = out[std::size_t(k)];
-    t.duv_dij << a.at(k, 0, 0), a.at(k, 0, 1), a.at(k, 1, 0), a.at(k, 1, 1);
-    t.status = t.duv_dij.allFinite() ? Status::ok : Status::non_finite_input;
-    if (!t.valid()) t.duv_dij.setZero();
-  }
+  for (std::size_t k = 0; k < out.size(); ++k)
+    out[k] = jacobian_from_row(a.data() + 4 * k);
   return out;
 }
 template std::vector<TextureJacobian<float>> jacobians_of<float>(py::handle);
@@ -57,21 +49,10 @@ template std::vector<TextureJacobian<double>> jacobians_of<double>(py::handle);
 namespace {
 
 template <class S>
-const std::vector<RayDifferentials<S>>& rays_in(const Rays& r) {
-  if (r.float32() != std::is_same_v<S, float>)
-    throw py::value_error(
-        "rays: a float32 batch and float64 hits (or the reverse); make both "
-        "in one precision");
-  return *std::get<std::shared_ptr<std::vector<RayDifferentials<S>>>>(r.records);
-}
-
-template <class S>
 Jacobians at_hits(const Rays& rays_batch, const Neighborhoods& hits) {
-  const auto& rays = rays_in<S>(rays_batch);
-  const auto& nb = *std::get<std::shared_ptr<std::vector<Neighborhood<S>>>>(hits.records);
-  if (nb.size() != rays.size())
-    throw py::value_error("hits: " + std::to_string(nb.size()) + " neighbourhoods for " +
-                          std::to_string(rays.size()) + " rays");
+  check_hits(rays_batch, hits);
+  const auto& rays = rays_batch.get<S>();
+  const auto& nb = hits.get<S>();
   Jacobians out = Jacobians::make<S>(rays.size());
   auto& j = out.get<S>();
   {
@@ -86,7 +67,7 @@ Jacobians at_hits(const Rays& rays_batch, const Neighborhoods& hits) {
 template <class S>
 Jacobians at_hits(const Rays& rays_batch, py::handle position, py::handle normal,
                   py::handle tangents) {
-  const auto& rays = rays_in<S>(rays_batch);
+  const auto& rays = rays_batch.get<S>();
   const auto n = py::ssize_t(rays.size());
   const Array<S> x = input<S>(position, "position", {3}, n),
                  nn = input<S>(normal, "normal", {3}, n);
@@ -236,8 +217,6 @@ void bind_footprint(py::module_& m) {
   m.def(
       "jacobian_at_hit",
       [](const Rays& rays, const Neighborhoods& hits) {
-        if (rays.float32() != hits.float32())
-          throw py::value_error("hits: not in the precision of rays");
         return rays.float32() ? at_hits<float>(rays, hits) : at_hits<double>(rays, hits);
       },
       py::arg("rays"), py::arg("hits"),

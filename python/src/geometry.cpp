@@ -61,38 +61,15 @@ Neighborhoods surface_neighborhoods(const Surface& surface, py::handle uv_obj) {
 }
 
 template <class S, class Surface>
-py::array positions(const Surface& surface, py::handle uv_obj) {
-  Array<S> uv = input<S>(uv_obj, "uv", {2});
-  const py::ssize_t n = uv.shape(0);
-  py::array_t<S> out({n, py::ssize_t(3)});
-  const S* in = uv.data();
-  S* o = out.mutable_data();
-  {
-    py::gil_scoped_release unlocked;
-    for (py::ssize_t k = 0; k < n; ++k) {
-      const Vec3<S> p = surface.position(in[2 * k], in[2 * k + 1]);
-      for (int c = 0; c < 3; ++c)
-        o[3 * k + c] = p(c);
-    }
-  }
-  return out;
+py::array positions(const Surface& surface, py::handle uv) {
+  return map_rows_to_array<S, Vec2<S>, Vec3<S>>(
+      uv, "uv", [&](const Vec2<S>& p) { return surface.position(p(0), p(1)); });
 }
 
 template <class S, class Surface>
-py::array uv_of(const Surface& surface, py::handle x_obj) {
-  Array<S> x = input<S>(x_obj, "points", {3});
-  const py::ssize_t n = x.shape(0);
-  py::array_t<S> out({n, py::ssize_t(2)});
-  const S* in = x.data();
-  S* o = out.mutable_data();
-  {
-    py::gil_scoped_release unlocked;
-    for (py::ssize_t k = 0; k < n; ++k) {
-      const Vec2<S> uv = surface.uv_of(Vec3<S>(in[3 * k], in[3 * k + 1], in[3 * k + 2]));
-      o[2 * k] = uv(0), o[2 * k + 1] = uv(1);
-    }
-  }
-  return out;
+py::array uv_of(const Surface& surface, py::handle x) {
+  return map_rows_to_array<S, Vec3<S>, Vec2<S>>(x, "points",
+                                                [&](const Vec3<S>& p) { return surface.uv_of(p); });
 }
 
 /// The methods every surface class has.

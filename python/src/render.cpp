@@ -1,5 +1,5 @@
-// render/: the renderer, on a scene file, JSON text or the built-in scene — the same call
-// sequence as `dgtex render` (parse, apply_overrides, World::load, render_frame).
+// render/: the renderer, on a scene file, JSON text or the built-in scene: parsed, then
+// render::render_scene(), the very call `dgtex render` makes.
 #include <pybind11/stl.h>
 
 #include <memory>
@@ -8,44 +8,17 @@
 #include "bindings.hpp"
 #include "dgtex/math/enum_names.hpp"
 #include "dgtex/render/aov.hpp"
-#include "dgtex/render/overrides.hpp"
-#include "dgtex/render/renderer.hpp"
+#include "dgtex/render/render_scene.hpp"
 #include "dgtex/render/scene_json.hpp"
-#include "dgtex/render/world.hpp"
 
 namespace dgtex::python {
 
 namespace {
 
-template <class E, std::size_t N>
-E named(const std::array<NamedValue<E>, N>& table, const std::string& name, const char* what) {
-  if (const auto v = parse_name(table, name)) return *v;
-  std::string names;
-  for (const auto& v : table)
-    names += (names.empty() ? "" : ", ") + std::string(v.name);
-  throw py::value_error(std::string(what) + ": expected one of " + names + ", got '" + name + "'");
-}
-
-/// Channels [first, first + count) of an image as a read-only (H, W, count) view.
-py::array channels_view(const std::shared_ptr<const Image>& im, int first, int count) {
-  const auto s = py::ssize_t(sizeof(float));
-  py::array a(py::dtype::of<float>(), std::vector<py::ssize_t>{im->height, im->width, count},
-              std::vector<py::ssize_t>{im->width * im->channels * s, im->channels * s, s},
-              im->texels.data() + first, detail::keep_alive(im));
-  detail::make_read_only(a);
-  return a;
-}
-
 template <class T>
 std::optional<T> optional_of(const py::object& o) {
   if (o.is_none()) return std::nullopt;
   return o.cast<T>();
-}
-
-void check_range(const std::optional<int>& v, int lo, int hi, const char* name) {
-  if (v && (*v < lo || *v > hi))
-    throw py::value_error(std::string(name) + ": expected " + std::to_string(lo) + " … " +
-                          std::to_string(hi) + ", got " + std::to_string(*v));
 }
 
 py::tuple render_scene(const std::optional<std::string>& text,
@@ -59,31 +32,28 @@ py::tuple render_scene(const std::optional<std::string>& text,
   render::SceneOverrides o;
   o.width = optional_of<int>(width), o.height = optional_of<int>(height);
   o.spp = optional_of<int>(spp);
-  check_range(o.width, 1, 16384, "width");
-  check_range(o.height, 1, 16384, "height");
-  check_range(o.spp, 1, 65536, "spp");
-  if (!filter.is_none()) o.filter = named(kFilterNames, filter.cast<std::string>(), "filter");
-  if (!norm.is_none()) o.norm = named(kNormNames, norm.cast<std::string>(), "norm");
+  for (const auto& [value, name] : {std::pair{o.width, "width"}, {o.height, "height"}})
+    if (value) in_range(*value, {1, double(kMaxImageSide)}, name);
+  if (o.spp) in_range(*o.spp, {1, double(kMaxSpp)}, "spp");
+  if (!filter.is_none())
+    o.filter = parse_choice(kFilterNames, filter.cast<std::string>(), "filter");
+  if (!norm.is_none()) o.norm = parse_choice(kNormNames, norm.cast<std::string>(), "norm");
   o.fast_ewa = fast_ewa;
   o.max_anisotropy = optional_of<float>(max_anisotropy);
   o.lod_bias = optional_of<float>(lod_bias);
   o.ewa_cutoff = optional_of<float>(ewa_cutoff);
   o.ewa_minor_texels = optional_of<float>(ewa_minor_texels);
-  if (o.max_anisotropy && !(*o.max_anisotropy >= 1 && *o.max_anisotropy <= 1024))
-    throw py::value_error("max_anisotropy: expected 1 … 1024");
-  if (o.lod_bias && !(*o.lod_bias >= -16 && *o.lod_bias <= 16))
-    throw py::value_error("lod_bias: expected -16 … 16");
-  if (o.ewa_cutoff && !(*o.ewa_cutoff >= 1 && *o.ewa_cutoff <= 3))
-    throw py::value_error("ewa_cutoff: expected 1 … 3");
-  if (o.ewa_minor_texels && !(*o.ewa_minor_texels >= 0.25f && *o.ewa_minor_texels <= 4))
-    throw py::value_error("ewa_minor_texels: expected 0.25 … 4");
+  if (o.max_anisotropy) in_range(*o.max_anisotropy, kMaxAnisotropyRange, "max_anisotropy");
+  if (o.lod_bias) in_range(*o.lod_bias, kLodBiasRange, "lod_bias");
+  if (o.ewa_cutoff) in_range(*o.ewa_cutoff, kEwaCutoffRange, "ewa_cutoff");
+  if (o.ewa_minor_texels) in_range(*o.ewa_minor_texels, kEwaMinorTexelsRange, "ewa_minor_texels");
   if (threads < 0 || threads > render::max_threads())
     throw py::value_error("threads: expected 0 (all cores) … " +
                           std::to_string(render::max_threads()) + " (16 per core)");
   RenderSettings settings;
   settings.threads = threads;
   for (const std::string& a : aov_names)
-    settings.aovs.push_back(named(kAovNames, a, "aovs"));
+    settings.aovs.push_back(parse_choice(kAovNames, a, "aovs"));
 
   std::vector<std::string> warnings;
   std::string error;
@@ -96,14 +66,10 @@ py::tuple render_scene(const std::optional<std::string>& text,
     if (!parsed.ok()) {
       error = parsed.error;
     } else {
-      apply_overrides(parsed.scene, o);
-      WorldLoad loaded = World::load(parsed.scene);
-      if (!loaded.ok()) {
-        error = loaded.error;
-      } else {
-        warnings = loaded.world->warnings();
-        *frame = render_frame(*loaded.world, settings);
-      }
+      SceneRender rendered = render_scene(parsed.scene, o, settings);
+      error = std::move(rendered.error);
+      warnings = std::move(rendered.warnings);
+      *frame = std::move(rendered.frame);
     }
   }
   if (!error.empty()) throw py::value_error(error);
@@ -117,10 +83,10 @@ py::tuple render_scene(const std::optional<std::string>& text,
   int first = 0;
   for (Aov a : settings.aovs) {
     const int count = int(aov_channels(a).size());
-    aov_arrays[py::str(std::string(name_of(kAovNames, a)))] = channels_view(aovs, first, count);
+    aov_arrays[py::str(std::string(name_of(kAovNames, a)))] = image_view(aovs, first, count);
     first += count;
   }
-  return py::make_tuple(channels_view(color, 0, color->channels), aov_arrays);
+  return py::make_tuple(image_view(color, 0, color->channels), aov_arrays);
 }
 
 }  // namespace

@@ -17,15 +17,6 @@ namespace dgtex::python {
 
 namespace {
 
-template <class E, std::size_t N>
-E named(const std::array<NamedValue<E>, N>& table, const std::string& name, const char* what) {
-  if (const auto v = parse_name(table, name)) return *v;
-  std::string names;
-  for (const auto& v : table)
-    names += (names.empty() ? "" : ", ") + std::string(v.name);
-  throw py::value_error(std::string(what) + ": expected one of " + names + ", got '" + name + "'");
-}
-
 /// (H, W) or (H, W, C ≤ 4) numbers as an Image (row 0 at the top), checked finite.
 Image image_from_array(py::handle obj, const char* name) {
   const py::array probe = py::array::ensure(obj);
@@ -45,17 +36,6 @@ Image image_from_array(py::handle obj, const char* name) {
   return im;
 }
 
-/// An Image as a (H, W, C) float32 array that views it.
-py::array image_array(std::shared_ptr<const Image> im) {
-  if (im->empty()) return py::array_t<float>({0, 0, 0});
-  const auto s = py::ssize_t(sizeof(float));
-  py::array a(py::dtype::of<float>(), std::vector<py::ssize_t>{im->height, im->width, im->channels},
-              std::vector<py::ssize_t>{im->width * im->channels * s, im->channels * s, s},
-              im->texels.data(), detail::keep_alive(im));
-  detail::make_read_only(a);
-  return a;
-}
-
 Transfer transfer_of(const py::object& srgb) {
   if (srgb.is_none()) return Transfer::automatic;
   return srgb.cast<bool>() ? Transfer::srgb : Transfer::linear;
@@ -69,15 +49,13 @@ struct PyTexture {
 FilterOptions options(const std::string& filter, const std::string& norm, float max_anisotropy,
                       float lod_bias, float ewa_sigma, float ewa_cutoff, float ewa_minor_texels) {
   FilterOptions o;
-  o.filter = named(kFilterNames, filter, "filter");
-  o.norm = named(kNormNames, norm, "norm");
-  if (!(max_anisotropy >= 1 && max_anisotropy <= 1024))
-    throw py::value_error("max_anisotropy: expected 1 … 1024");
-  if (!(lod_bias >= -16 && lod_bias <= 16)) throw py::value_error("lod_bias: expected -16 … 16");
-  if (!(ewa_sigma > 0 && ewa_sigma <= 4)) throw py::value_error("ewa_sigma: expected (0, 4]");
-  if (!(ewa_cutoff >= 1 && ewa_cutoff <= 3)) throw py::value_error("ewa_cutoff: expected 1 … 3");
-  if (!(ewa_minor_texels >= 0.25f && ewa_minor_texels <= 4))
-    throw py::value_error("ewa_minor_texels: expected 0.25 … 4");
+  o.filter = parse_choice(kFilterNames, filter, "filter");
+  o.norm = parse_choice(kNormNames, norm, "norm");
+  in_range(max_anisotropy, kMaxAnisotropyRange, "max_anisotropy");
+  in_range(lod_bias, kLodBiasRange, "lod_bias");
+  in_range(ewa_sigma, kEwaSigmaRange, "ewa_sigma");
+  in_range(ewa_cutoff, kEwaCutoffRange, "ewa_cutoff");
+  in_range(ewa_minor_texels, kEwaMinorTexelsRange, "ewa_minor_texels");
   o.max_anisotropy = max_anisotropy, o.lod_bias = lod_bias, o.ewa_sigma = ewa_sigma;
   o.ewa_cutoff = ewa_cutoff, o.ewa_minor_texels = ewa_minor_texels;
   return o;
@@ -88,15 +66,8 @@ FilterOptions options(const std::string& filter, const std::string& norm, float 
 void pack(const float* uv, const float* j, std::size_t first, std::size_t count,
           TextureLookup* lookups) {
   uv += 2 * first, j += 4 * first;
-  for (std::size_t k = 0; k < count; ++k, uv += 2, j += 4) {
-    TextureLookup& l = lookups[k];
-    l.uv = Vec2<float>(uv[0], uv[1]);
-    l.j.duv_dij << j[0], j[1], j[2], j[3];
-    const bool finite =
-        std::isfinite(j[0]) && std::isfinite(j[1]) && std::isfinite(j[2]) && std::isfinite(j[3]);
-    l.j.status = finite ? Status::ok : Status::non_finite_input;
-    if (!finite) l.j.duv_dij.setZero();
-  }
+  for (std::size_t k = 0; k < count; ++k, uv += 2, j += 4)
+    lookups[k] = {Vec2<float>(uv[0], uv[1]), jacobian_from_row(j)};
 }
 
 /// uv and J checked: J an (N, 2, 2) array (`array` set) or a batch (`batch` filled).
@@ -195,7 +166,7 @@ void bind_texture(py::module_& m) {
                         "sampled over each lookup's footprint. (u, v) has v up: v = 1 is the "
                         "image's top row.")
       .def(py::init([](py::object source, const std::string& wrap, py::object srgb) {
-             const Wrap w = named(kWrapNames, wrap, "wrap");
+             const Wrap w = parse_choice(kWrapNames, wrap, "wrap");
              PyTexture t;
              if (py::isinstance<py::str>(source) ||
                  py::isinstance(source, py::module_::import("os").attr("PathLike"))) {
@@ -205,11 +176,7 @@ void bind_texture(py::module_& m) {
                t.texture = std::make_shared<const Texture>(std::move(l.image), w);
              } else {
                Image im = image_from_array(source, "image");
-               if (transfer_of(srgb) == Transfer::srgb)
-                 for (std::size_t p = 0; p < std::size_t(im.width) * im.height; ++p)
-                   for (int c = 0; c < colour_channels(im.channels); ++c)
-                     im.texels[p * im.channels + c] =
-                         srgb_to_linear(im.texels[p * im.channels + c]);
+               if (transfer_of(srgb) == Transfer::srgb) decode_srgb(im);
                t.source = "<array>";
                t.texture = std::make_shared<const Texture>(std::move(im), w);
              }
@@ -237,7 +204,7 @@ void bind_texture(py::module_& m) {
                                     std::to_string(t.texture->levels() - 1));
             // The texture is immutable and shared: the view keeps it alive.
             std::shared_ptr<const Image> im(t.texture, &t.texture->level(l));
-            return image_array(im);
+            return image_view(im, 0, im->channels);
           },
           py::arg("l"), "MIP level l as a read-only (H, W, C) float32 array (linear)")
       .def(
@@ -268,7 +235,7 @@ void bind_texture(py::module_& m) {
           [](const PyTexture& t, py::handle uv, py::handle j, const std::string& filter,
              int repeats) {
             FilterOptions o;
-            o.filter = named(kFilterNames, filter, "filter");
+            o.filter = parse_choice(kFilterNames, filter, "filter");
             return time_sample(t, uv, j, o, repeats);
           },
           py::arg("uv"), py::arg("J"), py::arg("filter"), py::arg("repeats"))
@@ -283,7 +250,7 @@ void bind_texture(py::module_& m) {
       [](py::object path, const std::string& transfer, bool data,
          bool channel_names) -> py::object {
         const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
-        const Transfer t = named(kTransferNames, transfer, "transfer");
+        const Transfer t = parse_choice(kTransferNames, transfer, "transfer");
         ImageLoad l;
         {
           py::gil_scoped_release unlocked;
@@ -291,7 +258,8 @@ void bind_texture(py::module_& m) {
         }
         if (!l.ok()) throw py::value_error(l.error);
         const std::vector<std::string> names = l.image.channel_names;
-        py::array a = image_array(std::make_shared<const Image>(std::move(l.image)));
+        const auto image = std::make_shared<const Image>(std::move(l.image));
+        py::array a = image_view(image, 0, image->channels);
         if (channel_names) return py::make_tuple(a, names);
         return a;
       },
@@ -307,7 +275,7 @@ void bind_texture(py::module_& m) {
       [](py::object path, py::handle array, const std::string& transfer) {
         const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
         const Image im = image_from_array(array, "image");
-        const Transfer t = named(kTransferNames, transfer, "transfer");
+        const Transfer t = parse_choice(kTransferNames, transfer, "transfer");
         std::string e;
         {
           py::gil_scoped_release unlocked;

@@ -8,13 +8,8 @@ namespace dgtex::python {
 namespace {
 
 template <class S>
-std::vector<RayDifferentials<S>>& records(const Rays& r) {
-  return *std::get<std::shared_ptr<std::vector<RayDifferentials<S>>>>(r.records);
-}
-
-template <class S>
 Rays advance_all(const Rays& in_batch, py::handle t_obj) {
-  const auto& in = records<S>(in_batch);
+  const auto& in = in_batch.get<S>();
   const auto n = py::ssize_t(in.size());
   const py::array probe = py::array::ensure(t_obj);
   const bool scalar = probe && probe.ndim() == 0;
@@ -24,9 +19,8 @@ Rays advance_all(const Rays& in_batch, py::handle t_obj) {
   auto& o = out.get<S>();
   {
     py::gil_scoped_release unlocked;
-    for (py::ssize_t k = 0; k < n; ++k) {
+    for (py::ssize_t k = 0; k < n; ++k)
       o[std::size_t(k)] = advance(in[std::size_t(k)], scalar ? t0 : t.data()[k]);
-    }
   }
   return out;
 }
@@ -34,13 +28,9 @@ Rays advance_all(const Rays& in_batch, py::handle t_obj) {
 /// reflect or refract each ray at its hit's neighbourhood (the ray already at the hit).
 template <class S, class Event>
 Rays at_interfaces(const Rays& rays_batch, const Neighborhoods& hits, Event event) {
-  if (rays_batch.float32() != hits.float32())
-    throw py::value_error("hits: not in the precision of rays");
-  const auto& rays = records<S>(rays_batch);
-  const auto& nb = *std::get<std::shared_ptr<std::vector<Neighborhood<S>>>>(hits.records);
-  if (nb.size() != rays.size())
-    throw py::value_error("hits: " + std::to_string(nb.size()) + " neighbourhoods for " +
-                          std::to_string(rays.size()) + " rays");
+  check_hits(rays_batch, hits);
+  const auto& rays = rays_batch.get<S>();
+  const auto& nb = hits.get<S>();
   Rays out = Rays::make<S>(rays.size());
   auto& o = out.get<S>();
   {

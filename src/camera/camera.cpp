@@ -16,6 +16,18 @@ template <class S>
 Mat4<S> not_a_matrix() {
   return Mat4<S>::Constant(std::numeric_limits<S>::quiet_NaN());
 }
+
+/// 2^−e for the exponent e of the largest |entry| of v (so v·2^−e has its largest in [½, 1));
+/// 0 for a zero vector.
+template <class Derived>
+typename Derived::Scalar power_of_two_scale(const Eigen::MatrixBase<Derived>& v) {
+  using S = typename Derived::Scalar;
+  const S m = v.cwiseAbs().maxCoeff();
+  if (!(m > S(0))) return S(0);
+  int e = 0;
+  std::frexp(m, &e);
+  return std::ldexp(S(1), -e);
+}
 }  // namespace
 
 template <class S>
@@ -33,28 +45,14 @@ Camera<S> make_camera(const Mat4<S>& a, int width, int height) {
   // plane), and the LU's threshold, relative to the largest pivot, would call a well-conditioned
   // float camera singular. The scaling is exact, so A⁻¹ = C·A'⁻¹·R loses nothing.
   Mat4<S> scaled = a;
-  Vec4<S> row_scale = Vec4<S>::Ones(), col_scale = Vec4<S>::Ones();
-  for (int r = 0; r < 4; ++r) {
-    int e = 0;
-    const S m = scaled.row(r).cwiseAbs().maxCoeff();
-    if (!(m > S(0))) {
-      c.status = Status::singular;  // a zero row
-      return c;
-    }
-    std::frexp(m, &e);
-    row_scale(r) = std::ldexp(S(1), -e);
-    scaled.row(r) *= row_scale(r);
-  }
-  for (int k = 0; k < 4; ++k) {
-    int e = 0;
-    const S m = scaled.col(k).cwiseAbs().maxCoeff();
-    if (!(m > S(0))) {
-      c.status = Status::singular;
-      return c;
-    }
-    std::frexp(m, &e);
-    col_scale(k) = std::ldexp(S(1), -e);
-    scaled.col(k) *= col_scale(k);
+  Vec4<S> row_scale, col_scale;
+  for (int k = 0; k < 4; ++k)
+    row_scale(k) = power_of_two_scale(scaled.row(k)), scaled.row(k) *= row_scale(k);
+  for (int k = 0; k < 4; ++k)
+    col_scale(k) = power_of_two_scale(scaled.col(k)), scaled.col(k) *= col_scale(k);
+  if (!(row_scale.minCoeff() > S(0)) || !(col_scale.minCoeff() > S(0))) {
+    c.status = Status::singular;  // a zero row or column
+    return c;
   }
   const Eigen::FullPivLU<Mat4<S>> lu(scaled);
   if (!lu.isInvertible()) {

@@ -161,15 +161,20 @@ class Fields {
   std::vector<std::string> used_;
 };
 
+double number_in(Fields& f, std::string_view key, double fallback, KnobRange r) {
+  return f.number(key, fallback, r.lo, r.hi, r.open_below);
+}
+
 /// The filter keys shared by "render" and a material's "filter" object.
 void read_filter(Fields& f, FilterOptions& o) {
   o.filter = f.choice("filter", o.filter, kFilterNames);
   o.norm = f.choice("norm", o.norm, kNormNames);
-  o.max_anisotropy = float(f.number("max_aniso", o.max_anisotropy, 1, 1024));
-  o.lod_bias = float(f.number("lod_bias", o.lod_bias, -16, 16));
-  o.ewa_sigma = float(f.number("ewa_sigma", o.ewa_sigma, 0, 8, true));
-  o.ewa_cutoff = float(f.number("ewa_cutoff", o.ewa_cutoff, 1, 3));
-  o.ewa_minor_texels = float(f.number("ewa_minor_texels", o.ewa_minor_texels, 0.25, 4));
+  o.max_anisotropy = float(number_in(f, "max_aniso", o.max_anisotropy, kMaxAnisotropyRange));
+  o.lod_bias = float(number_in(f, "lod_bias", o.lod_bias, kLodBiasRange));
+  o.ewa_sigma = float(number_in(f, "ewa_sigma", o.ewa_sigma, kEwaSigmaRange));
+  o.ewa_cutoff = float(number_in(f, "ewa_cutoff", o.ewa_cutoff, kEwaCutoffRange));
+  o.ewa_minor_texels =
+      float(number_in(f, "ewa_minor_texels", o.ewa_minor_texels, kEwaMinorTexelsRange));
 }
 
 Color color(Fields& f, std::string_view key, const Color& fallback) {
@@ -234,8 +239,8 @@ class SceneReader {
     c.up = direction(f, "up", c.up);
     c.fov_y_degrees = f.number("fov_y", c.fov_y_degrees, 0, 179, true);
     c.ortho_height = f.number("ortho_height", c.ortho_height, 0, max_magnitude, true);
-    c.width = f.integer("width", c.width, 1, 16384);
-    c.height = f.integer("height", c.height, 1, 16384);
+    c.width = f.integer("width", c.width, 1, kMaxImageSide);
+    c.height = f.integer("height", c.height, 1, kMaxImageSide);
     f.finish();
     if (!((c.target - c.eye).norm() > 0)) throw SceneError{"camera.target", "equals the eye"};
     if (!((c.target - c.eye).normalized().cross(c.up.normalized()).norm() > 1e-9))
@@ -244,7 +249,7 @@ class SceneReader {
 
   void read_render(const json& j, RenderDesc& r) {
     Fields f(j, "render");
-    r.spp = f.integer("spp", r.spp, 1, 65536);
+    r.spp = f.integer("spp", r.spp, 1, kMaxSpp);
     read_filter(f, r.filter);
     r.max_depth = f.integer("max_depth", r.max_depth, 0, 64);
     r.background = color(f, "background", r.background);
@@ -275,7 +280,7 @@ class SceneReader {
       t.color_a = Fields::vector_of<3>((*c)[0], index(join(path, "colors"), 0));
       t.color_b = Fields::vector_of<3>((*c)[1], index(join(path, "colors"), 1));
     }
-    t.resolution = f.integer("resolution", t.resolution, 1, 16384);
+    t.resolution = f.integer("resolution", t.resolution, 1, kMaxImageSide);
     if (const json* fb = f.get("fallback"))
       t.fallback =
           Fields::choice_of(*fb, join(path, "fallback"),

@@ -27,6 +27,15 @@ float srgb_to_linear(float e) {
   return e <= 0.04045f ? e / 12.92f : std::pow((e + 0.055f) / 1.055f, 2.4f);
 }
 
+void decode_srgb(Image& image) {
+  const int colour = colour_channels(image.channels);
+  for (std::size_t p = 0; p < std::size_t(image.width) * image.height; ++p)
+    for (int c = 0; c < colour; ++c) {
+      float& t = image.texels[p * image.channels + c];
+      t = srgb_to_linear(t);
+    }
+}
+
 float linear_to_srgb(float l) {
   return l <= 0.0031308f ? 12.92f * l : 1.055f * std::pow(l, 1 / 2.4f) - 0.055f;
 }
@@ -66,28 +75,27 @@ ImageLoad load_image(const std::string& path, Transfer transfer, ImageUse use) {
   bool decode = transfer == Transfer::srgb;
   if (transfer == Transfer::automatic)
     decode = space == "sRGB" || (integer && space != "Linear" && space != "linear");
-  if (decode) {
-    const int colour = colour_channels(channels);
+  if (decode && spec.format.basetype == OIIO::TypeDesc::UINT8) {
     // 8-bit data has 256 values: decode them once, from the very floats OpenImageIO made of
-    // them, and look the texels up (the same bits as decoding each texel, without a powf each).
+    // them, and look the texels up (the same bits as decode_srgb(), without a powf each).
+    std::array<unsigned char, 256> bytes;
     std::array<float, 256> as_float{}, linear{};
-    const bool table = spec.format.basetype == OIIO::TypeDesc::UINT8;
-    if (table) {
-      std::array<unsigned char, 256> bytes;
-      for (int k = 0; k < 256; ++k)
-        bytes[std::size_t(k)] = static_cast<unsigned char>(k);
-      OIIO::convert_pixel_values(OIIO::TypeDesc::UINT8, bytes.data(), OIIO::TypeDesc::FLOAT,
-                                 as_float.data(), 256);
-      for (int k = 0; k < 256; ++k)
-        linear[std::size_t(k)] = srgb_to_linear(as_float[std::size_t(k)]);
-    }
+    for (int k = 0; k < 256; ++k)
+      bytes[std::size_t(k)] = static_cast<unsigned char>(k);
+    OIIO::convert_pixel_values(OIIO::TypeDesc::UINT8, bytes.data(), OIIO::TypeDesc::FLOAT,
+                               as_float.data(), 256);
+    for (int k = 0; k < 256; ++k)
+      linear[std::size_t(k)] = srgb_to_linear(as_float[std::size_t(k)]);
+    const int colour = colour_channels(channels);
     for (std::size_t p = 0; p < std::size_t(im.width) * im.height; ++p)
       for (int c = 0; c < colour; ++c) {
         float& t = im.texels[p * channels + c];
-        const long k = table ? std::lrint(t * 255) : -1;
+        const long k = std::lrint(t * 255);
         t = k >= 0 && k < 256 && as_float[std::size_t(k)] == t ? linear[std::size_t(k)]
                                                                : srgb_to_linear(t);
       }
+  } else if (decode) {
+    decode_srgb(im);
   }
   for (float& t : im.texels)
     if (use == ImageUse::texture && !std::isfinite(t)) {

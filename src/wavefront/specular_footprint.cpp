@@ -4,16 +4,6 @@
 
 namespace dgtex {
 
-namespace {
-
-/// Advances r to the point `x` on it (t = (x − o)·d: exact when x lies on the ray).
-template <class S>
-RayDifferentials<S> advance_to(const RayDifferentials<S>& r, const Vec3<S>& x) {
-  return advance(r, (x - r.origin).dot(r.direction));
-}
-
-}  // namespace
-
 template <class S>
 RayDifferentials<S> trace_specular(const RayDifferentials<S>& camera_ray,
                                    std::span<const SpecularEvent<S>> events) {
@@ -31,7 +21,7 @@ RayDifferentials<S> trace_specular(const RayDifferentials<S>& camera_ray,
     const S tolerance =
         S(64) * std::numeric_limits<S>::epsilon() * (e.hit.position.norm() + r.origin.norm());
     if (t < -tolerance) return failed<RayDifferentials<S>>(Status::behind_eye);
-    r = advance_to(r, e.hit.position);
+    r = advance(r, t);  // to the hit (exact when it lies on the ray)
     const Interface<S> s = facing_interface(e.hit, r.direction);
     r = e.kind == SpecularEvent<S>::Kind::reflection ? reflect(r, s)
                                                      : refract(r, s, e.eta_i, e.eta_t);

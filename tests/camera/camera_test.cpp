@@ -130,9 +130,9 @@ TEST(Camera, ProjectReportsPointsBehindAndAtTheEye) {
 }
 
 TEST(Camera, FloatCamerasAreInvertedOnTheirScaledMatrix) {
-  // Issue #26's camera, a 1920×1080 perspective at near 0.1, far 1000, was reported singular in
-  // float (the LU's threshold is relative to the largest pivot, ~1000 from the screen map), as
-  // were 54 of its 4800 random cameras. This one and 4800 random ones: valid, and B = A⁻¹ to
+  // A float camera mixes a ~1000 screen-map scale with a 0.1 near plane: an LU threshold
+  // relative to the largest pivot calls it singular unless the matrix is equilibrated. A
+  // 1920×1080 perspective at near 0.1, far 1000 and 4800 random cameras: valid, and B = A⁻¹ to
   // float precision.
   auto g = test::rng(2026);
   for (int k = 0; k <= 4800; ++k) {
@@ -177,7 +177,7 @@ TEST(Camera, APointSoFarOutThatItOverflowsIsNotValid) {
 }
 
 TEST(Camera, BuildersOutsideTheirRangeMakeNoCamera) {
-  // Once silently accepted: fov ≤ 0 or ≥ π, aspect ≤ 0, near ≤ 0, near ≥ far, negative sizes.
+  // fov ≤ 0 or ≥ π, aspect ≤ 0, near ≤ 0, near ≥ far, negative sizes: no valid camera.
   const Mat4<double> v =
       *look_at_view<double>(Vec3<double>(0, 0, -5), Vec3<double>(0, 0, 0), Vec3<double>(0, 1, 0));
   const Mat4<double> screen = screen_map<double>(64, 48);

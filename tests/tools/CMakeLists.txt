@@ -129,8 +129,8 @@ dgtex_golden_json(cli_tangents_spider_golden tangents-spider.json
 dgtex_golden_json(cli_curvature_spider_golden curvature-spider.json
   curvature /usr/share/assimp/models/OBJ/spider.obj -o ${CMAKE_CURRENT_BINARY_DIR}/golden-spider.ply)
 
-# Hostile options (issue #26): NaN passes a plain range check, a thread count past the cap
-# crashed oneTBB, an upper-case .EXR was written as 8-bit sRGB.
+# Hostile options (issue #26): NaN, which passes a plain range check; a thread count past the
+# cap; an upper-case .EXR, which must still be a float EXR.
 foreach(option lod-bias max-aniso ewa-cutoff ewa-minor-texels)
   add_test(NAME cli_render_${option}_nan_is_usage_error
     COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
@@ -145,7 +145,7 @@ add_test(NAME cli_render_upper_case_exr_is_float
   COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/upper.EXR
           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_float_exr.cmake)
-# A .ply "file" that is a directory threw std::ios_base::failure out of main: now exit 1.
+# A .ply "file" that is a directory: the reader's exception is caught by main, exit 1.
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/directory.ply)
 add_test(NAME cli_curvature_of_a_directory_is_bad_input
   COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>

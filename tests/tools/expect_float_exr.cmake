@@ -1,5 +1,5 @@
 # Renders a tiny image to OUT (an upper-case .EXR) with AOVs, which only an EXR can hold, and
-# checks that the file is an OpenEXR (magic 76 2f 31 01), not the 8-bit PNG it once was.
+# checks that the file is an OpenEXR (magic 76 2f 31 01), not an 8-bit image.
 file(REMOVE ${OUT})
 execute_process(COMMAND ${CMD} render -q --width 8 --height 8 --aov uv -o ${OUT}
                 RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)

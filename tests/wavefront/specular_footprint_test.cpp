@@ -199,8 +199,8 @@ TEST(SpecularFootprint, FailuresSayWhere) {
 }
 
 TEST(SpecularFootprint, AHitBehindTheRayIsBehindTheEye) {
-  // The mirror is behind the ray's origin: tracing through it used to advance by a negative t
-  // and return ok with a sign-flipped J; the direct route (jacobian_at_hit) says behind_eye.
+  // The mirror is behind the ray's origin: advancing to it by a negative t would flip J's sign;
+  // the traced route says behind_eye, as the direct route (jacobian_at_hit) does.
   RayDifferentials<double> r;
   r.origin = Vec3<double>(0, 0, 5);
   r.direction = Vec3<double>(0, 0, 1);  // away from the sphere

@@ -8,8 +8,7 @@
 
 #include "dgtex/io/extension.hpp"
 #include "dgtex/math/norms.hpp"
-#include "dgtex/render/overrides.hpp"
-#include "dgtex/render/renderer.hpp"
+#include "dgtex/render/render_scene.hpp"
 #include "dgtex/render/scene_json.hpp"
 
 namespace dgtex::cli {
@@ -27,6 +26,10 @@ const CLI::Validator kFinite(
       return "not a finite number: " + text;
     },
     "FINITE");
+/// CLI11's range check for a knob's documented range (KnobRange).
+CLI::Range in(KnobRange r) {
+  return CLI::Range(r.lo, r.hi);
+}
 }  // namespace
 
 CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
@@ -42,25 +45,26 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
       ->check(CLI::IsMember(all_names(kNormNames)));
   cmd->add_option("--max-aniso", o.max_aniso, "Largest anisotropy honoured (aniso, ewa)")
       ->check(kFinite)
-      ->check(CLI::Range(1.0f, 1024.0f));
+      ->check(in(kMaxAnisotropyRange));
   cmd->add_option("--lod-bias", o.lod_bias, "Added to every LOD (log2)")
       ->check(kFinite)
-      ->check(CLI::Range(-16.0f, 16.0f));
+      ->check(in(kLodBiasRange));
   cmd->add_option("--ewa-cutoff", o.ewa_cutoff, "EWA's Gaussian truncated at this many sigma")
       ->check(kFinite)
-      ->check(CLI::Range(1.0f, 3.0f));
+      ->check(in(kEwaCutoffRange));
   cmd->add_option("--ewa-minor-texels", o.ewa_minor_texels,
                   "EWA's level: where the Gaussian's minor sigma spans this many texels")
       ->check(kFinite)
-      ->check(CLI::Range(0.25f, 4.0f));
+      ->check(in(kEwaMinorTexelsRange));
   cmd->add_flag("--fast-ewa", o.fast_ewa,
                 "EWA's speed settings (FilterOptions::fast_ewa(): cutoff 2, minor texels 0.5, "
                 "max anisotropy 8; texture.md)");
-  cmd->add_option("--spp", o.spp, "Samples per pixel (stratified)")->check(CLI::Range(1, 65536));
+  cmd->add_option("--spp", o.spp, "Samples per pixel (stratified)")
+      ->check(CLI::Range(1, render::kMaxSpp));
   cmd->add_option("--width", o.width, "Image width (overrides the scene's)")
-      ->check(CLI::Range(1, 16384));
+      ->check(CLI::Range(1, render::kMaxImageSide));
   cmd->add_option("--height", o.height, "Image height (overrides the scene's)")
-      ->check(CLI::Range(1, 16384));
+      ->check(CLI::Range(1, render::kMaxImageSide));
   cmd->add_option("--threads", o.threads, "Worker threads (0: all cores; at most 16 per core)")
       ->check(CLI::Range(0, render::max_threads()));
   cmd->add_option("--aov", o.aovs,
@@ -96,20 +100,19 @@ int run_render(const RenderOptions& o) {
   over.fast_ewa = o.fast_ewa;
   over.max_anisotropy = o.max_aniso, over.lod_bias = o.lod_bias;
   over.ewa_cutoff = o.ewa_cutoff, over.ewa_minor_texels = o.ewa_minor_texels;
-  apply_overrides(scene, over);
-  WorldLoad loaded = World::load(scene);
-  if (!loaded.ok()) {
-    std::cerr << "dgtex render: " << loaded.error << '\n';
-    return 1;
-  }
-  for (const std::string& w : loaded.world->warnings())
-    std::cerr << "dgtex render: warning: " << w << '\n';
   RenderSettings settings;
   settings.threads = o.threads;
   settings.progress = !o.quiet && isatty(STDERR_FILENO);  // no \r updates into a log file
   for (const std::string& a : o.aovs)
     settings.aovs.push_back(*parse_aov(a));
-  const Frame frame = render_frame(*loaded.world, settings);
+  const SceneRender rendered = render_scene(scene, over, settings);
+  if (!rendered.ok()) {
+    std::cerr << "dgtex render: " << rendered.error << '\n';
+    return 1;
+  }
+  for (const std::string& w : rendered.warnings)
+    std::cerr << "dgtex render: warning: " << w << '\n';
+  const Frame& frame = rendered.frame;
   if (const std::string e = save_frame(frame, o.output); !e.empty()) {
     std::cerr << "dgtex render: " << e << '\n';
     return 1;

@@ -28,8 +28,8 @@
 
 namespace dgtex::render {
 
-/// The most worker threads a render takes: 16 per core (more only costs; oneTBB itself
-/// crashed at 65537). render_frame() caps RenderSettings::threads at it.
+/// The most worker threads a render takes: 16 per core (more only costs, and oneTBB's own
+/// limits are far below an int's range). render_frame() caps RenderSettings::threads at it.
 int max_threads();
 
 struct RenderSettings {

@@ -19,6 +19,11 @@ namespace dgtex::render {
 
 using Color = Vec3<double>;  ///< linear RGB
 
+/// The largest image side (camera width, height; a procedural texture's resolution) and sample
+/// count a scene may ask for: the scene parser's, the CLI's and dgtex.render()'s limits.
+inline constexpr int kMaxImageSide = 16384;
+inline constexpr int kMaxSpp = 65536;
+
 struct CameraDesc {
   enum class Projection { perspective, orthographic };
   Projection projection = Projection::perspective;

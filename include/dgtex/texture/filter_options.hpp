@@ -55,6 +55,19 @@ struct FilterOptions {
   }
 };
 
+/// A knob's documented range [lo, hi] (lo itself excluded when open_below); NaN is in no range.
+/// One table that the scene parser, the CLI and the Python package all check against.
+struct KnobRange {
+  double lo, hi;
+  bool open_below = false;
+  constexpr bool contains(double x) const { return (open_below ? x > lo : x >= lo) && x <= hi; }
+};
+inline constexpr KnobRange kMaxAnisotropyRange{1, 1024};
+inline constexpr KnobRange kLodBiasRange{-16, 16};
+inline constexpr KnobRange kEwaSigmaRange{0, 8, true};
+inline constexpr KnobRange kEwaCutoffRange{1, 3};
+inline constexpr KnobRange kEwaMinorTexelsRange{0.25, 4};
+
 inline constexpr std::array<NamedValue<Wrap>, 4> kWrapNames{{{"repeat", Wrap::repeat},
                                                              {"clamp", Wrap::clamp},
                                                              {"mirror", Wrap::mirror},

@@ -77,4 +77,8 @@ constexpr int colour_channels(int channels) {
 float srgb_to_linear(float encoded);
 float linear_to_srgb(float linear);
 
+/// Every colour channel of `image` (colour_channels(): not alpha) from sRGB to linear, in
+/// place: what load_image() does to sRGB files, for images that come from elsewhere.
+void decode_srgb(Image& image);
+
 }  // namespace dgtex
