@@ -1,12 +1,13 @@
 #include <tiny_gltf.h>
 
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
+#include "dgtex/io/atomic_file.hpp"
+#include "dgtex/io/extension.hpp"
 #include "dgtex/mesh/mesh.hpp"
 #include "loaded_mesh.hpp"
-
-#include "dgtex/io/atomic_file.hpp"
 
 namespace dgtex {
 
@@ -76,7 +77,7 @@ static MeshLoad load_gltf_unchecked(const std::string& path) {
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
   std::string err, warn;
-  const bool binary = path.size() > 4 && path.substr(path.size() - 4) == ".glb";
+  const bool binary = has_extension(path, ".glb");
   const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
                          : loader.LoadASCIIFromFile(&model, &err, &warn, path);
   if (!ok) {
@@ -238,7 +239,7 @@ std::string save_gltf(const Mesh& m, const std::vector<Vec4<double>>& tangents,
   scene.nodes.push_back(0);
   model.scenes.push_back(scene);
   model.defaultScene = 0;
-  const bool binary = path.size() > 4 && path.substr(path.size() - 4) == ".glb";
+  const bool binary = has_extension(path, ".glb");
   tinygltf::TinyGLTF writer;
   const std::string tmp = temporary_sibling(path);  // atomically: then a rename
   if (!writer.WriteGltfSceneToFile(&model, tmp, true, true, true, binary)) {
@@ -261,14 +262,17 @@ MeshLoad load_gltf(const std::string& path) {
 }
 
 MeshLoad load_mesh(const std::string& path) {
-  const auto ends = [&](const char* e) {
-    const std::string s(e);
-    return path.size() >= s.size() && path.compare(path.size() - s.size(), s.size(), s) == 0;
-  };
-  if (ends(".gltf") || ends(".glb")) return load_gltf(path);
-  if (ends(".obj")) return load_obj(path);
-  if (ends(".ply")) return load_ply(path);
   MeshLoad out;
+  // A directory or a device under a mesh's name is said to be one before any reader sees it
+  // (their messages would be "no faces", a stream exception, or an endless read).
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+    out.error = path + ": not a regular file";
+    return out;
+  }
+  if (has_extension(path, ".gltf") || has_extension(path, ".glb")) return load_gltf(path);
+  if (has_extension(path, ".obj")) return load_obj(path);
+  if (has_extension(path, ".ply")) return load_ply(path);
   out.error = path + ": unsupported mesh format (OBJ, glTF, PLY)";
   return out;
 }

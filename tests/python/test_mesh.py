@@ -77,6 +77,8 @@ def test_bad_meshes_say_where(tmp_path):
     bad.write_text("v 0 0 0\nv 1 0 0\nf 1 2 7\n")
     with pytest.raises(ValueError, match="bad.obj"):
         dgtex.load_mesh(bad)
+    with pytest.raises(ValueError, match="not a regular file"):
+        dgtex.load_mesh(tmp_path)  # a directory
     with pytest.raises(ValueError, match="no-such.obj"):
         dgtex.load_mesh(tmp_path / "no-such.obj")
     with pytest.raises(ValueError, match="face 0 has vertex index 3"):

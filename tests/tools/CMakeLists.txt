@@ -135,22 +135,24 @@ foreach(option lod-bias max-aniso ewa-cutoff ewa-minor-texels)
   add_test(NAME cli_render_${option}_nan_is_usage_error
     COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
             "-DARGS=render -q --width 8 --height 8 --${option} nan -o ${CMAKE_CURRENT_BINARY_DIR}/nan.png"
-            -DEXPECTED=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+            -DEXPECTED=2 "-DMESSAGE=--${option}.*not a finite number: nan"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
 endforeach()
 add_test(NAME cli_render_too_many_threads_is_usage_error
   COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
           "-DARGS=render -q --width 8 --height 8 --threads 65537 -o ${CMAKE_CURRENT_BINARY_DIR}/t.png"
-          -DEXPECTED=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+          -DEXPECTED=2 "-DMESSAGE=--threads.*65537" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
 add_test(NAME cli_render_upper_case_exr_is_float
   COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/upper.EXR
           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_float_exr.cmake)
-# A .ply "file" that is a directory: the reader's exception is caught by main, exit 1.
+# A .ply "file" that is a directory: said so, naming it, before any reader sees it; exit 1.
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/directory.ply)
 add_test(NAME cli_curvature_of_a_directory_is_bad_input
   COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
           "-DARGS=curvature ${CMAKE_CURRENT_BINARY_DIR}/directory.ply -o ${CMAKE_CURRENT_BINARY_DIR}/dir-out.ply"
-          -DEXPECTED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+          -DEXPECTED=1 "-DMESSAGE=^dgtex curvature: [^\n]*directory\.ply: not a regular file"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
 add_test(NAME cli_curvature_outputs_are_all_or_nothing
   COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
           -DMESH=/usr/share/assimp/models/OBJ/spider.obj

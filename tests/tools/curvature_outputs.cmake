@@ -8,8 +8,11 @@ get_filename_component(name ${MESH} NAME)
 set(input ${WORK}/${name})
 file(SHA256 ${input} before)
 execute_process(COMMAND ${CMD} curvature ${input} -o ${input} RESULT_VARIABLE rc
-                OUTPUT_QUIET ERROR_QUIET)
+                OUTPUT_QUIET ERROR_VARIABLE err)
 file(SHA256 ${input} after)
+if(NOT err MATCHES "^dgtex curvature: an output is the input")
+  message(FATAL_ERROR "curvature -o <its input>: unexpected message: ${err}")
+endif()
 if(NOT rc EQUAL 2 OR NOT before STREQUAL after)
   message(FATAL_ERROR "curvature -o <its input>: exit ${rc} (expected 2), input changed: "
                       "${before} -> ${after}")
