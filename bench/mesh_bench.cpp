@@ -7,6 +7,7 @@
 
 #include "dgtex/geometry/parametric_surfaces.hpp"
 #include "dgtex/mesh/curvature.hpp"
+#include "dgtex/mesh/mikktspace.hpp"
 #include "dgtex/mesh/tangents.hpp"
 #include "dgtex/mesh/tessellate.hpp"
 
@@ -30,6 +31,14 @@ void BM_MeshTangents(benchmark::State& state) {
   state.counters["triangles"] = double(m.triangles.size());
 }
 
+/// MikkTSpace through the Mesh entry point (float conversion and the corner mapping included).
+void BM_MeshTangentsMikkTSpace(benchmark::State& state) {
+  const dgtex::Mesh& m = torus(int(state.range(0)));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(dgtex::mikktspace_tangents(m));
+  state.counters["triangles"] = double(m.triangles.size());
+}
+
 void BM_MeshCurvature(benchmark::State& state) {
   const dgtex::Mesh& m = torus(int(state.range(0)));
   for (auto _ : state)
@@ -40,4 +49,5 @@ void BM_MeshCurvature(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_MeshTangents)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MeshTangentsMikkTSpace)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MeshCurvature)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond);

@@ -15,6 +15,7 @@ add_library(dgtex
   mesh/gltf.cpp
   mesh/mesh.cpp
   mesh/ply.cpp
+  mesh/mikktspace.cpp
   mesh/tangents.cpp
   mesh/triangle_hit.cpp
   texture/image.cpp
@@ -34,6 +35,7 @@ add_library(dgtex
   math/status.cpp
 )
 add_library(dgtex::dgtex ALIAS dgtex)
+find_package(TBB REQUIRED)
 target_include_directories(dgtex PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -42,7 +44,7 @@ target_include_directories(dgtex PUBLIC
 target_include_directories(dgtex PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dgtex PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:dgtex_build_options>
                       PkgConfig::OIIO tinyobjloader::tinyobjloader
-                      TinyGLTF::TinyGLTF)
+                      TinyGLTF::TinyGLTF TBB::tbb)
 target_compile_features(dgtex PUBLIC cxx_std_20)
 set_target_properties(dgtex PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -81,7 +83,6 @@ endif()
 # The renderer: Embree 3 for meshes, oneTBB for tiles, nlohmann-json for scene files. A
 # separate library so that users who only want the differential geometry do not need them.
 find_package(embree 3 REQUIRED)
-find_package(TBB REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 add_library(dgtex_render
   render/aov.cpp
@@ -106,6 +107,10 @@ target_link_libraries(dgtex_render PUBLIC dgtex TBB::tbb
                       PRIVATE $<BUILD_INTERFACE:dgtex_build_options> embree
                       nlohmann_json::nlohmann_json)
 set_target_properties(dgtex_render PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME render)
+
+# MikkTSpace's decisions are taken on float values (a UV area's sign, an equality), so its
+# arithmetic must round as the reference's does: no fused multiply-adds.
+set_source_files_properties(mesh/mikktspace.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 # The fuzzers' build (the sanitize preset) gives every file cheap coverage counters; the files
 # that parse untrusted input also get comparison tracing, which lets libFuzzer find the

@@ -79,7 +79,11 @@ dgtex_test(texture_test
   texture/filter_options_test.cpp)
 dgtex_test(mesh_test
   mesh/mesh_test.cpp
+  mesh/mikktspace_test.cpp
   mesh/triangle_hit_test.cpp)
+# The MikkTSpace test reads its inputs as the reference driver did, with tinyobjloader.
+target_link_libraries(mesh_test PRIVATE tinyobjloader::tinyobjloader)
+target_compile_definitions(mesh_test PRIVATE DGTEX_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/mesh/data")
 dgtex_test(ply_test
   mesh/ply_test.cpp)
 dgtex_test(render_test

@@ -24,6 +24,29 @@ std::string validate(const Mesh& m) {
   if (!m.face_materials.empty() && m.face_materials.size() != m.triangles.size())
     return "face materials: " + std::to_string(m.face_materials.size()) + " for " +
            std::to_string(m.triangles.size()) + " faces";
+  if (m.faces.empty() != m.triangle_faces.empty() ||
+      (!m.triangle_faces.empty() && m.triangle_faces.size() != m.triangles.size()))
+    return "triangle faces: " + std::to_string(m.triangle_faces.size()) + " for " +
+           std::to_string(m.triangles.size()) + " triangles and " + std::to_string(m.faces.size()) +
+           " faces";
+  for (std::size_t f = 0; f < m.faces.size(); ++f)
+    for (int k = 0; k < 4; ++k) {
+      const int v = m.faces[f][std::size_t(k)];
+      if ((k < 3 || v != -1) && (v < 0 || v >= n))
+        return "face " + std::to_string(f) + ": vertex index " + std::to_string(v) +
+               " out of range (" + std::to_string(n) + " vertices)";
+    }
+  for (std::size_t t = 0; t < m.triangle_faces.size(); ++t) {
+    const int f = m.triangle_faces[t];
+    if (f < 0 || f >= int(m.faces.size()))
+      return "triangle " + std::to_string(t) + ": face " + std::to_string(f) + " out of range";
+    for (int k = 0; k < 3; ++k)
+      if (std::find(m.faces[std::size_t(f)].begin(), m.faces[std::size_t(f)].end(),
+                    m.triangles[t][std::size_t(k)]) == m.faces[std::size_t(f)].end())
+        return "triangle " + std::to_string(t) + ": vertex " +
+               std::to_string(m.triangles[t][std::size_t(k)]) + " is not a corner of face " +
+               std::to_string(f);
+  }
   for (int v = 0; v < n; ++v) {
     if (!m.positions[v].allFinite()) return "vertex " + std::to_string(v) + ": non-finite position";
     if (!m.normals.empty() && !m.normals[v].allFinite())
@@ -96,7 +119,10 @@ MeshLoad load_obj(const std::string& path) {
     }
   }
   tinyobj::ObjReaderConfig config;
-  config.triangulate = true;  // fan triangulation of polygons
+  // Polygons are kept as the file gives them (faces for MikkTSpace) and triangulated here:
+  // a quad along its shorter diagonal, as tinyobjloader's own triangulation does, larger
+  // polygons as a fan.
+  config.triangulate = false;
   config.vertex_color = false;
   tinyobj::ObjReader reader;
   if (!reader.ParseFromFile(path, config)) {
@@ -120,17 +146,22 @@ MeshLoad load_obj(const std::string& path) {
         {mt.name, tex.empty() ? std::string() : (dir / tex).lexically_normal().string()});
   }
   int face = 0;
+  std::vector<int> polygon;
   for (const tinyobj::shape_t& shape : reader.GetShapes()) {
     const auto& idx = shape.mesh.indices;
-    for (std::size_t k = 0; k + 2 < idx.size(); k += 3, ++face) {
-      if (!materials.empty()) {
-        const std::size_t f = k / 3;
-        const int id = f < shape.mesh.material_ids.size() ? shape.mesh.material_ids[f] : -1;
-        m.face_materials.push_back(id >= 0 && id < int(materials.size()) ? id : -1);
+    std::size_t k = 0;
+    for (std::size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f, ++face) {
+      const std::size_t corners = shape.mesh.num_face_vertices[f];
+      if (corners > idx.size() - k) {
+        out.error = path + ": face " + std::to_string(face) + " (shape '" + shape.name +
+                    "') lists more corners than the file has indices";
+        return out;
       }
-      std::array<int, 3> tri;
-      for (int c = 0; c < 3; ++c) {
-        const tinyobj::index_t& i = idx[k + c];
+      const int id = f < shape.mesh.material_ids.size() ? shape.mesh.material_ids[f] : -1;
+      const int material = id >= 0 && id < int(materials.size()) ? id : -1;
+      polygon.clear();
+      for (std::size_t c = 0; c < corners; ++c, ++k) {
+        const tinyobj::index_t& i = idx[k];
         if (i.vertex_index < 0 || i.vertex_index >= nv || i.normal_index >= nn ||
             i.texcoord_index >= nt) {
           out.error = path + ": face " + std::to_string(face) + " (shape '" + shape.name +
@@ -153,9 +184,37 @@ MeshLoad load_obj(const std::string& path) {
                                              a.texcoords[2 * i.texcoord_index + 1])
                               : Vec2<double>::Zero());
         }
-        tri[c] = it->second;
+        polygon.push_back(it->second);
       }
-      m.triangles.push_back(tri);
+      if (polygon.size() < 3) continue;  // tinyobjloader drops these already
+      auto add = [&](int x, int y, int z) {
+        m.triangles.push_back(
+            {polygon[std::size_t(x)], polygon[std::size_t(y)], polygon[std::size_t(z)]});
+        m.triangle_faces.push_back(int(m.faces.size()) - 1);
+        if (!materials.empty()) m.face_materials.push_back(material);
+      };
+      if (polygon.size() <= 4) {
+        m.faces.push_back(
+            {polygon[0], polygon[1], polygon[2], polygon.size() == 4 ? polygon[3] : -1});
+        if (polygon.size() == 3) {
+          add(0, 1, 2);
+        } else {
+          // tinyobjloader's rule, in its float arithmetic: split along the shorter diagonal.
+          auto p = [&](int c) {
+            const int v = idx[k - 4 + std::size_t(c)].vertex_index;
+            return Vec3<float>(a.vertices[3 * v], a.vertices[3 * v + 1], a.vertices[3 * v + 2]);
+          };
+          if ((p(2) - p(0)).squaredNorm() < (p(3) - p(1)).squaredNorm())
+            add(0, 1, 2), add(0, 2, 3);
+          else
+            add(0, 1, 3), add(1, 2, 3);
+        }
+      } else {
+        for (std::size_t c = 2; c < polygon.size(); ++c) {
+          m.faces.push_back({polygon[0], polygon[c - 1], polygon[c], -1});
+          add(0, int(c) - 1, int(c));
+        }
+      }
     }
   }
   if (m.triangles.empty()) {
@@ -176,10 +235,12 @@ void detail::finish_loaded_mesh(MeshLoad& out, const std::string& path) {
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
     m.triangles[kept] = t;
     if (!m.face_materials.empty()) m.face_materials[kept] = m.face_materials[f];
+    if (!m.triangle_faces.empty()) m.triangle_faces[kept] = m.triangle_faces[f];
     ++kept;
   }
   m.triangles.resize(kept);
   if (!m.face_materials.empty()) m.face_materials.resize(kept);
+  if (!m.triangle_faces.empty()) m.triangle_faces.resize(kept);
   if (m.triangles.empty()) {
     out.error = path + ": no faces with three distinct vertices";
     return;

@@ -329,10 +329,23 @@ TEST(MeshLoading, MalformedFilesNameTheFile) {
   EXPECT_EQ(good.mesh.triangles.size(), 2u);  // the quad, fan-triangulated
   EXPECT_EQ(good.mesh.normals.size(), 4u);    // face-weighted normals supplied
   EXPECT_LT((good.mesh.normals[0] - Vec3<double>(0, 0, 1)).norm(), 1e-12);
+  // The quad is kept as the file's face, for MikkTSpace; both triangles name it.
+  ASSERT_EQ(good.mesh.faces.size(), 1u);
+  EXPECT_EQ(good.mesh.faces[0], (std::array<int, 4>{0, 1, 2, 3}));
+  EXPECT_EQ(good.mesh.triangle_faces, (std::vector<int>{0, 0}));
   // Repeated vertices in a face are dropped, not fatal; an out-of-range face is.
   Mesh bad = good.mesh;
   bad.triangles.push_back({0, 0, 1});
+  EXPECT_NE(validate(bad).find("triangle faces: 2 for 3 triangles"), std::string::npos)
+      << validate(bad);
+  bad.triangle_faces.push_back(0);
   EXPECT_NE(validate(bad).find("repeated"), std::string::npos);
+  bad = good.mesh;
+  bad.triangles[1] = {0, 1, 2};
+  bad.faces[0] = {0, 1, 3, -1};
+  EXPECT_EQ(validate(bad), "triangle 1: vertex 2 is not a corner of face 0");
+  bad.faces[0] = {0, 1, 2, 7};
+  EXPECT_EQ(validate(bad), "face 0: vertex index 7 out of range (4 vertices)");
 }
 
 TEST(MeshLoading, NonManifoldEmptyAndTruncatedInputs) {

@@ -7,8 +7,6 @@
 
 #include <array>
 #include <cstdint>
-
-#include <array>
 #include <string>
 #include <vector>
 
@@ -21,6 +19,14 @@ struct Mesh {
   std::vector<Vec3<double>> normals;  ///< per vertex; empty if the source had none
   std::vector<Vec2<double>> uvs;      ///< per vertex; empty if the source had none
   std::vector<std::array<int, 3>> triangles;
+  /// The faces as the file listed them, for tangent generators that work on polygons
+  /// (MikkTSpace splits a quad by its own rule): up to four vertex indices in file order, a
+  /// triangle with [3] = −1; polygons of more than four corners are listed as the triangles of
+  /// their fan. `triangle_faces[t]` is the face that triangle t came from. Both empty when the
+  /// source has triangles only (glTF, generated meshes): each triangle is then its own face.
+  /// Faces keep what the triangles drop (a face with a repeated vertex).
+  std::vector<std::array<int, 4>> faces;
+  std::vector<int> triangle_faces;
   /// Tangents stored in the source file (glTF TANGENT: unit xyz and the bitangent sign w in
   /// glTF's t-down UV convention), for comparison; empty otherwise.
   std::vector<Vec4<double>> file_tangents;
