@@ -38,6 +38,7 @@ from ._core import (  # noqa: F401  (the public names)
     jacobian_at_hit,
     load_image,
     load_mesh,
+    mikktspace_tangents,
     neighborhoods,
     neighborhoods_from_derivatives,
     norm,
@@ -112,6 +113,6 @@ __all__ = [
     "Footprints", "Jacobians", "Mesh", "NORMS", "Neighborhoods", "Plane", "RayDifferentials",
     "ScreenPoints", "Sphere", "Status", "Texture", "Torus", "advance", "curvature",
     "default_scene", "footprints", "jacobian_at_hit", "load_image", "load_mesh",
-    "neighborhoods", "neighborhoods_from_derivatives", "norm", "pixel_centers",
+    "mikktspace_tangents", "neighborhoods", "neighborhoods_from_derivatives", "norm", "pixel_centers",
     "pixel_footprints", "reflect", "refract", "render", "save_image", "status_message", "tangents",
 ]

@@ -6,6 +6,7 @@
 #include "bindings.hpp"
 #include "dgtex/mesh/curvature.hpp"
 #include "dgtex/mesh/mesh.hpp"
+#include "dgtex/mesh/mikktspace.hpp"
 #include "dgtex/mesh/tangents.hpp"
 
 namespace dgtex::python {
@@ -121,8 +122,10 @@ void bind_mesh(py::module_& m) {
   m.def(
       "tangents",
       [](const MeshPtr& mesh, const std::string& mode) {
-        if (mode != "mikktspace" && mode != "gltf")
-          throw py::value_error("mode: expected 'mikktspace' or 'gltf', got '" + mode + "'");
+        if (mode != "mikktspace")
+          throw py::value_error(
+              "mode: expected 'mikktspace', got '" + mode +
+              "' (a glTF TANGENT's w is the same v-up sign: glTF normal maps have +Y up)");
         std::vector<VertexTangent> t;
         {
           py::gil_scoped_release unlocked;
@@ -130,16 +133,43 @@ void bind_mesh(py::module_& m) {
         }
         py::array_t<double> out({py::ssize_t(t.size()), py::ssize_t(4)});
         for (std::size_t v = 0; v < t.size(); ++v) {
-          const Vec4<double> x = mode == "gltf" ? gltf_tangent(t[v]) : mikktspace_layout(t[v]);
+          const Vec4<double> x = mikktspace_layout(t[v]);
           for (int k = 0; k < 4; ++k)
             out.mutable_at(py::ssize_t(v), k) = x(k);
         }
         return out;
       },
       py::arg("mesh"), py::arg("mode") = "mikktspace",
-      "Per-vertex tangents (§2) as (V, 4): unit tangent xyz and the bitangent sign w "
-      "(bitangent = w · n × t). 'mikktspace': this library's v-up UVs; 'gltf': a glTF TANGENT "
-      "attribute (its t runs down, so w flips).");
+      "The seed's §2 per-vertex tangents as (V, 4): unit tangent xyz and the bitangent sign w "
+      "(bitangent = w · n × t, along +v), in MikkTSpace's layout (also a glTF TANGENT's).");
+  m.def(
+      "mikktspace_tangents",
+      [](const MeshPtr& mesh) {
+        MikkTSpaceResult r;
+        {
+          py::gil_scoped_release unlocked;
+          r = mikktspace_tangents(*mesh);
+        }
+        if (!r.ok()) throw py::value_error(r.error);
+        const auto n = py::ssize_t(mesh->triangles.size());
+        py::array_t<float> t({n, py::ssize_t(3), py::ssize_t(4)});
+        py::array_t<bool> derived({n, py::ssize_t(3)});
+        auto tv = t.mutable_unchecked<3>();
+        auto dv = derived.mutable_unchecked<2>();
+        for (py::ssize_t f = 0; f < n; ++f)
+          for (py::ssize_t k = 0; k < 3; ++k) {
+            const CornerTangent& c = r.corners[std::size_t(3 * f + k)];
+            for (py::ssize_t i = 0; i < 3; ++i)
+              tv(f, k, i) = c.tangent(i);
+            tv(f, k, 3) = c.sign;
+            dv(f, k) = c.derived;
+          }
+        return py::make_tuple(t, derived);
+      },
+      py::arg("mesh"),
+      "MikkTSpace's tangents (genTangSpaceDefault), per triangle corner: a (T, 3, 4) float32 "
+      "array (unit tangent xyz, sign w; bitangent = w · n × t along +v) and a (T, 3) bool "
+      "array, False where no usable face reached the corner (MikkTSpace's default (1,0,0), -1).");
   m.def(
       "curvature",
       [](const MeshPtr& mesh) {

@@ -6,6 +6,8 @@
 // -ffp-contract=off (src/CMakeLists.txt): a fused multiply-add would round differently.
 #include "dgtex/mesh/mikktspace.hpp"
 
+#include "vertex_normals.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cfloat>
@@ -755,22 +757,19 @@ MikkTSpaceResult detail::mikktspace(const TangentInput& in, int brute_force_face
 
 MikkTSpaceResult mikktspace_tangents(const Mesh& m) {
   MikkTSpaceResult r;
-  if (m.normals.size() != m.positions.size() || m.uvs.size() != m.positions.size()) {
-    r.error = m.uvs.size() != m.positions.size() ? "the mesh has no uv per vertex"
-                                                 : "the mesh has no normal per vertex";
-    return r;
-  }
   if (const std::string e = validate(m); !e.empty()) {
     r.error = e;
     return r;
   }
+  std::vector<Vec3<double>> computed_normals;
+  const std::vector<Vec3<double>>& normals = detail::vertex_normals(m, computed_normals);
   const std::size_t n = m.positions.size();
   std::vector<Vec3<float>> p(n), nr(n);
-  std::vector<Vec2<float>> uv(n);
+  std::vector<Vec2<float>> uv(n, Vec2<float>::Zero());  // none: every UV area is zero
   for (std::size_t v = 0; v < n; ++v) {
     p[v] = m.positions[v].cast<float>();
-    nr[v] = m.normals[v].cast<float>();
-    uv[v] = m.uvs[v].cast<float>();
+    nr[v] = normals[v].cast<float>();
+    if (!m.uvs.empty()) uv[v] = m.uvs[v].cast<float>();
   }
   std::vector<std::array<int, 4>> triangle_faces;
   if (m.faces.empty()) {

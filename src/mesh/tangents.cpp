@@ -97,10 +97,4 @@ Vec4<double> mikktspace_layout(const VertexTangent& t) {
   return Vec4<double>(u(0), u(1), u(2), t.sign);
 }
 
-Vec4<double> gltf_tangent(const VertexTangent& t) {
-  Vec4<double> g = mikktspace_layout(t);
-  g(3) = -g(3);  // ∂p/∂t = −∂p/∂v
-  return g;
-}
-
 }  // namespace dgtex

@@ -390,7 +390,7 @@ TEST(MeshLoading, GltfRoundTripKeepsTheTangents) {
   const auto t = vertex_tangents(m);
   std::vector<Vec4<double>> layout;
   for (const auto& v : t)
-    layout.push_back(gltf_tangent(v));
+    layout.push_back(mikktspace_layout(v));
   for (const std::string ext : {".gltf", ".glb"}) {
     const std::string path = ::testing::TempDir() + "/torus" + ext;
     ASSERT_EQ(save_gltf(m, layout, path), "");
@@ -406,7 +406,7 @@ TEST(MeshLoading, GltfRoundTripKeepsTheTangents) {
     }
     // Our tangents of the reloaded mesh match what was written (same UVs, same normals).
     const auto again = vertex_tangents(l.mesh);
-    ASSERT_LT((gltf_tangent(again[5]) - layout[5]).norm(), 1e-5);
+    ASSERT_LT((mikktspace_layout(again[5]) - layout[5]).norm(), 1e-5);
   }
   EXPECT_NE(load_mesh(::testing::TempDir() + "/none.gltf").error.find("none.gltf"),
             std::string::npos);

@@ -15,6 +15,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "dgtex/mesh/mesh.hpp"
 #include "dgtex/mesh/mikktspace.hpp"
 
 namespace dgtex {
@@ -303,11 +304,18 @@ TEST(MikkTSpace, BadInputIsAnErrorNotACrash) {
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r.corners.size(), 8u);
   EXPECT_EQ(r.corners[4].sign, -1);  // the mirrored quad's, now second
-  // The Mesh entry point needs uvs and normals.
+  // The Mesh entry point: without uvs, MikkTSpace's default at every corner, flagged; a bad
+  // mesh is validate()'s error.
   Mesh m;
   m.positions = {Vec3<double>(0, 0, 0), Vec3<double>(1, 0, 0), Vec3<double>(0, 1, 0)};
   m.triangles = {{0, 1, 2}};
-  EXPECT_EQ(mikktspace_tangents(m).error, "the mesh has no uv per vertex");
+  r = mikktspace_tangents(m);
+  ASSERT_TRUE(r.ok()) << r.error;
+  ASSERT_EQ(r.corners.size(), 3u);
+  for (const CornerTangent& c : r.corners)
+    EXPECT_TRUE(!c.derived && c.tangent == Vec3<float>(1, 0, 0) && c.sign == -1);
+  m.triangles = {{0, 1, 3}};
+  EXPECT_EQ(mikktspace_tangents(m).error, "face 0: vertex index 3 out of range (3 vertices)");
 }
 
 TEST(MikkTSpace, TheVertexSplitGivesEachCornerItsTangent) {
@@ -334,6 +342,47 @@ TEST(MikkTSpace, TheVertexSplitGivesEachCornerItsTangent) {
       EXPECT_EQ(vt[std::size_t(v)], Vec4<double>(c.tangent(0), c.tangent(1), c.tangent(2), c.sign));
       EXPECT_EQ(split.positions[std::size_t(v)], m.positions[std::size_t(m.triangles[t][k])]);
     }
+}
+
+}  // namespace
+}  // namespace dgtex
+
+namespace dgtex {
+namespace {
+
+/// The glTF handedness convention, from the glTF 2.0 specification: a normal texture's +Y is
+/// up in the image, and bitangent = w · normal × tangent.xyz. Up in the image is −t, which is
+/// +v in dgtex's uvs (v = 1 − t), so w must make the bitangent run along +v: MikkTSpace's sign
+/// computed with v up, unchanged. (The one sample asset in assimp-testmodels with TANGENT,
+/// AnimatedMorphCube, has no uvs, so no file can settle it here.) A quad written as glTF by
+/// the tangents path and read back: its TANGENT frame's bitangent points up the image.
+TEST(MikkTSpaceGltf, TheBitangentPointsUpTheImage) {
+  for (const bool mirrored : {false, true}) {
+    Mesh m;
+    m.positions = {Vec3<double>(0, 0, 0), Vec3<double>(2, 0, 0), Vec3<double>(2, 1, 0),
+                   Vec3<double>(0, 1, 0)};
+    m.normals.assign(4, Vec3<double>(0, 0, 1));
+    const double u0 = mirrored ? 1 : 0, u1 = mirrored ? 0 : 1;
+    m.uvs = {Vec2<double>(u0, 0), Vec2<double>(u1, 0), Vec2<double>(u1, 1), Vec2<double>(u0, 1)};
+    m.triangles = {{0, 1, 2}, {0, 2, 3}};
+    const MikkTSpaceResult r = mikktspace_tangents(m);
+    ASSERT_TRUE(r.ok()) << r.error;
+    std::vector<Vec4<double>> vt;
+    const Mesh split = split_by_corner_tangents(m, r.corners, vt);
+    const std::string path = ::testing::TempDir() + "/quad-tangents.gltf";
+    ASSERT_EQ(save_gltf(split, vt, path), "");
+    const MeshLoad l = load_mesh(path);
+    ASSERT_TRUE(l.ok()) << l.error;
+    ASSERT_EQ(l.mesh.file_tangents.size(), 4u);
+    for (std::size_t v = 0; v < 4; ++v) {
+      const Vec4<double>& t = l.mesh.file_tangents[v];
+      const Vec3<double> b = t(3) * l.mesh.normals[v].cross(Vec3<double>(t.head<3>()));
+      // The image's up (−t = +v) is +y on this quad; its right (+u) is ±x.
+      EXPECT_LT((b - Vec3<double>(0, 1, 0)).norm(), 1e-6) << mirrored << " " << v;
+      EXPECT_LT((t.head<3>() - Vec3<double>(mirrored ? -1 : 1, 0, 0)).norm(), 1e-6);
+      EXPECT_EQ(t(3), mirrored ? -1 : 1);
+    }
+  }
 }
 
 }  // namespace

@@ -29,10 +29,10 @@ def test_tangents_follow_u_and_the_sign_says_mirrored(mirrored):
     # bitangent = w · n × t must run along +v (= +y here) either way.
     b = tan[:, 3:] * np.cross([0, 0, 1.0], tan[:, :3])
     np.testing.assert_allclose(b, [[0, 1, 0]] * len(p), atol=1e-12)
-    # glTF's t runs down the image: the same tangent, the sign flipped.
-    g = dgtex.tangents(mesh, mode="gltf")
-    np.testing.assert_allclose(g[:, :3], tan[:, :3])
-    np.testing.assert_allclose(g[:, 3], -tan[:, 3])
+    # MikkTSpace agrees here (per corner): the same frame at every corner of every triangle.
+    mt, derived = dgtex.mikktspace_tangents(mesh)
+    assert mt.shape == (len(t), 3, 4) and mt.dtype == np.float32 and derived.all()
+    np.testing.assert_allclose(mt.reshape(-1, 4), tan[np.asarray(t).reshape(-1)], atol=1e-6)
 
 
 def sphere_mesh(n=40):
@@ -90,4 +90,4 @@ def test_bad_meshes_say_where(tmp_path):
     with pytest.raises(ValueError, match=r"uvs: expected shape \(3, 2\)"):
         dgtex.Mesh(np.eye(3), [[0, 1, 2]], uvs=np.zeros((2, 2)))
     with pytest.raises(ValueError, match="mode"):
-        dgtex.tangents(dgtex.Mesh(np.eye(3), [[0, 1, 2]]), mode="blender")
+        dgtex.tangents(dgtex.Mesh(np.eye(3), [[0, 1, 2]]), mode="gltf")

@@ -40,6 +40,26 @@ add_test(NAME cli_tangents_gltf_without_uvs_falls_back
           -o ${CMAKE_CURRENT_BINARY_DIR}/cube.glb)
 set_tests_properties(cli_tangents_gltf_without_uvs_falls_back PROPERTIES
   PASS_REGULAR_EXPRESSION "\"fallback_tangents\": 24,.*\"compared\": 0")
+# Outputs by extension (any case); an unknown one, or the input itself, is a usage error and
+# nothing is written.
+add_test(NAME cli_tangents_ply_output
+  COMMAND dgtex_cli tangents ${PROJECT_SOURCE_DIR}/tests/mesh/data/mikktspace/sphere.obj
+          -o ${CMAKE_CURRENT_BINARY_DIR}/sphere-tangents.PLY)
+set_tests_properties(cli_tangents_ply_output PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"method\": \"mikktspace\".*\"fallback_tangents\": 0")
+add_test(NAME cli_tangents_unknown_output_is_usage_error
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
+          "-DARGS=tangents /usr/share/assimp/models/OBJ/spider.obj -o ${CMAKE_CURRENT_BINARY_DIR}/spider.stl"
+          -DEXPECTED=2 "-DMESSAGE=unknown output type"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+add_test(NAME cli_tangents_output_is_input_is_usage_error
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
+          "-DARGS=tangents ${CMAKE_CURRENT_BINARY_DIR}/sphere-tangents.PLY --method seed -o ${CMAKE_CURRENT_BINARY_DIR}/./sphere-tangents.PLY"
+          -DEXPECTED=2 "-DMESSAGE=is the input"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+set_tests_properties(cli_tangents_ply_output PROPERTIES FIXTURES_SETUP tangent_ply)
+set_tests_properties(cli_tangents_output_is_input_is_usage_error PROPERTIES
+  FIXTURES_REQUIRED tangent_ply)
 add_test(NAME cli_tangents_missing_file_is_bad_input
   COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
           "-DARGS=tangents ${CMAKE_CURRENT_BINARY_DIR}/no-such.obj"
@@ -126,6 +146,9 @@ dgtex_golden_json(cli_neighborhood_implicit_float_golden neighborhood-implicit-e
   neighborhood --surface implicit-ellipsoid --precision float)
 dgtex_golden_json(cli_tangents_spider_golden tangents-spider.json
   tangents /usr/share/assimp/models/OBJ/spider.obj -o ${CMAKE_CURRENT_BINARY_DIR}/golden-spider.gltf)
+dgtex_golden_json(cli_tangents_spider_seed_golden tangents-spider-seed.json
+  tangents /usr/share/assimp/models/OBJ/spider.obj --method seed
+  -o ${CMAKE_CURRENT_BINARY_DIR}/golden-spider-seed.glb)
 dgtex_golden_json(cli_curvature_spider_golden curvature-spider.json
   curvature /usr/share/assimp/models/OBJ/spider.obj -o ${CMAKE_CURRENT_BINARY_DIR}/golden-spider.ply)
 

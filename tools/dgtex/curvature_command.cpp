@@ -10,6 +10,7 @@
 #include "dgtex/mesh/curvature.hpp"
 #include "dgtex/render/mesh_preview.hpp"
 #include "dgtex/texture/image.hpp"
+#include "same_file.hpp"
 
 namespace dgtex::cli {
 
@@ -23,11 +24,6 @@ CLI::App* add_curvature_command(CLI::App& app, CurvatureOptions& o) {
 }
 
 namespace {
-/// Whether two paths name the same existing file (an output that would overwrite the input).
-bool same_file(const std::string& a, const std::string& b) {
-  std::error_code ec;
-  return std::filesystem::equivalent(a, b, ec) && !ec;
-}
 
 /// `message` with the temporary file's name replaced by the file it stands for.
 std::string naming(std::string message, const std::string& tmp, const std::string& path) {

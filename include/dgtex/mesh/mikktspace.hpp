@@ -66,8 +66,9 @@ MikkTSpaceResult mikktspace(const TangentInput& input, int brute_force_faces);
 /// The same for a dgtex mesh, per triangle corner (3 per triangle, in `mesh.triangles` order).
 /// The mesh's faces (`Mesh::faces`) go to MikkTSpace as the file listed them, so quads are
 /// split as MikkTSpace splits them; a mesh without faces gives its triangles. Attributes are
-/// rounded to float, as MikkTSpace takes them. Needs normals and uvs per vertex (else the
-/// error says which is missing).
+/// rounded to float, as MikkTSpace takes them. A mesh without normals uses its face-weighted
+/// ones; a mesh without uvs gets MikkTSpace's default frame at every corner (derived = false),
+/// which is what MikkTSpace gives when every UV area is zero.
 MikkTSpaceResult mikktspace_tangents(const Mesh& mesh);
 
 /// A copy of `mesh` with one vertex per distinct (vertex, corner tangent) pair, so that a

@@ -42,10 +42,9 @@ struct VertexTangent {
 std::vector<VertexTangent> vertex_tangents(const Mesh& mesh);
 
 /// MikkTSpace's per-vertex layout: unit tangent xyz and the bitangent sign w
-/// (bitangent = w · n × t), in this library's v-up UV convention.
+/// (bitangent = w · n × t, along +v), in this library's v-up UV convention. This is also a glTF
+/// TANGENT as written: glTF's normal textures have +Y up in the image, which is +v = −t, so w
+/// is the v-up sign unchanged (docs/mesh.md, "Tangents").
 Vec4<double> mikktspace_layout(const VertexTangent& t);
-
-/// The same for a glTF TANGENT attribute, whose UV t runs down (t = 1 − v): w flips.
-Vec4<double> gltf_tangent(const VertexTangent& t);
 
 }  // namespace dgtex
