@@ -6,6 +6,7 @@
 // -ffp-contract=off (src/CMakeLists.txt): a fused multiply-add would round differently.
 #include "dgtex/mesh/mikktspace.hpp"
 
+#include "internal/huge_page_allocator.hpp"
 #include "vertex_normals.hpp"
 
 #include <algorithm>
@@ -93,7 +94,7 @@ struct GroupScratch {
   std::vector<V3> os, ot;
   std::vector<float> angle;
   std::vector<std::pair<int, int>> by_triangle;  ///< (triangle, member)
-  std::vector<int> left_out, first_left_out;
+  std::vector<int> left_out;
   std::vector<std::pair<std::array<int, 3>, int>> grid_s, grid_t;
 };
 
@@ -140,30 +141,32 @@ class Solver {
   void assign(int tri, int group);
   void generate_tspaces();
   void prepare_group(int g, GroupScratch& w) const;
+  bool leaves_out(int g, int i, int j, const GroupScratch& w) const;
+  bool leaves_any_out(int g, const GroupScratch& w) const;
   void left_out_of(int g, int k, GroupScratch& w) const;
   Space eval_space(const GroupScratch& w) const;
   void degenerate_epilogue();
 
   const TangentInput& in_;
   int brute_force_faces_;
-  std::vector<int> slot_start_;   ///< face f's corners are slots slot_start_[f] + 0 … 3
-  std::vector<int> slot_vertex_;  ///< the vertex of each slot
-  std::vector<V3> p_, n_;
-  std::vector<int> weld_of_vertex_;
+  detail::LargeVector<int> slot_start_;   ///< face f's corners are slots slot_start_[f] + 0 … 3
+  detail::LargeVector<int> slot_vertex_;  ///< the vertex of each slot
+  detail::LargeVector<V3> p_, n_;
+  detail::LargeVector<int> weld_of_vertex_;
   int welds_ = 0;
-  std::vector<Tri> tris_;  ///< good triangles first, then degenerate ones
+  detail::LargeVector<Tri> tris_;  ///< good triangles first, then degenerate ones
   int good_ = 0;
-  std::vector<Group> groups_;
-  std::vector<int> members_;
-  std::vector<int> stack_;     ///< assign()'s work list
-  std::vector<Space> spaces_;  ///< spaces_[g]: group g's first subgroup's; then the others
-  std::vector<Slot> slots_;
+  detail::LargeVector<Group> groups_;
+  detail::LargeVector<int> members_;
+  std::vector<int> stack_;             ///< assign()'s work list
+  detail::LargeVector<Space> spaces_;  ///< spaces_[g]: group g's first subgroup's; then the others
+  detail::LargeVector<Slot> slots_;
 };
 
 // GenerateInitialVerticesIndexList: a quad is split along its shorter UV diagonal (ties: the
 // shorter position diagonal, else 0–2), so the split does not depend on the corner order.
 void Solver::build_triangles() {
-  std::vector<int> first(in_.faces.size() + 1, 0);  // the face's first triangle
+  detail::LargeVector<int> first(in_.faces.size() + 1, 0);  // the face's first triangle
   for (std::size_t f = 0; f < in_.faces.size(); ++f) {
     const std::array<int, 4>& face = in_.faces[f];
     const bool skip = face[0] < 0 || face[1] < 0 || face[2] < 0;
@@ -222,9 +225,9 @@ void Solver::weld() {
   std::size_t size = 16;
   while (size < 2 * n)
     size *= 2;
-  std::vector<int> table(size, -1);
+  detail::LargeVector<int> table(size, -1);
   weld_of_vertex_.assign(n, -1);
-  std::vector<std::array<float, 8>> keys(n);
+  detail::LargeVector<std::array<float, 8>> keys(n);
   welds_ = 0;
   for (std::size_t v = 0; v < n; ++v) {
     key(v, keys[v].data());
@@ -344,7 +347,7 @@ void Solver::build_neighbors() {
     int hi, tri, edge;
     bool forward;  ///< the triangle runs lo → hi along it
   };
-  std::vector<int> start(std::size_t(welds_) + 1, 0);
+  detail::LargeVector<int> start(std::size_t(welds_) + 1, 0);
   for (int f = 0; f < good_; ++f)
     for (int i = 0; i < 3; ++i) {
       const int a = tris_[std::size_t(f)].weld[i],
@@ -353,8 +356,8 @@ void Solver::build_neighbors() {
     }
   for (std::size_t v = 0; v < std::size_t(welds_); ++v)
     start[v + 1] += start[v];
-  std::vector<Edge> edges(std::size_t(start.back()));
-  std::vector<int> fill(start.begin(), start.end() - 1);
+  detail::LargeVector<Edge> edges(std::size_t(start.back()));
+  detail::LargeVector<int> fill(start.begin(), start.end() - 1);
   for (int f = 0; f < good_; ++f)  // in triangle order, so each bucket is sorted by triangle
     for (int i = 0; i < 3; ++i) {
       const int a = tris_[std::size_t(f)].weld[i],
@@ -520,21 +523,35 @@ void Solver::prepare_group(int g, GroupScratch& w) const {
   }
 }
 
+/// Whether member i leaves member j out of its subgroup (and so j leaves i out).
+bool Solver::leaves_out(int g, int i, int j, const GroupScratch& w) const {
+  constexpr float threshold_cos = -1.0f;  // (float) cos(180° in float radians)
+  const int* faces = members_.data() + groups_[std::size_t(g)].first;
+  const Tri& a = tris_[std::size_t(faces[i])];
+  const Tri& b = tris_[std::size_t(faces[j])];
+  const bool any = ((a.flag | b.flag) & kGroupWithAny) != 0;
+  const bool same_face = a.face == b.face;
+  return !(any || same_face ||
+           (vdot(w.os[std::size_t(i)], w.os[std::size_t(j)]) > threshold_cos &&
+            vdot(w.ot[std::size_t(i)], w.ot[std::size_t(j)]) > threshold_cos));
+}
+
+bool Solver::leaves_any_out(int g, const GroupScratch& w) const {
+  const int count = groups_[std::size_t(g)].count;
+  for (int i = 1; i < count; ++i)
+    for (int j = 0; j < i; ++j)
+      if (leaves_out(g, i, j, w)) return true;
+  return false;
+}
+
 /// The triangles that member k's subgroup leaves out, sorted, into w.left_out.
 void Solver::left_out_of(int g, int k, GroupScratch& w) const {
-  constexpr float threshold_cos = -1.0f;  // (float) cos(180° in float radians)
   const Group& group = groups_[std::size_t(g)];
   const int* faces = members_.data() + group.first;
   const Tri& tf = tris_[std::size_t(faces[k])];
   w.left_out.clear();
   auto test = [&](int j) {
-    const Tri& tt = tris_[std::size_t(faces[j])];
-    const bool any = ((tf.flag | tt.flag) & kGroupWithAny) != 0;
-    const bool same_face = tf.face == tt.face;
-    if (!(any || same_face ||
-          (vdot(w.os[std::size_t(k)], w.os[std::size_t(j)]) > threshold_cos &&
-           vdot(w.ot[std::size_t(k)], w.ot[std::size_t(j)]) > threshold_cos)))
-      w.left_out.push_back(faces[j]);
+    if (leaves_out(g, k, j, w)) w.left_out.push_back(faces[j]);
   };
   if (group.count <= brute_force_faces_) {
     for (int j = 0; j < group.count; ++j)
@@ -578,25 +595,33 @@ void Solver::generate_tspaces() {
   spaces_.assign(n_groups, Space{});
   // member_space[m]: the space of member m (an index into members_) — its group's first
   // subgroup's (the group's index) unless the group has several.
-  std::vector<int> member_space(members_.size());
-  std::vector<std::uint8_t> several(n_groups, 0);
+  detail::LargeVector<int> member_space(members_.size());
+  detail::LargeVector<std::uint8_t> several(n_groups, 0);
   tbb::enumerable_thread_specific<GroupScratch> scratch;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_groups, 1024),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      GroupScratch& w = scratch.local();
-                      for (std::size_t g = range.begin(); g != range.end(); ++g) {
-                        const Group& group = groups_[g];
-                        prepare_group(int(g), w);
-                        left_out_of(int(g), 0, w);
-                        w.first_left_out = w.left_out;
-                        spaces_[g] = eval_space(w);
-                        for (int k = 0; k < group.count; ++k) {
-                          if (k > 0) left_out_of(int(g), k, w);
-                          if (w.left_out != w.first_left_out) several[g] = 1;
-                          member_space[std::size_t(group.first + k)] = int(g);
-                        }
-                      }
-                    });
+  auto first_pass = [&](const tbb::blocked_range<std::size_t>& range) {
+    GroupScratch& w = scratch.local();
+    for (std::size_t g = range.begin(); g != range.end(); ++g) {
+      const Group& group = groups_[g];
+      prepare_group(int(g), w);
+      // Leaving out is symmetric, so one look at each pair (or, in a large group, at each
+      // member's near-opposite candidates) tells whether anyone leaves anyone out; if no one
+      // does, the group is one subgroup of all its members.
+      bool leaves = false;
+      if (group.count <= brute_force_faces_) {
+        leaves = leaves_any_out(int(g), w);
+      } else {
+        for (int k = 0; k < group.count && !leaves; ++k) {
+          left_out_of(int(g), k, w);
+          leaves = !w.left_out.empty();
+        }
+      }
+      several[g] = leaves;
+      w.left_out.clear();
+      spaces_[g] = eval_space(w);
+      std::fill_n(member_space.begin() + group.first, group.count, int(g));
+    }
+  };
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_groups, 1024), first_pass);
   // The groups with several subgroups: each distinct left-out list gets a space of its own.
   GroupScratch w;
   std::vector<std::vector<int>> lists;
@@ -613,8 +638,13 @@ void Solver::generate_tspaces() {
         ++l;
       if (l == lists.size()) {
         lists.push_back(w.left_out);
+        // The first list's space takes the group's slot (the first pass assumed no one was
+        // left out); the others are appended.
         list_space.push_back(l == 0 ? int(g) : int(spaces_.size()));
-        if (l > 0) spaces_.push_back(eval_space(w));
+        if (l == 0)
+          spaces_[g] = eval_space(w);
+        else
+          spaces_.push_back(eval_space(w));
       }
       member_space[std::size_t(group.first + k)] = list_space[l];
     }
@@ -647,7 +677,7 @@ void Solver::generate_tspaces() {
 // missing corner of a quad with one degenerate half copies the good half's corner at the same
 // position.
 void Solver::degenerate_epilogue() {
-  std::vector<int> first_good(std::size_t(welds_), -1);
+  detail::LargeVector<int> first_good(std::size_t(welds_), -1);
   for (int j = 3 * good_ - 1; j >= 0; --j)
     first_good[std::size_t(tris_[std::size_t(j / 3)].weld[j % 3])] = j;
   for (std::size_t t = std::size_t(good_); t < tris_.size(); ++t) {

@@ -48,7 +48,9 @@
 // │ 9. TEXTURE SPACE.  (u, v) ∈ [0,1]² covers an image; u runs right along its columns and   │
 // │    v runs UP: v = 0 is the bottom row, v = 1 the top (as in OBJ and OpenGL; glTF's and   │
 // │    OpenImageIO's t runs down, t = 1 − v).  Texel (x, y) of a W×H image (row y = 0 at     │
-// │    the top) has its centre at ((x + ½)/W, 1 − (y + ½)/H).                                │
+// │    the top) has its centre at ((x + ½)/W, 1 − (y + ½)/H).  A tangent frame's sign w      │
+// │    makes w · n × t run along +v; a glTF TANGENT's w is that sign unchanged (its normal   │
+// │    maps' +Y is up in the image, = +v).                                                   │
 // │                                                                                          │
 // │ 10. DERIVATIVE NAMES read d<out>_d<in>: duv_dij = ∂(u,v)/∂(i,j) (= J), dpdu = ∂p/∂u,     │
 // │    dorigin_dij, dndx, duvw_dij — the Jacobian of rule 2, its shape n(in)×m(out).         │
