@@ -36,6 +36,7 @@ add_library(dgtex
 )
 add_library(dgtex::dgtex ALIAS dgtex)
 find_package(TBB REQUIRED)
+find_package(draco REQUIRED)  # KHR_draco_mesh_compression in glTF files
 target_include_directories(dgtex PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -44,7 +45,7 @@ target_include_directories(dgtex PUBLIC
 target_include_directories(dgtex PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dgtex PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:dgtex_build_options>
                       PkgConfig::OIIO tinyobjloader::tinyobjloader
-                      TinyGLTF::TinyGLTF TBB::tbb)
+                      TinyGLTF::TinyGLTF TBB::tbb draco::draco nlohmann_json::nlohmann_json)
 target_compile_features(dgtex PUBLIC cxx_std_20)
 set_target_properties(dgtex PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -1,7 +1,10 @@
+#include <draco/compression/decode.h>
 #include <tiny_gltf.h>
 
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "dgtex/io/atomic_file.hpp"
@@ -12,6 +15,16 @@
 namespace dgtex {
 
 namespace {
+
+/// Whether `count` elements of `size` bytes, `stride` apart, starting at byte `start` lie within
+/// a buffer of `length` bytes — without the arithmetic wrapping (offsets come from the file).
+bool fits(std::size_t start, std::size_t stride, std::size_t count, std::size_t size,
+          std::size_t length) {
+  if (count == 0) return start <= length;
+  if (start > length || size > length - start) return false;
+  const std::size_t room = length - start - size;  // for the (count − 1) strides after the first
+  return stride == 0 || count - 1 <= room / stride;
+}
 
 /// The N-component FLOAT accessor `index` as rows; an error message on failure.
 template <int N>
@@ -30,9 +43,10 @@ std::string read_floats(const tinygltf::Model& model, int index,
     return "accessor " + std::to_string(index) + ": buffer view names a missing buffer";
   const tinygltf::Buffer& b = model.buffers[std::size_t(v.buffer)];
   const std::size_t stride = v.byteStride ? v.byteStride : N * sizeof(float);
-  const std::size_t start = v.byteOffset + a.byteOffset;
-  if (a.count > 0 && start + stride * (a.count - 1) + N * sizeof(float) > b.data.size())
+  if (a.byteOffset > std::size_t(-1) - v.byteOffset ||
+      !fits(v.byteOffset + a.byteOffset, stride, a.count, N * sizeof(float), b.data.size()))
     return "accessor " + std::to_string(index) + ": runs past the end of its buffer";
+  const std::size_t start = v.byteOffset + a.byteOffset;
   out.resize(a.count);
   for (std::size_t k = 0; k < a.count; ++k) {
     float f[N];
@@ -58,14 +72,160 @@ std::string read_indices(const tinygltf::Model& model, int index, std::vector<in
                                                                                : 0;
   if (size == 0 || a.type != TINYGLTF_TYPE_SCALAR) return "unsupported index type";
   const std::size_t stride = v.byteStride ? v.byteStride : std::size_t(size);
-  const std::size_t start = v.byteOffset + a.byteOffset;
-  if (a.count > 0 && start + stride * (a.count - 1) + size > b.data.size())
+  if (a.byteOffset > std::size_t(-1) - v.byteOffset ||
+      !fits(v.byteOffset + a.byteOffset, stride, a.count, std::size_t(size), b.data.size()))
     return "indices run past the end of their buffer";
+  const std::size_t start = v.byteOffset + a.byteOffset;
   out.resize(a.count);
   for (std::size_t k = 0; k < a.count; ++k) {
     std::uint32_t x = 0;
     std::memcpy(&x, b.data.data() + start + k * stride, std::size_t(size));
     out[k] = int(x);
+  }
+  return {};
+}
+
+/// One attribute of a Draco-decoded mesh, named by the extension's attribute map; absent from
+/// the map: left empty.
+template <int N>
+std::string read_draco_attribute(const draco::Mesh& mesh, const tinygltf::Value& attributes,
+                                 const char* name, std::vector<Eigen::Matrix<double, 1, N>>& out) {
+  if (!attributes.Has(name)) return {};
+  const tinygltf::Value& id = attributes.Get(name);
+  const draco::PointAttribute* a =
+      id.IsInt() ? mesh.GetAttributeByUniqueId(std::uint32_t(id.GetNumberAsInt())) : nullptr;
+  if (!a || a->num_components() != N)
+    return std::string("KHR_draco_mesh_compression: attribute ") + name +
+           " is missing from the Draco stream or has the wrong size";
+  out.resize(mesh.num_points());
+  for (std::uint32_t p = 0; p < mesh.num_points(); ++p) {
+    float f[N];
+    if (!a->ConvertValue<float, N>(a->mapped_index(draco::PointIndex(p)), f))
+      return std::string("KHR_draco_mesh_compression: attribute ") + name + " cannot be read";
+    for (int c = 0; c < N; ++c)
+      out[p](c) = f[c];
+  }
+  return {};
+}
+
+/// KHR_draco_mesh_compression: the primitive's attributes and triangles from its Draco buffer
+/// view, decoded by Google's libdraco.
+std::string read_draco(const tinygltf::Model& model, const tinygltf::Value& ext,
+                       std::vector<Vec3<double>>& pos, std::vector<Vec3<double>>& nor,
+                       std::vector<Vec2<double>>& tex, std::vector<Vec4<double>>& tan,
+                       std::vector<int>& idx) {
+  const tinygltf::Value& view = ext.Get("bufferView");
+  const tinygltf::Value& attributes = ext.Get("attributes");
+  if (!view.IsInt() || !attributes.IsObject())
+    return "KHR_draco_mesh_compression: needs a bufferView and an attributes object";
+  const int vi = view.GetNumberAsInt();
+  if (vi < 0 || vi >= int(model.bufferViews.size()))
+    return "KHR_draco_mesh_compression: buffer view " + std::to_string(vi) + " out of range";
+  const tinygltf::BufferView& v = model.bufferViews[std::size_t(vi)];
+  if (v.buffer < 0 || v.buffer >= int(model.buffers.size()))
+    return "KHR_draco_mesh_compression: buffer view names a missing buffer";
+  const tinygltf::Buffer& b = model.buffers[std::size_t(v.buffer)];
+  if (!fits(v.byteOffset, 1, v.byteLength, 1, b.data.size()))
+    return "KHR_draco_mesh_compression: buffer view runs past the end of its buffer";
+  draco::DecoderBuffer buffer;
+  buffer.Init(reinterpret_cast<const char*>(b.data.data() + v.byteOffset), v.byteLength);
+  draco::Decoder decoder;
+  auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
+  if (!decoded.ok()) return "KHR_draco_mesh_compression: " + decoded.status().error_msg_string();
+  const std::unique_ptr<draco::Mesh> mesh = std::move(decoded).value();
+  if (!mesh) return "KHR_draco_mesh_compression: the stream holds no mesh";
+  std::string e = read_draco_attribute<3>(*mesh, attributes, "POSITION", pos);
+  if (e.empty()) e = read_draco_attribute<3>(*mesh, attributes, "NORMAL", nor);
+  if (e.empty()) e = read_draco_attribute<2>(*mesh, attributes, "TEXCOORD_0", tex);
+  if (e.empty()) e = read_draco_attribute<4>(*mesh, attributes, "TANGENT", tan);
+  if (!e.empty()) return e;
+  if (pos.empty()) return "KHR_draco_mesh_compression: no POSITION";
+  idx.resize(3 * std::size_t(mesh->num_faces()));
+  for (std::uint32_t f = 0; f < mesh->num_faces(); ++f) {
+    const draco::Mesh::Face& face = mesh->face(draco::FaceIndex(f));
+    for (int k = 0; k < 3; ++k)
+      idx[3 * f + std::size_t(k)] = int(face[k].value());
+  }
+  return {};
+}
+
+/// Extensions a file may require: Draco (decoded above) and those that only concern materials,
+/// which this loader does not read.
+bool supported_required_extension(const std::string& name) {
+  return name == "KHR_draco_mesh_compression" || name.rfind("KHR_materials_", 0) == 0;
+}
+
+constexpr std::size_t kMaxGltfBytes = std::size_t(1) << 31;  // tinygltf takes 32-bit lengths
+constexpr int kMaxJsonDepth = 128;
+
+/// The file as tinygltf is to read it, after checks tinygltf does not make. The JSON (a .glb's
+/// first chunk) is parsed once here — nlohmann's parser is iterative, tinygltf's is not — and a
+/// file nested deeper than kMaxJsonDepth is refused (20,000 nested `extras` overflowed the
+/// stack). Draco primitives' `indices` are removed from the JSON, because tinygltf (built
+/// without Draco) rejects an index accessor without a buffer view, which is what a Draco
+/// primitive has; their triangles come from the Draco stream. An error, or empty.
+std::string prepare_gltf(const std::string& path, bool binary, std::string& text,
+                         std::vector<unsigned char>& bytes) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return "not a regular file";
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) return "cannot open";
+  if (size > kMaxGltfBytes) return "larger than 2 GiB";
+  std::ifstream in(path, std::ios::binary);
+  bytes.resize(std::size_t(size));
+  if (!in || !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size)))
+    return "cannot read";
+  std::size_t json_begin = 0, json_size = bytes.size();
+  auto u32 = [&](std::size_t at) {
+    std::uint32_t x;
+    std::memcpy(&x, bytes.data() + at, 4);
+    return x;
+  };
+  if (binary) {
+    if (bytes.size() < 20 || std::memcmp(bytes.data(), "glTF", 4) != 0 || u32(4) != 2)
+      return "not a glTF 2.0 binary (.glb) file";
+    json_begin = 20, json_size = u32(12);
+    if (u32(16) != 0x4E4F534Au || json_size > bytes.size() - 20)
+      return "malformed .glb: the first chunk is not JSON or runs past the end of the file";
+  }
+  bool too_deep = false;
+  nlohmann::json j = nlohmann::json::parse(
+      bytes.begin() + std::ptrdiff_t(json_begin),
+      bytes.begin() + std::ptrdiff_t(json_begin + json_size),
+      [&](int depth, nlohmann::json::parse_event_t, nlohmann::json&) {
+        too_deep = too_deep || depth > kMaxJsonDepth;
+        return !too_deep;
+      },
+      /*allow_exceptions=*/false);
+  if (too_deep) return "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels";
+  if (j.is_discarded()) return "malformed JSON";
+  bool changed = false;
+  if (j.contains("meshes") && j["meshes"].is_array())
+    for (nlohmann::json& mesh : j["meshes"])
+      if (mesh.is_object() && mesh.contains("primitives") && mesh["primitives"].is_array())
+        for (nlohmann::json& p : mesh["primitives"])
+          if (p.is_object() && p.contains("extensions") && p["extensions"].is_object() &&
+              p["extensions"].contains("KHR_draco_mesh_compression") && p.contains("indices")) {
+            p.erase("indices");
+            changed = true;
+          }
+  if (!binary) {
+    text = changed ? j.dump() : std::string(bytes.begin(), bytes.end());
+    bytes.clear();
+    return {};
+  }
+  if (changed) {  // a new JSON chunk, padded with spaces to 4 bytes, before the rest
+    std::string json = j.dump();
+    json.resize((json.size() + 3) / 4 * 4, ' ');
+    std::vector<unsigned char> out(20);
+    std::memcpy(out.data(), bytes.data(), 20);
+    const auto chunk = std::uint32_t(json.size());
+    std::memcpy(out.data() + 12, &chunk, 4);
+    out.insert(out.end(), json.begin(), json.end());
+    out.insert(out.end(), bytes.begin() + std::ptrdiff_t(20 + json_size), bytes.end());
+    const auto total = std::uint32_t(out.size());
+    std::memcpy(out.data() + 8, &total, 4);
+    bytes = std::move(out);
   }
   return {};
 }
@@ -78,14 +238,30 @@ static MeshLoad load_gltf_unchecked(const std::string& path) {
   tinygltf::TinyGLTF loader;
   std::string err, warn;
   const bool binary = has_extension(path, ".glb");
-  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
-                         : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  std::string text;
+  std::vector<unsigned char> bytes;
+  if (const std::string e = prepare_gltf(path, binary, text, bytes); !e.empty()) {
+    out.error = path + ": " + e;
+    return out;
+  }
+  std::error_code ec;
+  const std::string base =
+      std::filesystem::absolute(std::filesystem::path(path).parent_path(), ec).string();
+  const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
+                                                       unsigned(bytes.size()), base)
+                         : loader.LoadASCIIFromString(&model, &err, &warn, text.data(),
+                                                      unsigned(text.size()), base);
   if (!ok) {
     out.error = path + ": " + (err.empty() ? "cannot read" : err);
     while (!out.error.empty() && out.error.back() == '\n')
       out.error.pop_back();
     return out;
   }
+  for (const std::string& name : model.extensionsRequired)
+    if (!supported_required_extension(name)) {
+      out.error = path + ": requires the glTF extension " + name + ", which dgtex does not support";
+      return out;
+    }
   Mesh& m = out.mesh;
   bool normals = true, uvs = true, tangents = true;
   for (std::size_t mi = 0; mi < model.meshes.size(); ++mi)
@@ -105,17 +281,25 @@ static MeshLoad load_gltf_unchecked(const std::string& path) {
         out.error = where + "no POSITION";
         return out;
       }
-      std::string e = read_floats<3>(model, attr("POSITION"), pos);
-      if (e.empty() && attr("NORMAL") >= 0) e = read_floats<3>(model, attr("NORMAL"), nor);
-      if (e.empty() && attr("TEXCOORD_0") >= 0) e = read_floats<2>(model, attr("TEXCOORD_0"), tex);
-      if (e.empty() && attr("TANGENT") >= 0) e = read_floats<4>(model, attr("TANGENT"), tan);
+      std::string e;
       std::vector<int> idx;
-      if (e.empty() && p.indices >= 0) e = read_indices(model, p.indices, idx);
+      const auto draco = p.extensions.find("KHR_draco_mesh_compression");
+      const bool compressed = draco != p.extensions.end();
+      if (compressed) {
+        e = read_draco(model, draco->second, pos, nor, tex, tan, idx);
+      } else {
+        e = read_floats<3>(model, attr("POSITION"), pos);
+        if (e.empty() && attr("NORMAL") >= 0) e = read_floats<3>(model, attr("NORMAL"), nor);
+        if (e.empty() && attr("TEXCOORD_0") >= 0)
+          e = read_floats<2>(model, attr("TEXCOORD_0"), tex);
+        if (e.empty() && attr("TANGENT") >= 0) e = read_floats<4>(model, attr("TANGENT"), tan);
+        if (e.empty() && p.indices >= 0) e = read_indices(model, p.indices, idx);
+      }
       if (!e.empty()) {
         out.error = where + e;
         return out;
       }
-      if (p.indices < 0)
+      if (p.indices < 0 && !compressed)
         for (std::size_t k = 0; k < pos.size(); ++k)
           idx.push_back(int(k));
       normals = normals && nor.size() == pos.size();

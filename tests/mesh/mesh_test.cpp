@@ -413,6 +413,76 @@ TEST(MeshLoading, GltfRoundTripKeepsTheTangents) {
   EXPECT_NE(load_mesh("mesh.stl").error.find("unsupported"), std::string::npos);
 }
 
+/// Total area and bounding box: a mesh's shape, whatever its vertex and triangle order.
+std::pair<double, Eigen::AlignedBox<double, 3>> shape_of(const Mesh& m) {
+  double area = 0;
+  Eigen::AlignedBox<double, 3> box;
+  for (const auto& t : m.triangles)
+    area += 0.5 * (m.positions[std::size_t(t[1])] - m.positions[std::size_t(t[0])])
+                      .cross(m.positions[std::size_t(t[2])] - m.positions[std::size_t(t[0])])
+                      .norm();
+  for (const auto& p : m.positions)
+    box.extend(p.transpose());
+  return {area, box};
+}
+
+TEST(MeshLoading, DracoCompressedGltfIsTheUncompressedMesh) {
+  // assimp-testmodels ships 2CylinderEngine both ways: Draco-compressed (quantised positions)
+  // and as a plain .glb. Decoded, the compressed one has the other's shape.
+  const std::string dir = "/usr/share/assimp/models/glTF2/";
+  const std::string draco = dir + "draco/2CylinderEngine.gltf";
+  if (!std::ifstream(draco)) GTEST_SKIP() << "assimp-testmodels is not installed";
+  const MeshLoad c = load_mesh(draco);
+  ASSERT_TRUE(c.ok()) << c.error;
+  const MeshLoad u = load_mesh(dir + "2CylinderEngine-glTF-Binary/2CylinderEngine.glb");
+  ASSERT_TRUE(u.ok()) << u.error;
+  const auto [ca, cbox] = shape_of(c.mesh);
+  const auto [ua, ubox] = shape_of(u.mesh);
+  const double diagonal = ubox.diagonal().norm();
+  EXPECT_LT((cbox.min() - ubox.min()).norm(), 1e-3 * diagonal);
+  EXPECT_LT((cbox.max() - ubox.max()).norm(), 1e-3 * diagonal);
+  EXPECT_NEAR(ca, ua, 1e-3 * ua);
+  EXPECT_NEAR(double(c.mesh.triangles.size()), double(u.mesh.triangles.size()),
+              1e-3 * double(u.mesh.triangles.size()));
+  EXPECT_EQ(c.mesh.normals.size(), c.mesh.vertex_count());
+}
+
+TEST(MeshLoading, GltfThatCannotBeReadSaysWhy) {
+  const std::string dir = ::testing::TempDir();
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir + "/" + name) << text;
+    return dir + "/" + name;
+  };
+  // A required extension dgtex does not read: named.
+  const std::string webgl =
+      "/usr/share/assimp/models/glTF2/BoxTextured-glTF-techniqueWebGL/BoxTextured.gltf";
+  if (std::ifstream(webgl)) {
+    const MeshLoad l = load_mesh(webgl);
+    EXPECT_NE(l.error.find("requires the glTF extension KHR_technique_webgl"), std::string::npos)
+        << l.error;
+  }
+  // 20,000 nested extras: refused before tinygltf's recursive parser sees them.
+  std::string deep = R"({"asset":{"version":"2.0"},"extras":)";
+  deep += std::string(20000, '[') + std::string(20000, ']') + "}";
+  const MeshLoad d = load_mesh(write("deep.gltf", deep));
+  EXPECT_NE(d.error.find("nested deeper than 128 levels"), std::string::npos) << d.error;
+  // A byteOffset near 2^64 must not wrap the bounds check (it read before the buffer).
+  const std::string wrap = write("wrap.gltf", R"({"asset":{"version":"2.0"},
+    "buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+    "bufferViews":[{"buffer":0,"byteLength":36}],
+    "accessors":[{"bufferView":0,"byteOffset":18446744073709551600,"componentType":5126,"count":3,"type":"VEC3"}],
+    "meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}]})");
+  const MeshLoad w = load_mesh(wrap);
+  EXPECT_FALSE(w.ok());
+  EXPECT_EQ(w.error.rfind(wrap, 0), 0u) << w.error;
+  // Not a .glb, and a .glb whose JSON chunk claims more than the file holds.
+  EXPECT_NE(
+      load_mesh(write("text.glb", "hello world, not binary")).error.find("not a glTF 2.0 binary"),
+      std::string::npos);
+  std::string glb("glTF\x02\0\0\0\x28\0\0\0\xff\0\0\0JSON{}      ", 28);
+  EXPECT_NE(load_mesh(write("short.glb", glb)).error.find("runs past the end"), std::string::npos);
+}
+
 TEST(MeshLoading, RealGltfFilesLoad) {
   const std::string cube =
       "/usr/share/assimp/models/glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/"
