@@ -56,7 +56,11 @@ std::array<double, 3> corner_angles(const Vec3<double> p[3], double twice_area) 
 std::vector<VertexTangent> vertex_tangents(const Mesh& m) {
   std::vector<Vec3<double>> computed_normals;
   const std::vector<Vec3<double>>& normals = detail::vertex_normals(m, computed_normals);
+  // Per vertex: the weighted sums of the faces' unit directions (rows û, v̂) and, apart, of
+  // their lengths — so that a long x_u of one face does not outvote the directions of the
+  // others, as MikkTSpace also averages unit directions — and the total weight.
   std::vector<Mat23<double>> acc(m.positions.size(), Mat23<double>::Zero());
+  std::vector<Vec2<double>> lengths(m.positions.size(), Vec2<double>::Zero());
   std::vector<double> weight(m.positions.size(), 0);
   if (m.uvs.size() == m.positions.size()) {
     for (const auto& t : m.triangles) {
@@ -67,8 +71,13 @@ std::vector<VertexTangent> vertex_tangents(const Mesh& m) {
       const FaceTangents f = face_tangents(p, uv);
       if (f.status != Status::ok) continue;
       const std::array<double, 3> w = corner_angles(p, twice_area);
+      const Vec2<double> len(f.dpduv.row(0).norm(), f.dpduv.row(1).norm());
+      if (!(len(0) > 0) || !(len(1) > 0)) continue;
+      Mat23<double> unit;
+      unit << f.dpduv.row(0) / len(0), f.dpduv.row(1) / len(1);
       for (int k = 0; k < 3; ++k) {
-        acc[t[k]] += w[k] * f.dpduv;
+        acc[t[k]] += w[k] * unit;
+        lengths[t[k]] += w[k] * len;
         weight[t[k]] += w[k];
       }
     }
@@ -79,8 +88,10 @@ std::vector<VertexTangent> vertex_tangents(const Mesh& m) {
     const Vec3<double>& n = normals[v];
     bool ok = weight[v] > 0;
     if (ok) {
-      t.dpdu = acc[v].row(0) / weight[v];
-      t.dpdv = acc[v].row(1) / weight[v];
+      // The mean unit direction, at the mean length.
+      const double nu = acc[v].row(0).norm(), nv = acc[v].row(1).norm();
+      t.dpdu = acc[v].row(0) * (lengths[v](0) / weight[v] / nu);
+      t.dpdv = acc[v].row(1) * (lengths[v](1) / weight[v] / nv);
       ok = correct(t.dpdu, n) && correct(t.dpdv, n);
       t.sign = n.cross(t.dpdu).dot(t.dpdv) < 0 ? -1 : 1;
     }

@@ -65,7 +65,10 @@ TEST(MeshTangents, VerticesAverageFaceTangentsByCornerAngle) {
            Vec2<double>(0.1, 0.6), Vec2<double>(0.45, 0.05)};
   m.normals.assign(5, Vec3<double>(0, 0, 1));
   m.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 1}};
-  Mat23<double> sum = Mat23<double>::Zero();
+  // The mean of the faces' unit directions gives the direction, the mean of their lengths the
+  // length, both weighted by the corner angle.
+  Mat23<double> directions = Mat23<double>::Zero();
+  Vec2<double> lengths = Vec2<double>::Zero();
   double total = 0;
   for (const auto& t : m.triangles) {
     const Vec3<double> p[3] = {m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]};
@@ -74,13 +77,15 @@ TEST(MeshTangents, VerticesAverageFaceTangentsByCornerAngle) {
     ASSERT_EQ(f.status, Status::ok);
     const double angle =
         std::acos((p[1] - p[0]).normalized().dot((p[2] - p[0]).normalized()));  // at vertex 0
-    sum += angle * f.dpduv;
+    directions.row(0) += angle * f.dpduv.row(0).normalized();
+    directions.row(1) += angle * f.dpduv.row(1).normalized();
+    lengths += angle * Vec2<double>(f.dpduv.row(0).norm(), f.dpduv.row(1).norm());
     total += angle;
   }
   const VertexTangent v = vertex_tangents(m)[0];
   EXPECT_NEAR(total, 2 * std::numbers::pi, 1e-12);
-  EXPECT_LT((v.dpdu - sum.row(0) / total).norm(), 1e-12);
-  EXPECT_LT((v.dpdv - sum.row(1) / total).norm(), 1e-12);
+  EXPECT_LT((v.dpdu - directions.row(0).normalized() * lengths(0) / total).norm(), 1e-12);
+  EXPECT_LT((v.dpdv - directions.row(1).normalized() * lengths(1) / total).norm(), 1e-12);
 }
 
 TEST(MeshTangents, CorrectionKeepsLengthAlongTheTangent) {
@@ -226,7 +231,7 @@ TEST(MeshAccuracy, FourSurfacesThreeResolutionsRegularAndJittered) {
     std::function<MeshErrors(const Mesh&, int)> errors;
     int base;  // nv at the coarsest resolution; nu = aspect · nv
     int aspect;
-    bool exact_tangents, exact_curvature, exact_curvature_jittered;
+    bool exact_tangents, exact_tangents_regular, exact_curvature, exact_curvature_jittered;
   };
   const Sphere<double> sphere{2};
   const Cylinder<double> cylinder{1, 2};
@@ -235,16 +240,16 @@ TEST(MeshAccuracy, FourSurfacesThreeResolutionsRegularAndJittered) {
   const Case cases[] = {
       {"sphere", [&](int r, double j) { return grid(sphere, 2 * r, r, j, 3, 0.1, 0.9); },
        [&](const Mesh& m, int r) { return mesh_errors(sphere, m, true, 2 * r, r); }, 16, 2, false,
-       true, true},
+       true, true, true},
       {"cylinder", [&](int r, double j) { return grid(cylinder, 2 * r, r, j, 4, 0, 1); },
        [&](const Mesh& m, int r) { return mesh_errors(cylinder, m, true, 2 * r, r); }, 8, 2, true,
-       true, false},
+       true, true, false},
       {"torus", [&](int r, double j) { return grid(torus, 3 * r, r, j, 5, 0, 1, true, true); },
        [&](const Mesh& m, int r) { return mesh_errors(torus, m, false, 3 * r, r); }, 16, 3, false,
-       false, false},
+       false, false, false},
       {"bezier", [&](int r, double j) { return grid(patch, r, r, j, 6, 0, 1, false, false); },
        [&](const Mesh& m, int r) { return mesh_errors(patch, m, true, r, r); }, 16, 1, false, false,
-       false},
+       false, false},
   };
   std::printf(
       "| surface | vertices | grid | x_u angle RMS / max | κ1 RMS / max | κ2 RMS / max | "
@@ -264,7 +269,9 @@ TEST(MeshAccuracy, FourSurfacesThreeResolutionsRegularAndJittered) {
       SCOPED_TRACE(std::string(c.name) + (jitter > 0 ? " jittered" : " regular"));
       for (const MeshErrors& x : e)
         EXPECT_EQ(x.tangent_fallbacks, 0);
-      if (c.exact_tangents) {
+      // The sphere's regular grid: each vertex's faces are mirror images across the meridian,
+      // so their unit directions average to the exact one.
+      if (c.exact_tangents || (jitter == 0 && c.exact_tangents_regular)) {
         EXPECT_LT(e[2].tangent_max, 1e-9);
       } else {
         EXPECT_GT(e[0].tangent_rms / e[2].tangent_rms, 2.5);

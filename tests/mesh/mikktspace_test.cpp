@@ -11,12 +11,14 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <numbers>
 #include <sstream>
 
 #include "dgtex/mesh/mesh.hpp"
 #include "dgtex/mesh/mikktspace.hpp"
+#include "dgtex/mesh/tangents.hpp"
 
 namespace dgtex {
 namespace {
@@ -383,6 +385,64 @@ TEST(MikkTSpaceGltf, TheBitangentPointsUpTheImage) {
       EXPECT_EQ(t(3), mirrored ? -1 : 1);
     }
   }
+}
+
+}  // namespace
+}  // namespace dgtex
+
+namespace dgtex {
+namespace {
+
+/// The seed's §2 method against MikkTSpace where both answer the same question: corners of
+/// vertices that MikkTSpace does not split (one UV orientation around them) and that both
+/// methods derive from faces. There the two differ only by how the faces are averaged: both
+/// average unit directions with corner-angle weights, MikkTSpace projecting each face's
+/// direction ⊥ the normal first, the seed correcting the mean.
+TEST_P(MikkTSpaceReference, TheSeedMethodAgreesWhereNoVertexIsSplit) {
+  const Case c = GetParam();
+  if (!std::ifstream(c.obj)) GTEST_SKIP() << "assimp-testmodels is not installed";
+  const MeshLoad l = load_obj(c.obj);
+  ASSERT_TRUE(l.ok()) << l.error;
+  const MikkTSpaceResult r = mikktspace_tangents(l.mesh);
+  ASSERT_TRUE(r.ok());
+  const std::vector<VertexTangent> seed = vertex_tangents(l.mesh);
+  // A vertex is split if its corners carry different MikkTSpace tangents or signs.
+  std::vector<int> first(l.mesh.vertex_count(), -1);
+  std::vector<bool> split(l.mesh.vertex_count(), false);
+  for (std::size_t k = 0; k < r.corners.size(); ++k) {
+    const auto v = std::size_t(l.mesh.triangles[k / 3][k % 3]);
+    if (first[v] < 0) first[v] = int(k);
+    const CornerTangent& a = r.corners[std::size_t(first[v])];
+    split[v] = split[v] || !(a.tangent == r.corners[k].tangent && a.sign == r.corners[k].sign);
+  }
+  std::vector<double> angles;
+  std::size_t same_sign = 0;
+  for (std::size_t v = 0; v < l.mesh.vertex_count(); ++v) {
+    if (first[v] < 0 || split[v] || seed[v].fallback) continue;
+    const CornerTangent& m = r.corners[std::size_t(first[v])];
+    if (!m.derived) continue;
+    same_sign += seed[v].sign == m.sign;
+    angles.push_back(angle(seed[v].dpdu.normalized().cast<float>(), m.tangent) * 180 /
+                     std::numbers::pi);
+  }
+  if (angles.empty()) {  // WusonOBJ: one uv for every corner, so no corner is derived
+    EXPECT_TRUE(std::none_of(r.corners.begin(), r.corners.end(),
+                             [](const CornerTangent& t) { return t.derived; }));
+    return;
+  }
+  std::sort(angles.begin(), angles.end());
+  double mean = 0;
+  for (double a : angles)
+    mean += a / double(angles.size());
+  const double p95 = angles[angles.size() * 95 / 100];
+  RecordProperty("mean_deg", std::to_string(mean));
+  RecordProperty("p95_deg", std::to_string(p95));
+  RecordProperty("vertices", std::to_string(angles.size()));
+  // MikkTSpace's sign is the UV orientation alone; the seed's is taken about the vertex normal,
+  // so the two part where a normal points against its faces' winding (4 vertices of duck).
+  EXPECT_GE(double(same_sign), 0.995 * double(angles.size())) << c.name;
+  EXPECT_LT(mean, 0.5) << c.name;
+  EXPECT_LT(p95, 1.0) << c.name;
 }
 
 }  // namespace

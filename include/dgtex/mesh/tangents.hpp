@@ -1,9 +1,11 @@
 // Texture tangents of a triangle mesh (seed §2).
 //
 // Per face: the reduced 2×2 solve [x_u; x_v] = ΔU⁻¹ ΔP with rows differenced against vertex 2.
-// Per vertex: the incident faces' tangents accumulated with **corner-angle weights** (like
-// MikkTSpace and angle-weighted normals: independent of how finely the neighbourhood is
-// triangulated), then made consistent with the vertex normal by the seed's correction
+// Per vertex: the incident faces' unit tangent directions averaged with **corner-angle
+// weights** (like MikkTSpace and angle-weighted normals: independent of how finely the
+// neighbourhood is triangulated), at the equally weighted mean of their lengths — so one face's
+// long x_u does not outvote the others' directions — then made consistent with the vertex
+// normal by the seed's correction
 // t′ = |t|²/|n×t|² (n×t)×n — which keeps t′·t = |t|², so the lengths (needed for bump-map
 // scaling) survive — for x_u and x_v alike; the handedness sign is sign((n × x_u′)·x_v′), −1 for
 // mirrored UVs.
