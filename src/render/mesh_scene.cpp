@@ -38,7 +38,8 @@ void MeshData::prepare() {
   }
 }
 
-TriangleHit MeshData::hit(int face, double b1, double b2, Mat23<double>& shading_tangents) const {
+TriangleHit MeshData::hit(int face, double b1, double b2, Mat23<double>& shading_tangents,
+                          double& sign) const {
   const auto& t = tri[std::size_t(face)];
   const TriangleFrame& f = frames[std::size_t(face)];
   const std::array<Vec3<double>, 3> q = {p[t[0]], p[t[1]], p[t[2]]};
@@ -48,13 +49,20 @@ TriangleHit MeshData::hit(int face, double b1, double b2, Mat23<double>& shading
   const std::array<Vec2<double>, 3> w =
       uv.empty() ? std::array<Vec2<double>, 3>{} : std::array{uv[t[0]], uv[t[1]], uv[t[2]]};
   shading_tangents.setZero();
-  if (!vertex_tangents.empty()) {
+  sign = 0;
+  if (!corner_tangents.empty()) {
+    // MikkTSpace's pixel-shader rule: interpolate the tangent and the sign-carrying bitangent
+    // w · n × t (a triangle's corners share w unless it straddles a UV mirror).
     const double b[3] = {1 - b1 - b2, b1, b2};
-    for (int k = 0; k < 3; ++k) {
-      const VertexTangent& vt = vertex_tangents[std::size_t(t[std::size_t(k)])];
-      shading_tangents.row(0) += b[k] * vt.dpdu;
-      shading_tangents.row(1) += b[k] * vt.dpdv;
+    double w_sum = 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Vec4<double>& c = corner_tangents[3 * std::size_t(face) + k];
+      const Vec3<double> tangent = c.head<3>();
+      shading_tangents.row(0) += b[k] * tangent;
+      shading_tangents.row(1) += b[k] * c(3) * nn[k].cross(tangent);
+      w_sum += b[k] * c(3);
     }
+    sign = w_sum < 0 ? -1 : 1;
   }
   return triangle_hit(f, q, nn, uv.empty() ? nullptr : &w, b1, b2);
 }

@@ -9,7 +9,6 @@
 #include <string>
 #include <vector>
 
-#include "dgtex/mesh/tangents.hpp"
 #include "dgtex/mesh/triangle_hit.hpp"
 
 namespace dgtex::render::detail {
@@ -22,15 +21,19 @@ struct MeshData {
   std::vector<Vec3<double>> p, n;
   std::vector<Vec2<double>> uv;
   std::vector<std::array<int, 3>> tri;
-  std::vector<VertexTangent> vertex_tangents;
+  /// The normal-map frame per triangle corner (3 per triangle; empty without UVs): the file's
+  /// TANGENT where it has one, else MikkTSpace's — what normal maps are baked against — in
+  /// world space: a unit tangent and the sign w, bitangent = w · n × t.
+  std::vector<Vec4<double>> corner_tangents;
   std::vector<TriangleFrame> frames;
   std::vector<int> face_material;
 
   /// Fills frames (and uses flat vertex normals where the mesh has none).
   void prepare();
   /// The hit on triangle `face` at barycentric (b1, b2); shading_tangents: the interpolated
-  /// §2 vertex tangents (zero without UVs).
-  TriangleHit hit(int face, double b1, double b2, Mat23<double>& shading_tangents) const;
+  /// corner tangent and w · n × it (zero without UVs), `sign` the corners' w (0 without).
+  TriangleHit hit(int face, double b1, double b2, Mat23<double>& shading_tangents,
+                  double& sign) const;
 };
 
 /// Where a ray met a mesh: the mesh's index, the triangle, barycentrics and t.

@@ -44,7 +44,10 @@ Vec3<double> perturbed_normal(const World& world, const SurfaceHit& hit, const T
     Vec3<double> tu = frame.row(0) - frame.row(0).dot(n) * n;
     if (!(tu.norm() > 0)) return n;
     tu.normalize();
-    const double sign = xu.cross(xv).dot(n) < 0 ? -1 : 1;  // mirrored UVs
+    // Mirrored UVs: a mesh's frame carries MikkTSpace's sign; elsewhere it is x_u × x_v's.
+    const double sign = m.mapping == Mapping::uv && hit.tangent_sign != 0 ? hit.tangent_sign
+                        : xu.cross(xv).dot(n) < 0                         ? -1
+                                                                          : 1;
     const Vec3<double> tv = sign * n.cross(tu);
     const Vec3<double> np = c(0) * tu + c(1) * tv + c(2) * n;
     return np.norm() > 0 ? Vec3<double>(np.normalized()) : n;

@@ -8,6 +8,7 @@
 
 #include "dgtex/geometry/neighborhood.hpp"
 #include "dgtex/mesh/mesh.hpp"
+#include "dgtex/mesh/mikktspace.hpp"
 #include "dgtex/texture/procedural.hpp"
 #include "exact_shapes.hpp"
 #include "mesh_scene.hpp"
@@ -29,6 +30,16 @@ SurfaceDerivatives<double> to_world(const SurfaceDerivatives<double>& d, const M
   w.d2pdudv = d.d2pdudv * l;
   w.d2pdv2 = d.d2pdv2 * l;
   return w;
+}
+
+/// Whether the file's TANGENT can frame normal maps: one per vertex, finite, a direction and a
+/// sign (glTF: w = ±1).
+bool usable_file_tangents(const Mesh& m) {
+  if (m.file_tangents.size() != m.vertex_count()) return false;
+  for (const Vec4<double>& t : m.file_tangents)
+    if (!t.allFinite() || !(t.head<3>().norm() > 0) || std::abs(std::abs(t(3)) - 1) > 1e-3)
+      return false;
+  return true;
 }
 
 std::string where(const Scene& s, std::size_t object) {
@@ -73,6 +84,7 @@ struct World::Impl {
     hit.object_position = (x - obj.translation) * linv;
     hit.surface_uv = true;
     hit.shading_tangents.setZero();
+    hit.tangent_sign = 0;
     detail::ExactPoint p;
     if (obj.kind == ObjectDesc::Kind::bilinear_patch ||
         obj.kind == ObjectDesc::Kind::bezier_patch) {
@@ -98,7 +110,7 @@ struct World::Impl {
   }
 
   void fill_mesh(const detail::MeshData& m, int face, double b1, double b2, SurfaceHit& hit) const {
-    const TriangleHit th = m.hit(face, b1, b2, hit.shading_tangents);
+    const TriangleHit th = m.hit(face, b1, b2, hit.shading_tangents, hit.tangent_sign);
     const ObjectDesc& obj = scene.objects[std::size_t(m.object)];
     hit.object = m.object;
     hit.material = m.face_material[std::size_t(face)];
@@ -276,10 +288,34 @@ WorldLoad World::load(const Scene& scene) {
       m.n.push_back((n * normal_map).normalized());
     m.uv = mesh.uvs;
     m.tri = mesh.triangles;
-    Mesh world_mesh = mesh;
-    world_mesh.positions = m.p;
-    world_mesh.normals = m.n;
-    if (!mesh.uvs.empty()) m.vertex_tangents = vertex_tangents(world_mesh);
+    if (!mesh.uvs.empty()) {
+      // Normal maps are baked against MikkTSpace in object space (or the file's own TANGENT):
+      // computed there and carried to world space by the object's linear map, the sign
+      // flipping with a mirroring one (n × t turns over with the normal).
+      const double flip = obj.linear.determinant() < 0 ? -1 : 1;
+      auto to_world = [&](const Vec3<double>& t, double w) {
+        const Vec3<double> x = t * obj.linear;
+        return x.norm() > 0 ? Vec4<double>(x(0) / x.norm(), x(1) / x.norm(), x(2) / x.norm(),
+                                           w < 0 ? -flip : flip)
+                            : Vec4<double>(0, 0, 0, 0);
+      };
+      m.corner_tangents.resize(3 * mesh.triangles.size());
+      if (usable_file_tangents(mesh)) {
+        for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+          for (std::size_t c = 0; c < 3; ++c) {
+            const Vec4<double>& x = mesh.file_tangents[std::size_t(mesh.triangles[t][c])];
+            m.corner_tangents[3 * t + c] = to_world(x.head<3>(), x(3));
+          }
+      } else {
+        const MikkTSpaceResult mt = mikktspace_tangents(mesh);
+        if (!mt.ok()) {
+          out.error = where(scene, k) + mt.error;
+          return out;
+        }
+        for (std::size_t c = 0; c < mt.corners.size(); ++c)
+          m.corner_tangents[c] = to_world(mt.corners[c].tangent.cast<double>(), mt.corners[c].sign);
+      }
+    }
     // File materials: one renderer material per textured MTL material.
     std::vector<int> file_material(mesh.materials.size(), obj.material);
     if (obj.file_materials) {

@@ -11,7 +11,9 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "dgtex/mesh/mesh.hpp"
 #include "dgtex/render/scene_json.hpp"
+#include "dgtex/texture/image.hpp"
 
 namespace dgtex::render {
 namespace {
@@ -224,6 +226,66 @@ TEST(Renderer, EveryPixelIsFiniteThroughGlassBumpsAndSolidTextures) {
                                         Aov::depth, Aov::curvature});
   for (const float v : r.frame.color.texels)
     ASSERT_TRUE(std::isfinite(v) && v >= 0);
+}
+
+/// A normal-mapped quad in the z = 0 plane facing the camera, written as glTF with the given
+/// TANGENT per vertex (none: empty), u mirrored or not. The map tilts the normal towards +x
+/// (red) on its left half and towards +y (green) on its right half, so a wrong tangent or a
+/// wrong handedness lights it differently.
+std::string normal_mapped_quad(const std::string& name, const std::vector<Vec4<double>>& tangents,
+                               bool mirrored) {
+  const std::string dir = ::testing::TempDir();
+  Image map = make_image(8, 8, 3);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) {
+      const bool left = mirrored ? x >= 4 : x < 4;  // the same half of the quad either way
+      const Vec3<double> n = Vec3<double>(left ? 0.6 : 0, left ? 0 : 0.6, 0.8);
+      for (int c = 0; c < 3; ++c)
+        map.at(x, y, c) = float(0.5 * (n(c) + 1));
+    }
+  EXPECT_EQ(save_image(map, dir + "/quad-normals.png", Transfer::linear), "");
+  Mesh m;
+  m.positions = {Vec3<double>(-1, -1, 0), Vec3<double>(1, -1, 0), Vec3<double>(1, 1, 0),
+                 Vec3<double>(-1, 1, 0)};
+  m.normals.assign(4, Vec3<double>(0, 0, 1));
+  const double u0 = mirrored ? 1 : 0, u1 = mirrored ? 0 : 1;
+  m.uvs = {Vec2<double>(u0, 0), Vec2<double>(u1, 0), Vec2<double>(u1, 1), Vec2<double>(u0, 1)};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  const std::string path = dir + "/" + name + ".gltf";
+  EXPECT_EQ(save_gltf(m, tangents, path), "");
+  return R"({"camera": {"eye": [0, 0, 3], "target": [0, 0, 0], "width": 32, "height": 32},
+    "textures": {"n": {"type": "image", "path": ")" +
+         dir + R"(/quad-normals.png", "transfer": "linear"}},
+    "materials": {"m": {"color": [1, 1, 1], "normal_map": "n"}},
+    "objects": [{"type": "mesh", "path": ")" +
+         path + R"(", "material": "m"}],
+    "lights": [{"type": "directional", "direction": [-1, -0.5, -1]}]})";
+}
+
+TEST(Renderer, NormalMapsOnMeshesUseTheFilesTangentsOrMikkTSpace) {
+  for (const bool mirrored : {false, true}) {
+    SCOPED_TRACE(mirrored ? "mirrored u" : "plain");
+    // The analytic frame of the quad: ∂p/∂u = ±x, and w · n × t = +y (= +v, up the image).
+    const double s = mirrored ? -1 : 1;
+    const std::vector<Vec4<double>> exact(4, Vec4<double>(s, 0, 0, s));
+    const Image with_file = render_json(normal_mapped_quad("file", exact, mirrored)).frame.color;
+    const Image computed = render_json(normal_mapped_quad("mikk", {}, mirrored)).frame.color;
+    ASSERT_EQ(with_file.texels.size(), computed.texels.size());
+    double worst = 0, spread = 0;
+    for (std::size_t i = 0; i < computed.texels.size(); ++i) {
+      worst = std::max(worst, double(std::abs(with_file.texels[i] - computed.texels[i])));
+      spread = std::max(spread, double(std::abs(computed.texels[i] - computed.texels[0])));
+    }
+    EXPECT_LT(worst, 1e-5);
+    EXPECT_GT(spread, 0.05);  // the two halves shade differently: the map is seen
+    // The file's tangents are used: with the handedness flipped, the +y half turns to −y.
+    const std::vector<Vec4<double>> flipped(4, Vec4<double>(s, 0, 0, -s));
+    const Image wrong = render_json(normal_mapped_quad("flipped", flipped, mirrored)).frame.color;
+    double differs = 0;
+    for (std::size_t i = 0; i < wrong.texels.size(); ++i)
+      differs = std::max(differs, double(std::abs(wrong.texels[i] - computed.texels[i])));
+    EXPECT_GT(differs, 0.05);
+  }
 }
 
 TEST(Renderer, SupersamplingAConstantImageIsExact) {

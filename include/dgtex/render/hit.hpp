@@ -28,8 +28,11 @@ struct SurfaceHit {
   /// Unit, on the geometric normal's side: surface.normal for exact shapes (the closed form
   /// where the surface is invalid), the interpolated vertex normal on meshes.
   Vec3<double> shading_normal = Vec3<double>::Zero();
-  /// A tangent frame for normal maps (meshes: the §2 per-vertex tangents, interpolated)
+  /// A tangent frame for normal maps: exact shapes, the surface's (x_u, x_v); meshes, the
+  /// interpolated MikkTSpace (or file) tangent and bitangent.
   Mat23<double> shading_tangents = Mat23<double>::Zero();
+  /// The frame's handedness on meshes (MikkTSpace's w, ±1; 0 elsewhere: taken from x_u × x_v).
+  double tangent_sign = 0;
 
   /// The §12 interface (shading normal, W of the surface) facing a ray along `direction`;
   /// invalid where the surface is.
