@@ -5,11 +5,14 @@
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <string_view>
 #include <tuple>
 
 namespace dgtex {
@@ -83,40 +86,82 @@ std::vector<Vec3<double>> face_weighted_normals(const Mesh& m) {
   return n;
 }
 
+namespace {
+
+bool obj_space(char c) {
+  return c == ' ' || c == '\t';
+}
+
+/// A decimal number as the whole token (an optional sign, no hex, no inf or nan), finite.
+bool obj_number(std::string_view token) {
+  if (!token.empty() && token[0] == '+') token.remove_prefix(1);
+  double x = 0;
+  const auto [end, ec] =
+      std::from_chars(token.data(), token.data() + token.size(), x, std::chars_format::general);
+  return ec == std::errc() && end == token.data() + token.size() && std::isfinite(x);
+}
+
+/// An OBJ index (1-based, or negative: relative), within int's range and not 0.
+bool obj_index(std::string_view token) {
+  long long i = 0;
+  const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), i);
+  return ec == std::errc() && end == token.data() + token.size() && i != 0 &&
+         i >= -std::numeric_limits<int>::max() && i <= std::numeric_limits<int>::max();
+}
+
+std::string check_obj_numbers(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    std::vector<std::string_view> tokens;
+    for (std::size_t i = 0; i < line.size();) {
+      while (i < line.size() && obj_space(line[i]))
+        ++i;
+      if (i == line.size() || line[i] == '#' || line[i] == '\r') break;
+      const std::size_t start = i;
+      while (i < line.size() && !obj_space(line[i]) && line[i] != '\r')
+        ++i;
+      tokens.emplace_back(line.data() + start, i - start);
+    }
+    if (tokens.empty()) continue;
+    const std::string_view key = tokens[0];
+    const auto here = [&] { return path + ":" + std::to_string(number) + ": "; };
+    if (key == "v" || key == "vt" || key == "vn") {
+      for (std::size_t k = 1; k < tokens.size(); ++k)
+        if (!obj_number(tokens[k])) return here() + "not a finite number in '" + line + "'";
+      if (tokens.size() - 1 < (key == "vt" ? 2u : 3u))
+        return here() + "too few coordinates in '" + line + "'";
+    } else if (key == "f") {
+      for (std::size_t k = 1; k < tokens.size(); ++k) {
+        std::string_view t = tokens[k];
+        for (int part = 0; part < 3 && !t.empty(); ++part) {
+          const std::size_t slash = t.find('/');
+          const std::string_view index = t.substr(0, slash);
+          if ((part == 0 || !index.empty()) && !obj_index(index))
+            return here() + "not a vertex index in range in '" + line + "'";
+          t = slash == std::string_view::npos ? std::string_view() : t.substr(slash + 1);
+        }
+      }
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
 MeshLoad load_obj(const std::string& path) {
   MeshLoad out;
   if (!std::ifstream(path)) {
     out.error = path + ": cannot open";
     return out;
   }
-  // tinyobjloader reads an unparsable number (e.g. "nan") as 0 without a word; check the vertex
-  // lines' numbers first so that a malformed file is reported with its line, not silently fixed.
-  {
-    std::ifstream in(path);
-    std::string line;
-    for (int number = 1; std::getline(in, line); ++number) {
-      if (line.size() < 2 || line[0] != 'v' || (line[1] != ' ' && line[1] != 't' && line[1] != 'n'))
-        continue;
-      const char* c = line.c_str() + (line[1] == ' ' ? 1 : 2);
-      int values = 0;
-      while (true) {
-        while (*c == ' ' || *c == '\t')
-          ++c;
-        if (*c == '\0' || *c == '\r' || *c == '#') break;
-        char* end = nullptr;
-        const double x = std::strtod(c, &end);
-        if (end == c || !std::isfinite(x)) {
-          out.error =
-              path + ":" + std::to_string(number) + ": not a finite number in '" + line + "'";
-          return out;
-        }
-        c = end, ++values;
-      }
-      if (values < (line[1] == 't' ? 2 : 3)) {
-        out.error = path + ":" + std::to_string(number) + ": too few coordinates in '" + line + "'";
-        return out;
-      }
-    }
+  // tinyobjloader reads an unparsable number (e.g. "nan", "0x10") as 0 and an index past int's
+  // range as something else, without a word; check the vertex and face lines first, tokenised
+  // as tinyobjloader tokenises them (spaces and tabs, leading ones skipped), so that a
+  // malformed file is reported with its line, not silently fixed.
+  if (const std::string e = check_obj_numbers(path); !e.empty()) {
+    out.error = e;
+    return out;
   }
   tinyobj::ObjReaderConfig config;
   // Polygons are kept as the file gives them (faces for MikkTSpace) and triangulated here:

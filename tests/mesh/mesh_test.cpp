@@ -329,6 +329,26 @@ TEST(MeshLoading, MalformedFilesNameTheFile) {
   EXPECT_NE(range.error.find("range.obj"), std::string::npos);
   const MeshLoad nan = load_obj(write("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n"));
   EXPECT_FALSE(nan.ok());
+  // Hostile spellings tinyobjloader would read as 0 or wrap (issue #26): tab-separated and
+  // indented NaN, hex, an index past int's range, index 0. Each names its line.
+  const std::pair<const char*, const char*> hostile[] = {
+      {"v\tnan nan nan", "not a finite number"},
+      {"   v nan 0 0", "not a finite number"},
+      {"v 0x10 0 0", "not a finite number"},
+      {"v 1e400 0 0", "not a finite number"},
+      {"f 1 2 99999999999999999999", "not a vertex index in range"},
+      {"f 1/1 2/x 3", "not a vertex index in range"},
+      {"f 0 1 2", "not a vertex index in range"}};
+  for (const auto& [text, why] : hostile) {
+    const MeshLoad h = load_obj(
+        write("hostile.obj", std::string("v 0 0 0\nv 1 0 0\nv 0 1 0\n") + text + "\nf 1 2 3\n"));
+    EXPECT_NE(h.error.find("hostile.obj:4: " + std::string(why)), std::string::npos)
+        << text << " → " << h.error;
+  }
+  // …while tabs, indentation and a sign are fine where the numbers are.
+  const MeshLoad spaced =
+      load_obj(write("spaced.obj", "v\t0 0 0\n  v +1 0 0\nv 0\t1 0 # c\n\tf 1 2 -1\n"));
+  EXPECT_TRUE(spaced.ok()) << spaced.error;
   const MeshLoad good = load_obj(write(
       "good.obj",
       "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\nf 1/1 2/2 4/4 3/3\n"));
