@@ -1,7 +1,7 @@
 // libFuzzer target for the mesh loaders: arbitrary bytes as an OBJ (DGTEX_FUZZ_FORMAT = ".obj"),
 // glTF (".gltf") or PLY (".ply") file. A load must either fail with an error naming the file or
-// give a mesh that validates, and whose tangents and curvatures are finite — never a crash, a
-// sanitizer report or a NaN.
+// give a mesh that validates, and whose tangents (§2 and MikkTSpace) and curvatures are finite —
+// never a crash, a sanitizer report or a NaN.
 #include <unistd.h>
 
 #include <cstdint>
@@ -11,6 +11,7 @@
 #include <string>
 
 #include "dgtex/mesh/curvature.hpp"
+#include "dgtex/mesh/mikktspace.hpp"
 #include "dgtex/mesh/tangents.hpp"
 
 #ifndef DGTEX_FUZZ_FORMAT
@@ -32,6 +33,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (l.mesh.triangles.size() > 20000) return 0;  // keep each input cheap
   for (const auto& t : dgtex::vertex_tangents(l.mesh))
     if (!t.dpdu.allFinite() || !t.dpdv.allFinite()) std::abort();
+  const dgtex::MikkTSpaceResult mt = dgtex::mikktspace_tangents(l.mesh);
+  if (!mt.ok() || mt.corners.size() != 3 * l.mesh.triangles.size()) std::abort();
+  for (const auto& c : mt.corners)
+    if (!c.tangent.allFinite() || (c.sign != 1 && c.sign != -1)) std::abort();
   for (const auto& c : dgtex::vertex_curvatures(l.mesh))
     if (c.valid && !(std::isfinite(c.kappa1) && std::isfinite(c.kappa2))) std::abort();
   return 0;

@@ -46,8 +46,11 @@ float length_sq(V3 v) {
 float length(V3 v) {
   return std::sqrt(length_sq(v));
 }
+/// v / |v|. Where |v|² underflows to 0 (components below ~1e-19, still above the reference's
+/// FLT_MIN zero test) the reference divides by zero and returns inf or NaN; v is kept instead.
 V3 normalize(V3 v) {
-  return vscale(1 / length(v), v);
+  const float len = length(v);
+  return len > 0 ? vscale(1 / len, v) : v;
 }
 bool veq(V3 a, V3 b) {
   return a.x == b.x && a.y == b.y && a.z == b.z;
@@ -742,6 +745,7 @@ std::vector<CornerTangent> Solver::run() {
     out[c].tangent = Vec3<float>(os.x, os.y, os.z);
     out[c].sign = s.orient ? 1.0f : -1.0f;
     out[c].derived = s.counter > 0;
+    if (!out[c].tangent.allFinite()) out[c] = CornerTangent{};  // only where the reference's is not
   });
   return out;
 }

@@ -285,6 +285,21 @@ TEST(MikkTSpace, TheDirectionGridFindsWhatComparingEveryPairFinds) {
   EXPECT_GT(centre.size(), 1u) << "no face left another out: the case tests nothing";
 }
 
+TEST(MikkTSpace, TinyCoordinatesGiveFiniteTangents) {
+  // Positions near 1e-25 with uvs near 1e12: the faces' directions are fine (|x_u| ≈ 1e-37 is
+  // not, but os = Δv·Δp ≈ 1e-13 is), while the edges' squared lengths underflow, where the
+  // reference's normalisation divides by zero. The result is finite.
+  Strip s;
+  for (auto& p : s.p)
+    p *= 1e-25f;
+  for (auto& t : s.uv)
+    t *= 1e12f;
+  const MikkTSpaceResult r = mikktspace({s.p, s.n, s.uv, s.faces});
+  ASSERT_TRUE(r.ok());
+  for (const CornerTangent& c : r.corners)
+    EXPECT_TRUE(c.tangent.allFinite() && (c.sign == 1 || c.sign == -1));
+}
+
 TEST(MikkTSpace, BadInputIsAnErrorNotACrash) {
   Strip s;
   s.faces.push_back({0, 1, 99, -1});

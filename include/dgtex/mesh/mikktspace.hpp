@@ -43,6 +43,8 @@ struct CornerTangent {
   float sign = -1;               ///< fSign: bitangent = sign · normal × tangent (v up)
   /// False where no usable face reached the corner (zero-area UVs all around, a face skipped):
   /// the tangent is then MikkTSpace's default (1, 0, 0) with sign −1, as the reference gives.
+  /// Also false, with that default, where the reference's arithmetic would not be finite
+  /// (coordinates so small that squared lengths underflow): the result is always finite.
   bool derived = false;
 };
 
