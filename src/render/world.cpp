@@ -293,7 +293,7 @@ WorldLoad World::load(const Scene& scene) {
       // computed there and carried to world space by the object's linear map, the sign
       // flipping with a mirroring one (n × t turns over with the normal).
       const double flip = obj.linear.determinant() < 0 ? -1 : 1;
-      auto to_world = [&](const Vec3<double>& t, double w) {
+      auto tangent_to_world = [&](const Vec3<double>& t, double w) {
         const Vec3<double> x = t * obj.linear;
         return x.norm() > 0 ? Vec4<double>(x(0) / x.norm(), x(1) / x.norm(), x(2) / x.norm(),
                                            w < 0 ? -flip : flip)
@@ -304,7 +304,7 @@ WorldLoad World::load(const Scene& scene) {
         for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
           for (std::size_t c = 0; c < 3; ++c) {
             const Vec4<double>& x = mesh.file_tangents[std::size_t(mesh.triangles[t][c])];
-            m.corner_tangents[3 * t + c] = to_world(x.head<3>(), x(3));
+            m.corner_tangents[3 * t + c] = tangent_to_world(x.head<3>(), x(3));
           }
       } else {
         const MikkTSpaceResult mt = mikktspace_tangents(mesh);
@@ -313,7 +313,8 @@ WorldLoad World::load(const Scene& scene) {
           return out;
         }
         for (std::size_t c = 0; c < mt.corners.size(); ++c)
-          m.corner_tangents[c] = to_world(mt.corners[c].tangent.cast<double>(), mt.corners[c].sign);
+          m.corner_tangents[c] =
+              tangent_to_world(mt.corners[c].tangent.cast<double>(), mt.corners[c].sign);
       }
     }
     // File materials: one renderer material per textured MTL material.
