@@ -199,6 +199,11 @@ std::string prepare_gltf(const std::string& path, bool binary, std::string& text
       /*allow_exceptions=*/false);
   if (too_deep) return "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels";
   if (j.is_discarded()) return "malformed JSON";
+  if (j.is_object() && j.contains("asset") && j["asset"].is_object() &&
+      j["asset"].contains("version") && j["asset"]["version"].is_string()) {
+    const std::string version = j["asset"]["version"];
+    if (version.rfind("2.", 0) != 0) return "glTF " + version + " is not supported (glTF 2.0 only)";
+  }
   bool changed = false;
   if (j.contains("meshes") && j["meshes"].is_array())
     for (nlohmann::json& mesh : j["meshes"])
@@ -267,7 +272,10 @@ static MeshLoad load_gltf_unchecked(const std::string& path) {
   for (std::size_t mi = 0; mi < model.meshes.size(); ++mi)
     for (std::size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
       const tinygltf::Primitive& p = model.meshes[mi].primitives[pi];
-      if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != -1) continue;  // points, lines, strips
+      const bool strip = p.mode == TINYGLTF_MODE_TRIANGLE_STRIP;
+      const bool fan = p.mode == TINYGLTF_MODE_TRIANGLE_FAN;
+      if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != -1 && !strip && !fan)
+        continue;  // points and lines
       const std::string where =
           path + ": mesh " + std::to_string(mi) + " primitive " + std::to_string(pi) + ": ";
       auto attr = [&](const char* name) {
@@ -313,18 +321,28 @@ static MeshLoad load_gltf_unchecked(const std::string& path) {
                                        : Vec2<double>::Zero());
         m.file_tangents.push_back(k < tan.size() ? tan[k] : Vec4<double>::Zero());
       }
-      for (std::size_t k = 0; k + 2 < idx.size(); k += 3) {
-        for (int c = 0; c < 3; ++c)
-          if (idx[k + c] < 0 || idx[k + c] >= int(pos.size())) {
-            out.error = where + "index " + std::to_string(idx[k + c]) + " out of range (" +
-                        std::to_string(pos.size()) + " vertices)";
-            return out;
-          }
-        m.triangles.push_back({base + idx[k], base + idx[k + 1], base + idx[k + 2]});
+      for (const int i : idx)
+        if (i < 0 || i >= int(pos.size())) {
+          out.error = where + "index " + std::to_string(i) + " out of range (" +
+                      std::to_string(pos.size()) + " vertices)";
+          return out;
+        }
+      // Triangle i of a strip or fan, as the glTF 2.0 specification orders its corners (a
+      // strip alternates its winding so that every triangle faces the same way).
+      if (strip) {
+        for (std::size_t i = 0; i + 2 < idx.size(); ++i)
+          m.triangles.push_back(
+              {base + idx[i], base + idx[i + 1 + i % 2], base + idx[i + 2 - i % 2]});
+      } else if (fan) {
+        for (std::size_t i = 0; i + 2 < idx.size(); ++i)
+          m.triangles.push_back({base + idx[i + 1], base + idx[i + 2], base + idx[0]});
+      } else {
+        for (std::size_t k = 0; k + 2 < idx.size(); k += 3)
+          m.triangles.push_back({base + idx[k], base + idx[k + 1], base + idx[k + 2]});
       }
     }
   if (m.triangles.empty()) {
-    out.error = path + ": no triangles";
+    out.error = path + ": no triangles (points and lines are not read)";
     return out;
   }
   if (!normals) m.normals.clear();

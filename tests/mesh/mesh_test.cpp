@@ -474,6 +474,31 @@ TEST(MeshLoading, DracoCompressedGltfIsTheUncompressedMesh) {
   EXPECT_EQ(c.mesh.normals.size(), c.mesh.vertex_count());
 }
 
+TEST(MeshLoading, GltfTriangleStripsAndFansAreTriangles) {
+  // glTF-Asset-Generator's primitive modes: the same quad as a strip (mode 5), a fan (6) and
+  // triangles (4), without and with indices. Each gives two triangles wound with the file's
+  // normals (the strip's alternating winding undone), covering the same area.
+  const std::string dir =
+      "/usr/share/assimp/models/glTF2/glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_";
+  if (!std::ifstream(dir + "06.gltf")) GTEST_SKIP() << "assimp-testmodels is not installed";
+  const double area = shape_of(load_mesh(dir + "06.gltf").mesh).first;
+  for (const char* n : {"04", "05", "11", "12", "06", "13"}) {
+    const MeshLoad l = load_mesh(dir + n + ".gltf");
+    ASSERT_TRUE(l.ok()) << n << ": " << l.error;
+    ASSERT_EQ(l.mesh.triangles.size(), 2u) << n;
+    EXPECT_NEAR(shape_of(l.mesh).first, area, 1e-9 * area) << n;
+    for (const auto& t : l.mesh.triangles) {
+      const Vec3<double> g =
+          (l.mesh.positions[std::size_t(t[1])] - l.mesh.positions[std::size_t(t[0])])
+              .cross(l.mesh.positions[std::size_t(t[2])] - l.mesh.positions[std::size_t(t[0])]);
+      EXPECT_GT(g.dot(l.mesh.normals[std::size_t(t[0])]), 0) << n;
+    }
+  }
+  // Points and lines are not read, and say so.
+  EXPECT_NE(load_mesh(dir + "00.gltf").error.find("points and lines are not read"),
+            std::string::npos);
+}
+
 TEST(MeshLoading, GltfThatCannotBeReadSaysWhy) {
   const std::string dir = ::testing::TempDir();
   auto write = [&](const std::string& name, const std::string& text) {
@@ -535,6 +560,9 @@ TEST(MeshLoading, RealGltfFilesLoad) {
   const MeshLoad v1 = load_mesh(truck);
   EXPECT_FALSE(v1.ok());
   EXPECT_EQ(v1.error.rfind(truck, 0), 0u) << v1.error;
+  const MeshLoad boxes = load_mesh("/usr/share/assimp/models/glTF/TwoBoxes/TwoBoxes.gltf");
+  EXPECT_NE(boxes.error.find("glTF 1.0 is not supported (glTF 2.0 only)"), std::string::npos)
+      << boxes.error;
 }
 
 }  // namespace
