@@ -14,3 +14,14 @@ def test_footprint_ellipses_example(tmp_path, source_dir):
     data = out.read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20000
     assert [f.name for f in tmp_path.iterdir()] == ["figure.png"]  # no temporary left behind
+
+
+def test_tangent_seam_example(tmp_path, source_dir):
+    out = tmp_path / "seam.png"
+    p = subprocess.run([sys.executable, os.path.join(source_dir, "examples", "python",
+                                                     "tangent_seam.py"), str(out)],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert "5 seam vertices: MikkTSpace splits 5" in p.stdout
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert [f.name for f in tmp_path.iterdir()] == ["seam.png"]
