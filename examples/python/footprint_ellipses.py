@@ -12,7 +12,6 @@ checked against the renderer's own (its `jacobian` AOV): one data path.
 """
 import os
 import sys
-import tempfile
 
 import matplotlib
 
@@ -86,16 +85,11 @@ def main(output):
     right.set_ylabel("v")
     right.set_title(f"their footprints in texture space (×{scale:g}): dgtex.pixel_footprints")
     fig.tight_layout()
-    # Written atomically: a temporary file beside the output, then renamed over it.
-    d = os.path.dirname(os.path.abspath(output))
-    fd, tmp = tempfile.mkstemp(dir=d, suffix=".png")
-    os.close(fd)
-    try:
-        fig.savefig(tmp, dpi=110)
-        os.replace(tmp, output)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+    # The figure's pixels (display values already) through dgtex's atomic, checked write.
+    fig.set_dpi(110)
+    fig.canvas.draw()
+    pixels = np.asarray(fig.canvas.buffer_rgba())[:, :, :3] / 255.0
+    dgtex.save_image(output, pixels, transfer="linear")
     print(f"footprint_ellipses: wrote {os.path.abspath(output)} ({len(uv)} footprints)")
 
 

@@ -11,9 +11,7 @@ the script checks the split and the fallback.
 
     python3 examples/python/tangent_seam.py [OUTPUT.png]   (default tangent-seam.png)
 """
-import os
 import sys
-import tempfile
 
 import matplotlib
 
@@ -81,16 +79,11 @@ def main(output):
     axes[0].text(-1.1, -0.12, "orange: sign −1 (mirrored), blue: +1", fontsize=8)
     axes[1].text(-1.1, -0.12, "seam vertices: the halves cancel, a fallback frame", fontsize=8)
     fig.tight_layout()
-    # Written atomically: a temporary file beside the output, then renamed over it.
-    d = os.path.dirname(os.path.abspath(output))
-    fd, tmp = tempfile.mkstemp(dir=d, suffix=".png")
-    os.close(fd)
-    try:
-        fig.savefig(tmp, dpi=110)
-        os.replace(tmp, output)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    # The figure's pixels (display values already) through dgtex's atomic, checked write.
+    fig.set_dpi(110)
+    fig.canvas.draw()
+    pixels = np.asarray(fig.canvas.buffer_rgba())[:, :, :3] / 255.0
+    dgtex.save_image(output, pixels, transfer="linear")
     print(f"wrote {output}")
 
 

@@ -26,6 +26,14 @@ bool fits(std::size_t start, std::size_t stride, std::size_t count, std::size_t 
   return stride == 0 || count - 1 <= room / stride;
 }
 
+/// Whether accessor `a`'s elements (`size` bytes, `stride` apart) lie within buffer view `v`'s
+/// buffer of `length` bytes; the two offsets' sum is checked too (both come from the file).
+bool accessor_fits(const tinygltf::BufferView& v, const tinygltf::Accessor& a, std::size_t stride,
+                   std::size_t size, std::size_t length) {
+  return a.byteOffset <= std::size_t(-1) - v.byteOffset &&
+         fits(v.byteOffset + a.byteOffset, stride, a.count, size, length);
+}
+
 /// The N-component FLOAT accessor `index` as rows; an error message on failure.
 template <int N>
 std::string read_floats(const tinygltf::Model& model, int index,
@@ -43,8 +51,7 @@ std::string read_floats(const tinygltf::Model& model, int index,
     return "accessor " + std::to_string(index) + ": buffer view names a missing buffer";
   const tinygltf::Buffer& b = model.buffers[std::size_t(v.buffer)];
   const std::size_t stride = v.byteStride ? v.byteStride : N * sizeof(float);
-  if (a.byteOffset > std::size_t(-1) - v.byteOffset ||
-      !fits(v.byteOffset + a.byteOffset, stride, a.count, N * sizeof(float), b.data.size()))
+  if (!accessor_fits(v, a, stride, N * sizeof(float), b.data.size()))
     return "accessor " + std::to_string(index) + ": runs past the end of its buffer";
   const std::size_t start = v.byteOffset + a.byteOffset;
   out.resize(a.count);
@@ -72,8 +79,7 @@ std::string read_indices(const tinygltf::Model& model, int index, std::vector<in
                                                                                : 0;
   if (size == 0 || a.type != TINYGLTF_TYPE_SCALAR) return "unsupported index type";
   const std::size_t stride = v.byteStride ? v.byteStride : std::size_t(size);
-  if (a.byteOffset > std::size_t(-1) - v.byteOffset ||
-      !fits(v.byteOffset + a.byteOffset, stride, a.count, std::size_t(size), b.data.size()))
+  if (!accessor_fits(v, a, stride, std::size_t(size), b.data.size()))
     return "indices run past the end of their buffer";
   const std::size_t start = v.byteOffset + a.byteOffset;
   out.resize(a.count);
@@ -160,14 +166,13 @@ constexpr int kMaxJsonDepth = 128;
 
 /// The file as tinygltf is to read it, after checks tinygltf does not make. The JSON (a .glb's
 /// first chunk) is parsed once here — nlohmann's parser is iterative, tinygltf's is not — and a
-/// file nested deeper than kMaxJsonDepth is refused (20,000 nested `extras` overflowed the
+/// file nested deeper than kMaxJsonDepth is refused (deeply nested `extras` overflow tinygltf's
 /// stack). Draco primitives' `indices` are removed from the JSON, because tinygltf (built
 /// without Draco) rejects an index accessor without a buffer view, which is what a Draco
 /// primitive has; their triangles come from the Draco stream. An error, or empty.
 std::string prepare_gltf(const std::string& path, bool binary, std::string& text,
                          std::vector<unsigned char>& bytes) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) return "not a regular file";
+  std::error_code ec;  // a directory or device: load_mesh() says so first, here file_size fails
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   if (ec) return "cannot open";
   if (size > kMaxGltfBytes) return "larger than 2 GiB";

@@ -67,6 +67,12 @@ V3 project_normalize(V3 v, V3 n) {
   return vnot_zero(p) ? normalize(p) : p;
 }
 
+/// How many corners MikkTSpace takes from a face: 3 (a triangle, [3] = −1), 4 (a quad), or 0
+/// (a face it skips: a negative index among the first three).
+int face_corners(const std::array<int, 4>& face) {
+  return face[0] < 0 || face[1] < 0 || face[2] < 0 ? 0 : face[3] < 0 ? 3 : 4;
+}
+
 enum : int {
   kMarkDegenerate = 1,
   kQuadOneDegenerate = 2,
@@ -113,6 +119,21 @@ struct Tri {
   float mag_s = 0, mag_t = 0;
 };
 
+/// The corner of `t` at welded vertex `weld` (a good triangle has it at most once).
+int corner_at(const Tri& t, int weld) {
+  return t.weld[0] == weld ? 0 : t.weld[1] == weld ? 1 : 2;
+}
+
+/// The corner of `t` that belongs to group `g`.
+int corner_in(const Tri& t, int g) {
+  return t.group[0] == g ? 0 : t.group[1] == g ? 1 : 2;
+}
+
+/// Twice the signed UV area of `t`'s corners (u, v) — MikkTSpace's orientation test.
+float uv_area2(V3 t1, V3 t2, V3 t3) {
+  return (t2.x - t1.x) * (t3.y - t1.y) - (t2.y - t1.y) * (t3.x - t1.x);
+}
+
 struct Group {
   int weld;  ///< the vertex the group is around
   bool orient;
@@ -155,7 +176,6 @@ class Solver {
   detail::LargeVector<int> slot_start_;   ///< face f's corners are slots slot_start_[f] + 0 … 3
   detail::LargeVector<int> slot_vertex_;  ///< the vertex of each slot
   detail::LargeVector<V3> p_, n_;
-  detail::LargeVector<int> weld_of_vertex_;
   int welds_ = 0;
   detail::LargeVector<Tri> tris_;  ///< good triangles first, then degenerate ones
   int good_ = 0;
@@ -172,8 +192,8 @@ void Solver::build_triangles() {
   detail::LargeVector<int> first(in_.faces.size() + 1, 0);  // the face's first triangle
   for (std::size_t f = 0; f < in_.faces.size(); ++f) {
     const std::array<int, 4>& face = in_.faces[f];
-    const bool skip = face[0] < 0 || face[1] < 0 || face[2] < 0;
-    first[f + 1] = first[f] + (skip ? 0 : face[3] < 0 ? 1 : 2);
+    const int corners = face_corners(face);
+    first[f + 1] = first[f] + (corners == 0 ? 0 : corners == 3 ? 1 : 2);
   }
   tris_.resize(std::size_t(first.back()));
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, in_.faces.size(), 4096),
@@ -229,7 +249,7 @@ void Solver::weld() {
   while (size < 2 * n)
     size *= 2;
   detail::LargeVector<int> table(size, -1);
-  weld_of_vertex_.assign(n, -1);
+  detail::LargeVector<int> weld_of_vertex(n, -1);
   detail::LargeVector<std::array<float, 8>> keys(n);
   welds_ = 0;
   for (std::size_t v = 0; v < n; ++v) {
@@ -243,18 +263,18 @@ void Solver::weld() {
     for (std::size_t i = std::size_t(h) & (size - 1);; i = (i + 1) & (size - 1)) {
       if (table[i] < 0) {
         table[i] = int(v);
-        weld_of_vertex_[v] = welds_++;
+        weld_of_vertex[v] = welds_++;
         break;
       }
       if (keys[std::size_t(table[i])] == keys[v]) {
-        weld_of_vertex_[v] = weld_of_vertex_[std::size_t(table[i])];
+        weld_of_vertex[v] = weld_of_vertex[std::size_t(table[i])];
         break;
       }
     }
   }
   for (Tri& t : tris_)
     for (int k = 0; k < 3; ++k)
-      t.weld[k] = weld_of_vertex_[std::size_t(vertex(t.corner[k]))];
+      t.weld[k] = weld_of_vertex[std::size_t(vertex(t.corner[k]))];
 }
 
 // Degenerate triangles (two equal positions) and DegenPrologue: quads with exactly one
@@ -301,7 +321,7 @@ void Solver::init_triangles() {
                         const float t21x = t2.x - t1.x, t21y = t2.y - t1.y;
                         const float t31x = t3.x - t1.x, t31y = t3.y - t1.y;
                         const V3 d1 = vsub(v2, v1), d2 = vsub(v3, v1);
-                        const float area2 = t21x * t31y - t21y * t31x;
+                        const float area2 = uv_area2(t1, t2, t3);
                         const V3 os = vsub(vscale(t31y, d1), vscale(t21y, d2));
                         const V3 ot = vadd(vscale(-t31x, d1), vscale(t21x, d2));
                         if (area2 > 0) t.flag |= kOrientPreserving;
@@ -321,7 +341,7 @@ void Solver::init_triangles() {
   // with any, else that of the half with the larger UV area (ties: the first).
   auto tex_area = [&](const Tri& t) {
     const V3 t1 = texcoord(t.corner[0]), t2 = texcoord(t.corner[1]), t3 = texcoord(t.corner[2]);
-    const float a = (t2.x - t1.x) * (t3.y - t1.y) - (t2.y - t1.y) * (t3.x - t1.x);
+    const float a = uv_area2(t1, t2, t3);
     return a < 0 ? -a : a;
   };
   for (int t = 0; t < good_ - 1;) {
@@ -401,7 +421,7 @@ void Solver::assign(int start_tri, int g) {
     const int ti = stack.back();
     stack.pop_back();
     Tri& t = tris_[std::size_t(ti)];
-    const int i = t.weld[0] == group.weld ? 0 : t.weld[1] == group.weld ? 1 : 2;
+    const int i = corner_at(t, group.weld);
     if (t.group[i] >= 0) continue;  // this group already, or another
     if ((t.flag & kGroupWithAny) && t.group[0] < 0 && t.group[1] < 0 && t.group[2] < 0)
       t.flag = (t.flag & ~kOrientPreserving) | (group.orient ? kOrientPreserving : 0);
@@ -499,7 +519,7 @@ void Solver::prepare_group(int g, GroupScratch& w) const {
   w.by_triangle.resize(k_faces);
   for (std::size_t j = 0; j < k_faces; ++j) {
     const Tri& t = tris_[std::size_t(faces[j])];
-    const int i = t.weld[0] == group.weld ? 0 : t.weld[1] == group.weld ? 1 : 2;
+    const int i = corner_at(t, group.weld);
     const V3 n = normal(t.corner[i]);
     w.os[j] = project_normalize(t.os, n);
     w.ot[j] = project_normalize(t.ot, n);
@@ -657,7 +677,7 @@ void Solver::generate_tspaces() {
     const Group& group = groups_[g];
     for (int k = 0; k < group.count; ++k) {
       const Tri& t = tris_[std::size_t(members_[std::size_t(group.first + k)])];
-      const int i = t.group[0] == int(g) ? 0 : t.group[1] == int(g) ? 1 : 2;
+      const int i = corner_in(t, int(g));
       Slot& out = slots_[std::size_t(t.corner[i])];
       const int space = member_space[std::size_t(group.first + k)];
       if (out.counter == 1) {
@@ -721,7 +741,7 @@ std::vector<CornerTangent> Solver::run() {
   slot_start_[0] = 0;
   for (std::size_t f = 0; f < in_.faces.size(); ++f) {
     const std::array<int, 4>& face = in_.faces[f];
-    const int corners = face[0] < 0 || face[1] < 0 || face[2] < 0 ? 0 : face[3] < 0 ? 3 : 4;
+    const int corners = face_corners(face);
     slot_start_[f + 1] = slot_start_[f] + corners;
   }
   slot_vertex_.resize(std::size_t(slot_start_.back()));
@@ -776,7 +796,7 @@ MikkTSpaceResult detail::mikktspace(const TangentInput& in, int brute_force_face
     }
   for (std::size_t f = 0; f < in.faces.size(); ++f) {
     const std::array<int, 4>& face = in.faces[f];
-    if (face[0] < 0 || face[1] < 0 || face[2] < 0) continue;  // skipped, as MikkTSpace skips
+    if (face_corners(face) == 0) continue;  // skipped, as MikkTSpace skips
     for (int k = 0; k < 4; ++k)
       if (face[std::size_t(k)] >= int(n) || (k < 3 && face[std::size_t(k)] < 0)) {
         r.error = "face " + std::to_string(f) + ": vertex index " +
@@ -816,7 +836,7 @@ MikkTSpaceResult mikktspace_tangents(const Mesh& m) {
   if (!per_face.ok() || m.faces.empty()) return per_face;  // triangles: already per corner
   std::vector<std::size_t> first(faces.size() + 1, 0);
   for (std::size_t f = 0; f < faces.size(); ++f)
-    first[f + 1] = first[f] + (faces[f][3] < 0 ? 3 : 4);
+    first[f + 1] = first[f] + std::size_t(face_corners(faces[f]));
   r.corners.resize(3 * m.triangles.size());
   for (std::size_t t = 0; t < m.triangles.size(); ++t) {
     const std::size_t f = std::size_t(m.triangle_faces[t]);
@@ -849,7 +869,10 @@ Mesh split_by_corner_tangents(const Mesh& m, const std::vector<CornerTangent>& t
       const CornerTangent& c = tangents[3 * t + k];
       int id = -1;
       for (const auto& [corner, vertex] : made[std::size_t(v)])
-        if (same(tangents[corner], c)) id = vertex;
+        if (same(tangents[corner], c)) {
+          id = vertex;
+          break;
+        }
       if (id < 0) {
         id = int(out.positions.size());
         made[std::size_t(v)].push_back({3 * t + k, id});

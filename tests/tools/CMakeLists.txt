@@ -1,22 +1,32 @@
 # The dgtex CLI. The default job renders the built-in scene and prints the image's path; usage
 # errors exit 2; bad input exits 1 and says why (file:line:column for scenes).
+# A CLI run that must exit with `expected` (usage errors 2, bad input 1) and, if given, write
+# a stderr matching the regular expression `message` (expect_exit_code.cmake).
+function(dgtex_cli_exit_test name expected args)
+  set(message)
+  if(ARGC GREATER 3)
+    set(message "-DMESSAGE=${ARGV3}")
+  endif()
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli> "-DARGS=${args}"
+            -DEXPECTED=${expected} ${message}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+endfunction()
+
 add_test(NAME cli_default_job COMMAND dgtex_cli)
 set_tests_properties(cli_default_job PROPERTIES
   PASS_REGULAR_EXPRESSION "dgtex render: wrote /.*/dgtex-render\\.png \\(1280x720")
 add_test(NAME cli_neighborhood_torus COMMAND dgtex_cli neighborhood)
 set_tests_properties(cli_neighborhood_torus PROPERTIES
   PASS_REGULAR_EXPRESSION "\"gaussian_curvature\": 0\\.0933863424")
-add_test(NAME cli_sphere_pole_is_bad_input
-  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
-          "-DARGS=neighborhood --surface sphere -u 0.2 -v 0"
-          -DEXPECTED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+dgtex_cli_exit_test(cli_sphere_pole_is_bad_input 1
+  "neighborhood --surface sphere -u 0.2 -v 0")
 add_test(NAME cli_sphere_pole_says_why
   COMMAND dgtex_cli neighborhood --surface sphere -u 0.2 -v 0)
 set_tests_properties(cli_sphere_pole_says_why PROPERTIES
   PASS_REGULAR_EXPRESSION "degenerate tangents")
-add_test(NAME cli_unknown_surface_is_usage_error
-  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli> "-DARGS=neighborhood --surface klein"
-          -DEXPECTED=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+dgtex_cli_exit_test(cli_unknown_surface_is_usage_error 2
+  "neighborhood --surface klein")
 add_test(NAME cli_implicit_float
   COMMAND dgtex_cli neighborhood --surface implicit-ellipsoid --precision float)
 set_tests_properties(cli_implicit_float PROPERTIES PASS_REGULAR_EXPRESSION "\"valid\": true")
@@ -24,10 +34,8 @@ add_test(NAME cli_footprint_figures
   COMMAND dgtex_cli footprint -o ${CMAKE_CURRENT_BINARY_DIR}/footprint --table --samples 20000)
 set_tests_properties(cli_footprint_figures PROPERTIES
   PASS_REGULAR_EXPRESSION "max\\(L1, Linf\\) >= sigma1 \\| holds in 100\\.0%")
-add_test(NAME cli_footprint_unwritable_is_bad_input
-  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
-          "-DARGS=footprint -o /nonexistent-dir/footprint"
-          -DEXPECTED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+dgtex_cli_exit_test(cli_footprint_unwritable_is_bad_input 1
+  "footprint -o /nonexistent-dir/footprint")
 add_test(NAME cli_tangents_spider_gltf
   COMMAND dgtex_cli tangents /usr/share/assimp/models/OBJ/spider.obj
           -o ${CMAKE_CURRENT_BINARY_DIR}/spider.gltf)
@@ -47,54 +55,39 @@ add_test(NAME cli_tangents_ply_output
           -o ${CMAKE_CURRENT_BINARY_DIR}/sphere-tangents.PLY)
 set_tests_properties(cli_tangents_ply_output PROPERTIES
   PASS_REGULAR_EXPRESSION "\"method\": \"mikktspace\".*\"fallback_tangents\": 0")
-add_test(NAME cli_tangents_unknown_output_is_usage_error
-  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
-          "-DARGS=tangents /usr/share/assimp/models/OBJ/spider.obj -o ${CMAKE_CURRENT_BINARY_DIR}/spider.stl"
-          -DEXPECTED=2 "-DMESSAGE=unknown output type"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
-add_test(NAME cli_tangents_output_is_input_is_usage_error
-  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
-          "-DARGS=tangents ${CMAKE_CURRENT_BINARY_DIR}/sphere-tangents.PLY --method seed -o ${CMAKE_CURRENT_BINARY_DIR}/./sphere-tangents.PLY"
-          -DEXPECTED=2 "-DMESSAGE=is the input"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+dgtex_cli_exit_test(cli_tangents_unknown_output_is_usage_error 2
+  "tangents /usr/share/assimp/models/OBJ/spider.obj -o ${CMAKE_CURRENT_BINARY_DIR}/spider.stl"
+  "unknown output type")
+dgtex_cli_exit_test(cli_tangents_output_is_input_is_usage_error 2
+  "tangents ${CMAKE_CURRENT_BINARY_DIR}/sphere-tangents.PLY --method seed -o ${CMAKE_CURRENT_BINARY_DIR}/./sphere-tangents.PLY"
+  "is the input")
 set_tests_properties(cli_tangents_ply_output PROPERTIES FIXTURES_SETUP tangent_ply)
 set_tests_properties(cli_tangents_output_is_input_is_usage_error PROPERTIES
   FIXTURES_REQUIRED tangent_ply)
-add_test(NAME cli_tangents_missing_file_is_bad_input
-  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
-          "-DARGS=tangents ${CMAKE_CURRENT_BINARY_DIR}/no-such.obj"
-          -DEXPECTED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+dgtex_cli_exit_test(cli_tangents_missing_file_is_bad_input 1
+  "tangents ${CMAKE_CURRENT_BINARY_DIR}/no-such.obj")
 add_test(NAME cli_curvature_spider_ply
   COMMAND dgtex_cli curvature /usr/share/assimp/models/OBJ/spider.obj
           -o ${CMAKE_CURRENT_BINARY_DIR}/spider.ply --png ${CMAKE_CURRENT_BINARY_DIR}/spider.png)
 set_tests_properties(cli_curvature_spider_ply PROPERTIES PASS_REGULAR_EXPRESSION "\"invalid_vertices\": 0")
-add_test(NAME cli_curvature_unwritable_is_bad_input
-  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
-          "-DARGS=curvature /usr/share/assimp/models/OBJ/spider.obj -o /nonexistent-dir/x.ply"
-          -DEXPECTED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+dgtex_cli_exit_test(cli_curvature_unwritable_is_bad_input 1
+  "curvature /usr/share/assimp/models/OBJ/spider.obj -o /nonexistent-dir/x.ply")
 add_test(NAME cli_render_print_scene COMMAND dgtex_cli render --print-scene)
 set_tests_properties(cli_render_print_scene PROPERTIES PASS_REGULAR_EXPRESSION "earthSpherical\\.jpg")
 add_test(NAME cli_render_bad_scene_says_where
   COMMAND dgtex_cli render ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-unknown-key.json -o bad.png)
 set_tests_properties(cli_render_bad_scene_says_where PROPERTIES
   PASS_REGULAR_EXPRESSION "bad-unknown-key\\.json:3:5: camera\\.eyes: unknown key \"eyes\"")
-add_test(NAME cli_render_bad_scene_is_bad_input
-  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
-          "-DARGS=render ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-unknown-key.json -o bad.png"
-          -DEXPECTED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
-add_test(NAME cli_render_missing_scene_is_bad_input
-  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli> "-DARGS=render /nonexistent.json"
-          -DEXPECTED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
-add_test(NAME cli_render_unknown_filter_is_usage_error
-  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli> "-DARGS=render --filter gaussian"
-          -DEXPECTED=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
-add_test(NAME cli_render_aov_needs_exr_is_usage_error
-  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli> "-DARGS=render --aov uv -o x.png"
-          -DEXPECTED=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
-add_test(NAME cli_render_unwritable_is_bad_input
-  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
-          "-DARGS=render --width 8 --height 8 -o /nonexistent-dir/x.png"
-          -DEXPECTED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+dgtex_cli_exit_test(cli_render_bad_scene_is_bad_input 1
+  "render ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-unknown-key.json -o bad.png")
+dgtex_cli_exit_test(cli_render_missing_scene_is_bad_input 1
+  "render /nonexistent.json")
+dgtex_cli_exit_test(cli_render_unknown_filter_is_usage_error 2
+  "render --filter gaussian")
+dgtex_cli_exit_test(cli_render_aov_needs_exr_is_usage_error 2
+  "render --aov uv -o x.png")
+dgtex_cli_exit_test(cli_render_unwritable_is_bad_input 1
+  "render --width 8 --height 8 -o /nonexistent-dir/x.png")
 add_test(NAME cli_render_aovs_exr
   COMMAND dgtex_cli render --width 64 --height 36 --aov uv,jacobian,sigma,lod,normal,depth,curvature
           --filter trilinear --norm heckbert --spp 4 --threads 2 -o aovs.exr)
@@ -122,9 +115,8 @@ dgtex_compare_renders(cli_render_fast_ewa_leaves_other_filters_alone same
   "${small} --filter trilinear" "${small} --filter trilinear --fast-ewa")
 dgtex_compare_renders(cli_render_filter_flag_changes_the_image different
   "${small} --filter trilinear" "${small} --filter nearest")
-add_test(NAME cli_render_ewa_cutoff_out_of_range_is_usage_error
-  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli> "-DARGS=render --ewa-cutoff 5"
-          -DEXPECTED=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+dgtex_cli_exit_test(cli_render_ewa_cutoff_out_of_range_is_usage_error 2
+  "render --ewa-cutoff 5")
 # Every example scene renders (small).
 file(GLOB example_scenes ${PROJECT_SOURCE_DIR}/scenes/*.json)
 foreach(scene ${example_scenes})
@@ -155,27 +147,22 @@ dgtex_golden_json(cli_curvature_spider_golden curvature-spider.json
 # Hostile options (issue #26): NaN, which passes a plain range check; a thread count past the
 # cap; an upper-case .EXR, which must still be a float EXR.
 foreach(option lod-bias max-aniso ewa-cutoff ewa-minor-texels)
-  add_test(NAME cli_render_${option}_nan_is_usage_error
-    COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
-            "-DARGS=render -q --width 8 --height 8 --${option} nan -o ${CMAKE_CURRENT_BINARY_DIR}/nan.png"
-            -DEXPECTED=2 "-DMESSAGE=--${option}.*not a finite number: nan"
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+  dgtex_cli_exit_test(cli_render_${option}_nan_is_usage_error 2
+  "render -q --width 8 --height 8 --${option} nan -o ${CMAKE_CURRENT_BINARY_DIR}/nan.png"
+  "--${option}.*not a finite number: nan")
 endforeach()
-add_test(NAME cli_render_too_many_threads_is_usage_error
-  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
-          "-DARGS=render -q --width 8 --height 8 --threads 65537 -o ${CMAKE_CURRENT_BINARY_DIR}/t.png"
-          -DEXPECTED=2 "-DMESSAGE=--threads.*65537" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+dgtex_cli_exit_test(cli_render_too_many_threads_is_usage_error 2
+  "render -q --width 8 --height 8 --threads 65537 -o ${CMAKE_CURRENT_BINARY_DIR}/t.png"
+  "--threads.*65537")
 add_test(NAME cli_render_upper_case_exr_is_float
   COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/upper.EXR
           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_float_exr.cmake)
 # A .ply "file" that is a directory: said so, naming it, before any reader sees it; exit 1.
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/directory.ply)
-add_test(NAME cli_curvature_of_a_directory_is_bad_input
-  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
-          "-DARGS=curvature ${CMAKE_CURRENT_BINARY_DIR}/directory.ply -o ${CMAKE_CURRENT_BINARY_DIR}/dir-out.ply"
-          -DEXPECTED=1 "-DMESSAGE=^dgtex curvature: [^\n]*directory\.ply: not a regular file"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+dgtex_cli_exit_test(cli_curvature_of_a_directory_is_bad_input 1
+  "curvature ${CMAKE_CURRENT_BINARY_DIR}/directory.ply -o ${CMAKE_CURRENT_BINARY_DIR}/dir-out.ply"
+  "^dgtex curvature: [^\n]*directory\.ply: not a regular file")
 add_test(NAME cli_curvature_outputs_are_all_or_nothing
   COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli>
           -DMESH=/usr/share/assimp/models/OBJ/spider.obj
