@@ -42,6 +42,29 @@ Camera<double> make_scene_camera(const CameraDesc& c) {
              : *look_at_orthographic(c.eye, c.target, c.up, c.ortho_height, c.width, c.height);
 }
 
+/// Whether a filter reads the footprint (the ray differentials) rather than a point.
+bool reads_footprint(Filter f) {
+  return f != Filter::nearest && f != Filter::bilinear;
+}
+
+/// Whether any lookup in the scene is filtered by its footprint: a texture, bump or normal map
+/// under a footprint filter, or a solid texture (always box-filtered over its footprint).
+bool filters_by_footprint(const Scene& scene) {
+  for (const MaterialDesc& m : scene.materials) {
+    const bool looks_up = m.texture >= 0 || m.bump >= 0 || m.normal_map >= 0;
+    if (m.mapping == Mapping::solid ||
+        (looks_up && reads_footprint(m.filter.value_or(scene.render.filter).filter)))
+      return true;
+  }
+  // A mesh's file textures take the filter of the object's material.
+  for (const ObjectDesc& o : scene.objects)
+    if (o.file_materials && o.material >= 0 &&
+        reads_footprint(
+            scene.materials[std::size_t(o.material)].filter.value_or(scene.render.filter).filter))
+      return true;
+  return false;
+}
+
 }  // namespace
 
 int max_threads() {
@@ -55,6 +78,13 @@ Frame render_frame(const World& world, const RenderSettings& settings) {
   const Camera<double> camera = make_scene_camera(scene.camera);
   const detail::Integrator tracer(world);
   const int n = int(std::ceil(std::sqrt(double(scene.render.spp)) - 1e-9));
+  // With n > 1 each sample carries its own sub-pixel's footprint. A footprint-filtered lookup
+  // already integrates over that sub-pixel, so its sample sits at the sub-pixel's centre (as
+  // rendering at n× the resolution and box-downsampling): jittering it as well would add point-
+  // sampling noise to a pre-filtered value, and supersampling would then converge more slowly
+  // than one sample (#23). Point-sampled scenes (nearest, bilinear, untextured) are jittered
+  // within each stratum, which trades the regular grid's aliasing for noise.
+  const bool jitter = n > 1 && !filters_by_footprint(scene);
   Frame frame;
   frame.color = make_image(w, h, 3);
   std::vector<std::string> channels;
@@ -80,7 +110,9 @@ Frame render_frame(const World& world, const RenderSettings& settings) {
         detail::PathAov* want = channels.empty() ? nullptr : &aov;
         for (int s = 0; s < n * n; ++s) {
           Vec2<double> ij = pixel_center<double>(x, y);
-          if (n > 1) {
+          if (n > 1 && !jitter) {
+            ij = Vec2<double>(x + (s % n + 0.5) / n, y + (s / n + 0.5) / n);
+          } else if (n > 1) {
             const std::uint32_t seed =
                 hash(std::uint32_t(y * w + x) * 0x9e3779b9U + std::uint32_t(s));
             ij = Vec2<double>(x + (s % n + unit(seed)) / n, y + (s / n + unit(hash(seed))) / n);

@@ -12,12 +12,22 @@ namespace dgtex {
 
 using namespace texture_detail;
 
+namespace {
+
+/// The bilinear tent's variance, texel²: what reconstruction adds to the pixel's Gaussian.
+constexpr double kReconstructionVariance = 1.0 / 6;
+/// The narrowest Gaussian summed at any level (σ = ¼ texel, ewa_minor_texels' lower bound).
+constexpr double kMinLevelVariance = 1.0 / 16;
+
+}  // namespace
+
 Eigen::Array4f Texture::ewa(float u, float v, const Mat2<float>& jt, const FilterOptions& o,
                             float& lod) const {
-  // The pixel's Gaussian (σ in pixels) maps to texture covariance Σ = σ² JᵀJ (t = p·J). In
-  // double: squares of float texel-space Jacobians overflow float for enormous footprints.
+  // The pixel's Gaussian (σ in pixels) maps to texture covariance Σ = σ² JᵀJ (t = p·J); a LOD
+  // bias scales σ by 2^bias. In double: squares of float texel-space Jacobians overflow float
+  // for enormous footprints.
   const Mat2<double> jd = jt.cast<double>();
-  const double sigma = o.ewa_sigma;
+  const double sigma = o.ewa_sigma * std::exp2(double(o.lod_bias));
   const Mat2<double> c0 = sigma * sigma * (jd.transpose() * jd);
   // Most magnified lookups end here, before the eigen-decomposition: the major variance is at
   // most the trace, and a major σ ≤ ¼ texel is the bilinear reconstruction (as below).
@@ -40,26 +50,34 @@ Eigen::Array4f Texture::ewa(float u, float v, const Mat2<float>& jt, const Filte
     if (major <= 0.25) return bl;
     return lerp(bl, ewa_level(0, u, v, cov, o.ewa_cutoff), float((major - 0.25) / 0.25));
   }
-  // The level where the minor standard deviation is at least ewa_minor_texels texels.
+  // The level: the coarsest where the Gaussian left after the level's own blur still has a
+  // minor standard deviation of ewa_minor_texels of its texels. ewa_level makes every level's
+  // sum the same filter, so no blend between two levels is needed to hide a switch.
   const double minor_texels = std::isfinite(o.ewa_minor_texels)
                                   ? std::clamp(double(o.ewa_minor_texels), 0.25, 4.0)
                                   : double(FilterOptions{}.ewa_minor_texels);
-  const double lod_d = std::max(
-      0.0, 0.5 * std::log2(std::max(lambda2, 1e-300)) - std::log2(minor_texels) + o.lod_bias);
+  const double m2 = minor_texels * minor_texels;
+  const double target_minor = lambda2 + kReconstructionVariance;  // in level-0 texels²
+  // For exact 2:1 levels the minor left at level l is (target_minor − (4^l − 1)/4)/4^l, so the
+  // level where it equals m² is this; the loops below settle it on the real level sizes.
+  const double lod_d = std::max(0.0, 0.5 * std::log2((target_minor + 0.25) / (m2 + 0.25)));
   if (!std::isfinite(lod_d) || !all_finite<double>(cov) || lod_d >= levels() - 1) {
     lod = float(levels() - 1);  // the whole texture: the top level
     return trilinear(u, v, lod);
   }
-  lod = float(lod_d);
-  // Blend the two levels around the LOD, as trilinear does: a hard level switch shows as
-  // bands along edges where the LOD crosses an integer.
-  const int l0 = int(std::floor(lod));
-  const int l1 = std::min(l0 + 1, levels() - 1);
-  // (Not when the LOD is a whole number — at 0 for every footprint whose minor axis is under
-  // ewa_minor_texels — where the coarser level would weigh 0.)
-  const Eigen::Array4f a0 = ewa_level(l0, u, v, cov, o.ewa_cutoff);
-  const float t = lod - float(l0);
-  return l1 == l0 || t == 0 ? a0 : lerp(a0, ewa_level(l1, u, v, cov, o.ewa_cutoff), t);
+  const auto minor_at = [&](int l) {
+    const Image& im = levels_[std::size_t(l)];
+    const double sx = double(im.width) / levels_[0].width,
+                 sy = double(im.height) / levels_[0].height;
+    return (target_minor - level_blur_[std::size_t(l)].maxCoeff()) * std::min(sx * sx, sy * sy);
+  };
+  int l = int(lod_d);
+  while (l > 0 && minor_at(l) < m2)
+    --l;
+  while (l + 1 < levels() - 1 && minor_at(l + 1) >= m2)
+    ++l;
+  lod = float(l);  // the level read
+  return ewa_level(l, u, v, cov, o.ewa_cutoff);
 }
 
 namespace {
@@ -218,10 +236,25 @@ float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc
 Eigen::Array4f Texture::ewa_level(int l, float u, float v, const Mat2<double>& cov,
                                   float cutoff) const {
   const Image& im = levels_[std::size_t(l)];
-  const double scale = std::ldexp(1.0, -l);
-  // At level l, plus the bilinear tent's variance (1/6 texel²) as the reconstruction term, so
-  // that magnified lookups still cover a texel neighbourhood (Heckbert's EWA adds one).
-  const Mat2<double> cl = cov * (scale * scale) + (1.0 / 6) * Mat2<double>::Identity();
+  // The filter asked for is the pixel's Gaussian Σ over the bilinearly reconstructed level 0:
+  // Σ plus the tent's variance (1/6 texel²) over level 0's texels. Level l's texels already
+  // average level 0's over level_blur_[l], so its Gaussian is what is left of that, in its own
+  // texels (§ "EWA" in docs/texture.md). At level 0 this is Heckbert's reconstruction term.
+  const Vec2<double> scale(double(im.width) / levels_[0].width,
+                           double(im.height) / levels_[0].height);
+  Mat2<double> left = cov;
+  left.diagonal() += Vec2<double>::Constant(kReconstructionVariance) - level_blur_[std::size_t(l)];
+  Mat2<double> cl = scale.asDiagonal() * left * scale.asDiagonal();
+  // Where the level's blur exceeds the filter along some axis (the coarser levels of very
+  // anisotropic footprints on non-square levels), the level cannot be exact: its Gaussian is
+  // kept at least a quarter texel wide (σ), as the LOD choice keeps it everywhere else.
+  const SymmetricEigen2<double> ce =
+      symmetric_eigen2(cl(0, 0), (cl(0, 1) + cl(1, 0)) / 2, cl(1, 1));
+  if (!(ce.lambda2 >= kMinLevelVariance)) {
+    const Vec2<double> p = ce.v1, q(-ce.v1(1), ce.v1(0));
+    cl = std::max(ce.lambda1, kMinLevelVariance) * p.transpose() * p +
+         kMinLevelVariance * q.transpose() * q;
+  }
   const double cut = std::isfinite(cutoff) ? std::clamp(double(cutoff), 1.0, 3.0) : 3.0;
   const double hx = cut * std::sqrt(cl(0, 0)), hy = cut * std::sqrt(cl(1, 1));
   if (hx > 4.0 * im.width || hy > 4.0 * im.height)  // the whole level, many times over

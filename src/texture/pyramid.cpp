@@ -14,6 +14,25 @@ using namespace texture_detail;
 
 namespace {
 
+/// The weight of source texel i (centre i + ½) in the tent two output texels wide centred at
+/// c, with s source texels per output texel.
+double tent_tap(int i, double c, double s) {
+  return std::max(0.0, 1 - std::abs(i + 0.5 - c) / s);
+}
+
+/// The variance, in source texels², of one output texel's taps (the one nearest the middle of
+/// the axis: for non-power-of-two steps the taps' spread varies slightly along it).
+double tent_variance(int n, int m) {
+  const double s = double(n) / m, c = (m / 2 + 0.5) * s;
+  double total = 0, mean = 0, second = 0;
+  for (int i = int(std::floor(c - s)); i <= int(std::ceil(c + s)); ++i) {
+    const double w = tent_tap(i, c, s), d = i + 0.5 - c;
+    total += w, mean += w * d, second += w * d * d;
+  }
+  mean /= total;
+  return second / total - mean * mean;
+}
+
 /// One separable pass: resamples `src` along x (axis 0) or y (axis 1) to `m` texels with a tent
 /// two output texels wide, centred continuously on each output texel. The taps (wrapped source
 /// indices and weights) are worked out once per output texel, then applied row by row in
@@ -31,7 +50,7 @@ Image downsample_axis(const Image& src, int axis, int m, Wrap wrap) {
   for (int k = 0; k < m; ++k) {
     const double c = (k + 0.5) * s;  // output centre in input coordinates
     for (int i = int(std::floor(c - s)); i <= int(std::ceil(c + s)); ++i) {
-      const double w = std::max(0.0, 1 - std::abs(i + 0.5 - c) / s);
+      const double w = tent_tap(i, c, s);
       if (!(w > 0)) continue;
       total[std::size_t(k)] += w;  // black taps count in the total: the border is black
       const int j = wrap_index(i, n, wrap);
@@ -72,6 +91,16 @@ Texture::Texture(Image base, Wrap wrap) : wrap_(wrap) {
   }
   for (const Image& im : levels_)
     level_width_.push_back(float(im.width)), level_height_.push_back(float(im.height));
+  // Each level's blur: the variance its texels' taps spread over level 0's texel centres, one
+  // level's tent after another (variances add), in base texels² and per axis.
+  level_blur_.assign(levels_.size(), Vec2<double>::Zero());
+  for (std::size_t l = 1; l < levels_.size(); ++l) {
+    const Image &a = levels_[l - 1], &b = levels_[l];
+    const double rx = double(levels_[0].width) / a.width, ry = double(levels_[0].height) / a.height;
+    level_blur_[l] = level_blur_[l - 1];
+    if (b.width < a.width) level_blur_[l](0) += tent_variance(a.width, b.width) * rx * rx;
+    if (b.height < a.height) level_blur_[l](1) += tent_variance(a.height, b.height) * ry * ry;
+  }
 }
 
 Eigen::Array4f Texture::texel(int l, int x, int y) const {

@@ -10,6 +10,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
+#include <numbers>
+#include <optional>
 
 #include "dgtex/mesh/mesh.hpp"
 #include "dgtex/render/scene_json.hpp"
@@ -191,6 +194,155 @@ TEST(Renderer, OneSampleEwaIsCloserToTheSupersampledReferenceThanBilinear) {
               ewa, tri, bil);
   EXPECT_GT(ewa, bil + 10);  // the stated margin (measured: +18 dB)
   EXPECT_GT(ewa, tri);
+}
+
+/// The issue's plane to the horizon (4 checks per unit, eye (0,1,0) towards (0,0.8,4), 40°),
+/// unlit: a pixel's radiance is its texture value.
+std::string horizon_scene(int width, int height) {
+  return R"({
+  "camera": {"eye": [0, 1, 0], "target": [0, 0.8, 4], "up": [0, 1, 0], "fov_y": 40,
+             "width": )" +
+         std::to_string(width) + R"(, "height": )" + std::to_string(height) + R"(},
+  "render": {"background": [0, 0, 0], "ambient": [1, 1, 1]},
+  "textures": {"checker": {"type": "checker", "squares": 8, "colors": [[1, 1, 1], [0, 0, 0]]}},
+  "materials": {"floor": {"texture": "checker", "color": [1, 1, 1], "uv_scale": [0.5, 0.5]}},
+  "objects": [{"type": "plane", "material": "floor", "transform": {"rotate": [1, 0, 0, -90]}}]
+})";
+}
+
+/// The box-pixel integral of horizon_scene, independent of the renderer's camera, intersection,
+/// texture and footprint code. The camera is a look-at pinhole written out here; a ray through
+/// screen point (i, j) meets the plane y = 0 at (x, 0, z) with (u, v) = (x, −z)/2 (the plane's
+/// own (x, y) after the −90° turn about x, times uv_scale). With no roll, z depends on j alone
+/// and x is linear in i, so along a screen row the texture value is the bilinear interpolant of
+/// one row of texels — piecewise linear in u — and its integral across the pixel is exact (a
+/// prefix sum of trapezoids over the 1024 texel columns of the checker raster, whose texels
+/// are its pattern at their centres, v up, repeat). Only j is sampled: s stratum centres a
+/// pixel. Pixels that reach the horizon are NaN (not scored).
+struct HorizonTruth {
+  static constexpr int n = 1024, squares = 8;
+  int width, height;
+  Vec3<double> eye{0, 1, 0}, f, r, up;
+  double t = std::tan(20 * std::numbers::pi / 180), aspect;
+  HorizonTruth(int w, int h) : width(w), height(h), aspect(double(w) / h) {
+    const Vec3<double> target(0, 0.8, 4), world_up(0, 1, 0);
+    f = (target - eye).normalized(), r = f.cross(world_up).normalized(), up = r.cross(f);
+  }
+  Vec3<double> direction(double i, double j) const {
+    return f + (2 * i / width - 1) * t * aspect * r + (1 - 2 * j / height) * t * up;
+  }
+  /// The (u, v) seen at screen point (i, j); nullopt at or above the horizon.
+  std::optional<Vec2<double>> uv(double i, double j) const {
+    const Vec3<double> d = direction(i, j);
+    if (!(d(1) < 0)) return std::nullopt;
+    const Vec3<double> hit = eye - eye(1) / d(1) * d;
+    return Vec2<double>(hit(0) / 2, -hit(2) / 2);
+  }
+  static double texel(int x, int y) {
+    x = ((x % n) + n) % n, y = ((y % n) + n) % n;
+    const double tu = (x + 0.5) / n, tv = (n - y - 0.5) / n;
+    return ((int(std::floor(tu * squares)) + int(std::floor(tv * squares))) & 1) == 0 ? 1 : 0;
+  }
+  Image integral(int s) const {
+    Image out = make_image(width, height, 1);
+    std::vector<double> row(n + 1), prefix(n + 1);
+    std::vector<double> sum(static_cast<std::size_t>(width));
+    for (int py = 0; py < height; ++py) {
+      std::fill(sum.begin(), sum.end(), 0.0);
+      const bool below = direction(0, py)(1) < 0;  // the pixel row's top edge
+      for (int k = 0; k < s && below; ++k) {
+        const double j = py + (k + 0.5) / s;
+        const Vec2<double> a = *uv(0, j), b = *uv(width, j);  // v is the same along the row
+        // The texel row pair around v, blended: the interpolant along u at this v.
+        const double y = (1 - a(1)) * n - 0.5, y0 = std::floor(y), fy = y - y0;
+        for (int x = 0; x <= n; ++x)
+          row[std::size_t(x)] =
+              (1 - fy) * texel(x, int(y0)) + fy * texel(x, int(y0) + 1);  // row[n] = row[0]
+        prefix[0] = 0;
+        for (int x = 0; x < n; ++x)
+          prefix[std::size_t(x) + 1] =
+              prefix[std::size_t(x)] + (row[std::size_t(x)] + row[std::size_t(x) + 1]) / 2;
+        // ∫ of the interpolant over texel coordinate [0, τ] (τ = u·n − ½; period n).
+        const auto integral_to = [&](double tau) {
+          const double periods = std::floor(tau / n), in = tau - periods * n;
+          const int x = std::min(int(in), n - 1);
+          const double fx = in - x, r0 = row[std::size_t(x)], r1 = row[std::size_t(x) + 1];
+          return periods * prefix[n] + prefix[std::size_t(x)] + r0 * fx + (r1 - r0) * fx * fx / 2;
+        };
+        for (int px = 0; px < width; ++px) {
+          const double ta = (a(0) + (b(0) - a(0)) * px / width) * n - 0.5;
+          const double tb = (a(0) + (b(0) - a(0)) * (px + 1) / width) * n - 0.5;
+          sum[std::size_t(px)] += (integral_to(tb) - integral_to(ta)) / (tb - ta);
+        }
+      }
+      for (int px = 0; px < width; ++px)
+        out.at(px, py, 0) =
+            below ? float(sum[std::size_t(px)] / s) : std::numeric_limits<float>::quiet_NaN();
+    }
+    return out;
+  }
+};
+
+/// PSNR of a render's green channel against the truth, over the pixels the truth scores.
+double psnr_against(const Image& render, const Image& truth) {
+  double se = 0;
+  int count = 0;
+  for (int y = 0; y < truth.height; ++y)
+    for (int x = 0; x < truth.width; ++x)
+      if (std::isfinite(truth.at(x, y, 0))) {
+        const double d = double(render.at(x, y, render.channels > 1 ? 1 : 0)) - truth.at(x, y, 0);
+        se += d * d, ++count;
+      }
+  return 10 * std::log10(count / se);
+}
+
+TEST(Renderer, SupersamplingConvergesToTheTruePixelIntegralForEveryFilter) {
+  // Issue #23: each of the ⌈√spp⌉² samples carries its own sub-pixel's footprint, so a
+  // footprint filter's sample belongs at the sub-pixel's centre; jittered, EWA scored worse at
+  // 4 spp than at 1. For every filter, PSNR against the independent box-pixel integral must rise
+  // with spp, and EWA at 4 spp must reach bilinear's 64-spp figure (the issue's goal).
+  const int w = 128, h = 72;
+  const HorizonTruth exact(w, h);
+  const Image truth = exact.integral(1024), coarse = exact.integral(512);
+  const double truth_precision = psnr_against(coarse, truth);  // the truth at S vs 2S
+  {
+    // The truth's geometry is the renderer's: (u, v) at pixel centres, up to the period.
+    const Frame f = render_json(horizon_scene(w, h), {Aov::uv}).frame;
+    int compared = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (const auto at = exact.uv(x + 0.5, y + 0.5); at && y > h / 2 + 2) {
+          const Vec2<double> d = Vec2<double>(f.aovs.at(x, y, 0), f.aovs.at(x, y, 1)) - *at;
+          ASSERT_LT((d - d.array().round().matrix()).norm(), 1e-4) << x << "," << y;
+          ++compared;
+        }
+    EXPECT_GT(compared, 3000);
+  }
+  const auto render = [&](Filter filter, int spp) {
+    return render_json(horizon_scene(w, h), {},
+                       [&](Scene& s) {
+                         s.render.filter.filter = filter;
+                         s.render.spp = spp;
+                       })
+        .frame.color;
+  };
+  for (const Filter filter : {Filter::nearest, Filter::bilinear, Filter::trilinear,
+                              Filter::anisotropic, Filter::sat, Filter::ewa}) {
+    const std::string name(name_of(kFilterNames, filter));
+    double previous = -1;
+    for (const int spp : {1, 4, 16}) {
+      const double p = psnr_against(render(filter, spp), truth);
+      std::printf("%-9s %2d spp: %5.2f dB (truth at 512 vs 1024 rows: %.1f dB)\n", name.c_str(),
+                  spp, p, truth_precision);
+      EXPECT_GT(p, previous + 0.5) << name << " at " << spp << " spp";
+      EXPECT_LT(p, truth_precision - 3) << "the truth is not precise enough to score " << name;
+      previous = p;
+    }
+  }
+  const double ewa4 = psnr_against(render(Filter::ewa, 4), truth);
+  const double bilinear64 = psnr_against(render(Filter::bilinear, 64), truth);
+  std::printf("ewa 4 spp %.2f dB, bilinear 64 spp %.2f dB\n", ewa4, bilinear64);
+  EXPECT_GE(ewa4, bilinear64);
 }
 
 TEST(Renderer, ImagesDoNotDependOnTheThreadCount) {

@@ -81,7 +81,7 @@ TEST(Texture, EveryFilterReproducesAConstant) {
         const TextureSample s = t.sample(uv, j, o);
         ASSERT_EQ(s.status, Status::ok);
         for (int c = 0; c < 3; ++c)
-          ASSERT_NEAR(s.value(c), 0.25 + 0.25 * c, 2e-6) << int(f);
+          ASSERT_NEAR(s.value(c), 0.25 + 0.25 * c, 4e-6) << int(f);  // float sums, ≤ 10⁴ terms
         ASSERT_EQ(s.value(3), 0);
       }
     }
@@ -163,10 +163,13 @@ TEST(Texture, TrilinearLodFollowsTheChosenNorm) {
               1e-5);
 }
 
-TEST(Texture, EwaLevelHasTheMinorSigmaInEwaMinorTexels) {
-  // J = s·R (a rotation) in texels, anisotropy 4 along one axis: the minor σ of the pixel's
-  // Gaussian is ewa_sigma·s/4 texels at level 0, and the level where it spans m texels is
-  // log2(ewa_sigma·s/(4m)). 64 texels per pixel keeps the LOD well inside the pyramid.
+TEST(Texture, EwaLevelIsTheCoarsestWhoseGaussianKeepsEwaMinorTexels) {
+  // J = s·R (a rotation) in texels, anisotropy 4 along one axis: the minor variance of the
+  // pixel's Gaussian over the bilinear texture is (ewa_sigma·s/4)² + 1/6 level-0 texels². The
+  // tent pyramid's level l already averages level 0 over (4^l − 1)/4 texels² (each [1 3 3 1]/8
+  // step adds ¾ of its input texel²), so the Gaussian left to sum there has minor variance
+  // (that − (4^l − 1)/4)/4^l of its own texels². EWA reads, and reports, the coarsest level
+  // where that is at least ewa_minor_texels².
   const Texture t(filled(1024, 1024, 1, [](int, int, int) { return 1.0; }));
   const double s = 64, a = 0.3;
   Mat2<float> jt;
@@ -175,14 +178,19 @@ TEST(Texture, EwaLevelHasTheMinorSigmaInEwaMinorTexels) {
   Mat2<float> j = jt;
   j.col(0) /= 1024.0f;
   j.col(1) /= -1024.0f;
+  const double sigma = FilterOptions{}.ewa_sigma;
+  const double minor = std::pow(sigma * s / 4, 2) + 1.0 / 6;
+  const auto left_at = [&](double l) {
+    return (minor - (std::pow(4, l) - 1) / 4) / std::pow(4, l);
+  };
   for (const float m : {0.25f, 0.5f, 1.0f, 2.0f}) {
     FilterOptions o;
     o.ewa_minor_texels = m;
-    const double want = std::log2(o.ewa_sigma * s / 4 / m);
-    EXPECT_NEAR(
-        t.sample(Vec2<float>(0.4f, 0.6f), jacobian(j(0, 0), j(0, 1), j(1, 0), j(1, 1)), o).lod,
-        want, 1e-4)
-        << m;
+    const float lod =
+        t.sample(Vec2<float>(0.4f, 0.6f), jacobian(j(0, 0), j(0, 1), j(1, 0), j(1, 1)), o).lod;
+    EXPECT_EQ(lod, std::floor(lod)) << m;
+    EXPECT_GE(left_at(lod), double(m) * m) << m;
+    EXPECT_LT(left_at(lod + 1), double(m) * m) << m;
   }
   // Out of range or NaN: clamped, or the default.
   FilterOptions o;
@@ -190,16 +198,61 @@ TEST(Texture, EwaLevelHasTheMinorSigmaInEwaMinorTexels) {
   const auto lod = [&] {
     return t.sample(Vec2<float>(0.4f, 0.6f), jacobian(j(0, 0), j(0, 1), j(1, 0), j(1, 1)), o).lod;
   };
-  EXPECT_NEAR(lod(), std::max(0.0, std::log2(o.ewa_sigma * s / 4 / 4)), 1e-4);
+  EXPECT_GE(left_at(lod()), 16);
+  EXPECT_LT(left_at(lod() + 1), 16);
   o.ewa_minor_texels = std::numeric_limits<float>::quiet_NaN();
-  EXPECT_NEAR(lod(), std::log2(o.ewa_sigma * s / 4 / FilterOptions{}.ewa_minor_texels), 1e-4);
+  EXPECT_GE(left_at(lod()), 1);
+  EXPECT_LT(left_at(lod() + 1), 1);
 }
 
-TEST(Texture, EwaConvergesToTheExactGaussianAverage) {
-  // Random texels; the reference is the same Gaussian (σ = ewa_sigma·J in texels), truncated at
-  // the same cutoff (3σ, the default, and 2σ), summed over level 0 by brute force. EWA reads a
-  // coarser level (minor σ ≥ 1 texel, the default, or ≥ ½); its error shrinks as the footprint
-  // grows.
+TEST(Texture, EwaHasTheStatedWidthAtAnEdge) {
+  // The filter EWA stands for: the pixel's Gaussian (σ = ewa_sigma pixels) over the bilinearly
+  // reconstructed texture. A vertical edge between texel columns 511 and 512 of a 1024² texture;
+  // a pixel d pixels from it, minified k texels per pixel (tilted, anisotropic). The truth is
+  // the Gaussian's marginal across the edge, σ_x² = σ²(JᵀJ)₀₀ texels², integrated over the
+  // bilinear interpolant of the texels (a ramp between the two texel centres) by quadrature —
+  // no pyramid. A level's own blur or the reconstruction term counted on top of σ (the filter
+  // as it was: σ about 0.34 px) puts 0.07 into the pixel next to the edge at d = ½ where the
+  // truth is 0.04; the bound is 0.006 (the 3σ truncation and the weight table are < 0.002).
+  const int n = 1024;
+  const Texture t(filled(n, n, 1, [](int x, int, int) { return x >= n / 2 ? 1.0 : 0.0; }),
+                  Wrap::clamp);
+  const double sigma = FilterOptions{}.ewa_sigma;
+  const auto ramp = [&](double x) { return std::clamp(x - (n / 2 - 0.5), 0.0, 1.0); };
+  for (const float minor_texels : {1.0f, 0.5f})
+    for (const double k : {2.5, 5.0, 11.0, 23.0, 47.0})
+      for (const double aniso : {1.0, 3.0})
+        for (const double d : {-1.5, -0.5, 0.5, 1.0, 1.5}) {
+          SCOPED_TRACE(testing::Message() << "minor texels " << minor_texels << " k " << k
+                                          << " aniso " << aniso << " d " << d);
+          const double a = 0.4;  // the pixel's i step k texels at 0.4 rad, its j step k/aniso
+          Mat2<double> jt;
+          jt << k * std::cos(a), k * std::sin(a), -k / aniso * std::sin(a), k / aniso * std::cos(a);
+          const double sx = sigma * std::sqrt((jt.transpose() * jt)(0, 0));
+          // The pixel centre d pixels along x (texels: d σ_x/σ) from the edge.
+          const double cx = n / 2 + d * sx / sigma;
+          double truth = 0, weight = 0;
+          for (int q = -6000; q <= 6000; ++q) {
+            const double z = q / 1000.0, wq = std::exp(-0.5 * z * z);
+            truth += wq * ramp(cx + z * sx), weight += wq;
+          }
+          truth /= weight;
+          FilterOptions o;
+          o.ewa_minor_texels = minor_texels;
+          const TextureSample s = t.sample(Vec2<float>(float(cx / n), 0.5f),
+                                           jacobian(float(jt(0, 0) / n), float(-jt(0, 1) / n),
+                                                    float(jt(1, 0) / n), float(-jt(1, 1) / n)),
+                                           o);
+          ASSERT_EQ(s.status, Status::ok);
+          EXPECT_NEAR(s.value(0), truth, 0.006);
+        }
+}
+
+TEST(Texture, EwaOnAnyLevelIsTheExactGaussianAverage) {
+  // Random texels; the reference is the filter EWA stands for (σ = ewa_sigma·J in texels, plus
+  // the bilinear tent's 1/6 texel²), truncated at the same cutoff (3σ, the default, and 2σ),
+  // summed over level 0 by brute force. EWA reads a coarser level (minor σ ≥ 1 texel, the
+  // default, or ≥ ½, after the level's own blur), which must give the same sum.
   auto g = test::rng(505);
   const int n = 256;
   const Texture t(filled(n, n, 1, [&](int, int, int) { return test::uniform(g, 0, 1); }));
@@ -209,7 +262,6 @@ TEST(Texture, EwaConvergesToTheExactGaussianAverage) {
       FilterOptions o;
       o.ewa_cutoff = cutoff;
       o.ewa_minor_texels = minor_texels;
-      double previous = 1;
       for (double scale : {4.0, 16.0, 64.0}) {
         double worst = 0;
         for (int k = 0; k < 20; ++k) {
@@ -224,7 +276,8 @@ TEST(Texture, EwaConvergesToTheExactGaussianAverage) {
           const TextureSample s =
               t.sample(Vec2<float>(u, v), jacobian(j(0, 0), j(0, 1), j(1, 0), j(1, 1)), o);
           const double sigma = FilterOptions{}.ewa_sigma;
-          const Mat2<double> cov = sigma * sigma * (jt.transpose() * jt).cast<double>();
+          const Mat2<double> cov = sigma * sigma * (jt.transpose() * jt).cast<double>() +
+                                   (1.0 / 6) * Mat2<double>::Identity();
           const Mat2<double> inv = cov.inverse();
           const double cx = u * n, cy = (1 - v) * n, r = 3 * std::sqrt(cov.diagonal().maxCoeff());
           double acc = 0, total = 0;
@@ -237,13 +290,12 @@ TEST(Texture, EwaConvergesToTheExactGaussianAverage) {
             }
           worst = std::max(worst, std::abs(s.value(0) - acc / total));
         }
-        // The worst of 20 on white noise, where the coarser level's prefilter shows most; 2σ and
-        // half-texel σ are the rougher settings. Bounds from 41 seeds (DGTEX_TEST_SEED 0–40; the
-        // worst over the four settings 0.112, 0.044, 0.011 at scales 4, 16, 64), with ~35 %
-        // margin: a bound fitted to one seed's draws failed for 4 seeds in 6.
-        EXPECT_LT(worst, scale == 4 ? 0.15 : scale == 16 ? 0.06 : 0.015) << "scale " << scale;
-        EXPECT_LT(worst, previous) << "scale " << scale;
-        previous = worst;
+        // The worst of 20 on white noise, where a coarser level's prefilter shows most. Bounds
+        // from 41 seeds (DGTEX_TEST_SEED 0–40: the worst at 3σ 0.0016, at 2σ 0.0074, where the
+        // cut of the narrower Gaussian left at a coarse level differs from the cut of the whole)
+        // with ~50 % margin. Counting a level's blur on top of σ, as EWA once did, gave 0.11,
+        // 0.044 and 0.011 at scales 4, 16 and 64.
+        EXPECT_LT(worst, cutoff == 3 ? 0.0025 : 0.011) << "scale " << scale;
       }
     }
 }

@@ -85,6 +85,9 @@ class Texture {
  private:
   std::vector<Image> levels_;
   std::vector<float> level_width_, level_height_;  ///< each level's size, for the batch's lanes
+  /// Each level's own blur: the variance (x, y), in level-0 texels², over which its texels
+  /// average level 0's (0 at level 0; (4^l − 1)/4 for exact 2:1 steps). EWA subtracts it.
+  std::vector<Vec2<double>> level_blur_;
   /// W×H×channels prefix sums of level 0 (the all-zero first row and column of the exclusive
   /// sums not stored: sat_at() gives them), built on the first SAT lookup (thread-safe): only the
   /// sat filter and box_average need it, and it is exactly 2× the float image. Shared between
