@@ -27,6 +27,7 @@ add_library(dgtex
   texture/texture.cpp
   texture/trilinear_batch.cpp
   wavefront/interface.cpp
+  wavefront/ray_cone.cpp
   wavefront/ray_differential_tracing.cpp
   wavefront/specular_footprint.cpp
   wavefront/wavefront_tracing.cpp

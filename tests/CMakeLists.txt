@@ -71,7 +71,8 @@ dgtex_test(projective_test
 dgtex_test(wavefront_test
   wavefront/tracing_test.cpp
   wavefront/specular_footprint_test.cpp
-  wavefront/events_test.cpp)
+  wavefront/events_test.cpp
+  wavefront/ray_cone_test.cpp)
 dgtex_test(texture_test
   texture/texture_test.cpp
   texture/texture_batch_test.cpp

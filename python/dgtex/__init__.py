@@ -62,6 +62,7 @@ def status_message(code):
 NORMS = ("L1", "Linf", "heckbert", "sigma1", "area")  # the filters' LOD norms (the CLI's --norm)
 MEASURES = NORMS + ("sigma2", "seed_printed_l2_incorrect")  # everything dgtex.norm() takes
 FILTERS = ("nearest", "bilinear", "trilinear", "aniso", "sat", "ewa")
+FOOTPRINTS = ("differentials", "cone", "aniso-cone", "camera")  # dgtex.render(footprint=)
 AOVS = ("uv", "jacobian", "sigma", "lod", "normal", "depth", "curvature")
 
 
@@ -79,14 +80,15 @@ def default_scene():
 
 
 def render(scene=None, *, width=None, height=None, spp=None, filter=None, norm=None,
-           fast_ewa=False, max_anisotropy=None, lod_bias=None, ewa_cutoff=None,
+           footprint=None, fast_ewa=False, max_anisotropy=None, lod_bias=None, ewa_cutoff=None,
            ewa_minor_texels=None, aovs=(), threads=0, base_dir=None):
     """Renders a scene as ``dgtex render`` does, returning ``(image, aovs)``.
 
     scene: None (the built-in scene), a path to a scene file (str or os.PathLike), or a dict
     in the scene format (docs/scene-format.md; its relative paths resolve against base_dir,
     default the working directory). The keyword arguments are the CLI's flags: they override
-    the scene's size, samples per pixel and, for every material, the texture filter.
+    the scene's size, samples per pixel, footprint model (FOOTPRINTS) and, for every material,
+    the texture filter.
 
     image: (height, width, 3) float32, linear RGB. aovs: dict of name → (height, width, k)
     float32 for each requested AOV (uv, jacobian, sigma, lod, normal, depth, curvature), with
@@ -104,12 +106,14 @@ def render(scene=None, *, width=None, height=None, spp=None, filter=None, norm=N
     else:
         raise ValueError("scene: expected None, a path or a dict, got %s" % type(scene).__name__)
     return _core._render(text, path, _os.fspath(base_dir) if base_dir else _os.getcwd(),
-                         width, height, spp, filter, norm, bool(fast_ewa), max_anisotropy,
+                         width, height, spp, filter, norm, footprint, bool(fast_ewa),
+                         max_anisotropy,
                          lod_bias, ewa_cutoff, ewa_minor_texels, list(aovs), int(threads))
 
 
 __all__ = [
     "AOVS", "MEASURES", "BezierPatch", "BilinearPatch", "Camera", "Cone", "Cylinder", "FILTERS",
+    "FOOTPRINTS",
     "Footprints", "Jacobians", "Mesh", "NORMS", "Neighborhoods", "Plane", "RayDifferentials",
     "ScreenPoints", "Sphere", "Status", "Texture", "Torus", "advance", "curvature",
     "default_scene", "footprints", "jacobian_at_hit", "load_image", "load_mesh",

@@ -13,12 +13,14 @@ Path = Union[str, os.PathLike[str]]
 Vec3Like = Union[Sequence[float], npt.NDArray[np.floating[Any]]]
 NormName = Literal["L1", "Linf", "heckbert", "sigma1", "area"]
 FilterName = Literal["nearest", "bilinear", "trilinear", "aniso", "sat", "ewa"]
+FootprintName = Literal["differentials", "cone", "aniso-cone", "camera"]
 WrapName = Literal["repeat", "clamp", "mirror", "black"]
 AovName = Literal["uv", "jacobian", "sigma", "lod", "normal", "depth", "curvature"]
 
 NORMS: tuple[str, ...]
 MEASURES: tuple[str, ...]
 FILTERS: tuple[str, ...]
+FOOTPRINTS: tuple[str, ...]
 AOVS: tuple[str, ...]
 
 class Status(enum.IntEnum):
@@ -228,7 +230,8 @@ def curvature(mesh: Mesh) -> dict[str, np.ndarray]: ...
 def default_scene() -> dict[str, Any]: ...
 def render(scene: Union[None, Path, Mapping[str, Any]] = None, *, width: int | None = None,
            height: int | None = None, spp: int | None = None, filter: FilterName | None = None,
-           norm: NormName | None = None, fast_ewa: bool = False,
+           norm: NormName | None = None, footprint: FootprintName | None = None,
+           fast_ewa: bool = False,
            max_anisotropy: float | None = None, lod_bias: float | None = None,
            ewa_cutoff: float | None = None, ewa_minor_texels: float | None = None,
            aovs: Union[str, Sequence[AovName]] = (), threads: int = 0,

@@ -24,9 +24,10 @@ std::optional<T> optional_of(const py::object& o) {
 py::tuple render_scene(const std::optional<std::string>& text,
                        const std::optional<std::string>& path, const std::string& base_dir,
                        const py::object& width, const py::object& height, const py::object& spp,
-                       const py::object& filter, const py::object& norm, bool fast_ewa,
-                       const py::object& max_anisotropy, const py::object& lod_bias,
-                       const py::object& ewa_cutoff, const py::object& ewa_minor_texels,
+                       const py::object& filter, const py::object& norm,
+                       const py::object& footprint, bool fast_ewa, const py::object& max_anisotropy,
+                       const py::object& lod_bias, const py::object& ewa_cutoff,
+                       const py::object& ewa_minor_texels,
                        const std::vector<std::string>& aov_names, int threads) {
   using namespace dgtex::render;
   render::SceneOverrides o;
@@ -38,6 +39,8 @@ py::tuple render_scene(const std::optional<std::string>& text,
   if (!filter.is_none())
     o.filter = parse_choice(kFilterNames, filter.cast<std::string>(), "filter");
   if (!norm.is_none()) o.norm = parse_choice(kNormNames, norm.cast<std::string>(), "norm");
+  if (!footprint.is_none())
+    o.footprint = parse_choice(kFootprintModelNames, footprint.cast<std::string>(), "footprint");
   o.fast_ewa = fast_ewa;
   o.max_anisotropy = optional_of<float>(max_anisotropy);
   o.lod_bias = optional_of<float>(lod_bias);
@@ -94,8 +97,8 @@ py::tuple render_scene(const std::optional<std::string>& text,
 void bind_render(py::module_& m) {
   m.def("_render", &render_scene, py::arg("text"), py::arg("path"), py::arg("base_dir"),
         py::arg("width"), py::arg("height"), py::arg("spp"), py::arg("filter"), py::arg("norm"),
-        py::arg("fast_ewa"), py::arg("max_anisotropy"), py::arg("lod_bias"), py::arg("ewa_cutoff"),
-        py::arg("ewa_minor_texels"), py::arg("aovs"), py::arg("threads"),
+        py::arg("footprint"), py::arg("fast_ewa"), py::arg("max_anisotropy"), py::arg("lod_bias"),
+        py::arg("ewa_cutoff"), py::arg("ewa_minor_texels"), py::arg("aovs"), py::arg("threads"),
         "dgtex.render()'s native half");
   m.def(
       "_default_scene_json", [] { return std::string(render::default_scene_json()); },

@@ -49,8 +49,45 @@ double epsilon(const Vec3<double>& p) {
 
 }  // namespace
 
-Color Integrator::radiance(const RayDifferentials<double>& ray, int depth, double weight,
-                           PathAov* aov) const {
+Integrator::Integrator(const World& world, const Camera<double>& camera)
+    : world_(world), scene_(world.scene()), camera_(camera), camera_cone_(camera_ray_cone(camera)) {
+  const RayDifferentials<double> centre =
+      camera_ray_differentials(camera, Vec2<double>(camera.width / 2.0, camera.height / 2.0));
+  eye_ = centre.origin, forward_ = centre.direction;
+}
+
+PathRay Integrator::camera_ray(const Vec2<double>& ij, int n) const {
+  PathRay p{camera_ray_differentials(camera_, ij), camera_cone_, 1.0 / n};
+  p.ray.dorigin_dij /= n;  // the sample's own sub-pixel footprint
+  p.ray.ddirection_dij /= n;
+  p.cone.width /= n, p.cone.spread /= n;
+  return p;
+}
+
+RayDifferentials<double> Integrator::footprint_ray(const PathRay& at, const Vec3<double>& x) const {
+  switch (scene_.render.footprint) {
+    case FootprintModel::differentials:
+      return at.ray;
+    case FootprintModel::cone:
+    case FootprintModel::aniso_cone:
+      return cone_differentials(at.cone, x, at.ray.direction);
+    case FootprintModel::camera: {
+      // pbrt-v4's Approximate_dp_dxy: the camera's pixel cone at the hit's distance from the
+      // eye, along the line of sight from the eye (orthographic: along the view), whatever
+      // path the light took.
+      const bool pinhole = scene_.camera.projection == CameraDesc::Projection::perspective;
+      const Vec3<double> d = pinhole ? Vec3<double>((x - eye_).normalized()) : forward_;
+      const double t = pinhole ? (x - eye_).norm() : 0.0;
+      RayCone<double> c = transfer(camera_cone_, t);
+      c.width *= at.subpixel, c.spread *= at.subpixel;
+      return cone_differentials(c, x, d);
+    }
+  }
+  return at.ray;
+}
+
+Color Integrator::radiance(const PathRay& path, int depth, double weight, PathAov* aov) const {
+  const RayDifferentials<double>& ray = path.ray;
   SurfaceHit hit;
   const double t_min = depth == 0 ? 0 : epsilon(ray.origin);
   if (!world_.intersect(ray.origin, ray.direction, t_min, inf, hit))
@@ -63,8 +100,9 @@ Color Integrator::radiance(const RayDifferentials<double>& ray, int depth, doubl
     aov->mean = hit.surface.mean_curvature;
   }
   const MaterialDesc& m = world_.materials()[std::size_t(hit.material)];
-  const RayDifferentials<double> at = advance(ray, hit.t);
-  if (m.kind == MaterialDesc::Kind::diffuse) return shade_diffuse(hit, at, m, aov);
+  const PathRay at_path{advance(ray, hit.t), transfer(path.cone, hit.t), path.subpixel};
+  const RayDifferentials<double>& at = at_path.ray;
+  if (m.kind == MaterialDesc::Kind::diffuse) return shade_diffuse(hit, at_path, m, aov);
   if (depth >= scene_.render.max_depth) return Color::Zero();
   const Vec3<double>& d = ray.direction;
   // The interface faces the ray (§12); where the surface has no W (a pole) the ray goes on
@@ -75,7 +113,8 @@ Color Integrator::radiance(const RayDifferentials<double>& ray, int depth, doubl
                                                          : hit.shading_normal;
   const Vec3<double>& x = hit.surface.position;
   const auto reflected = [&]() {
-    return onward(s, x, reflect_direction(d, n), [&] { return reflect(at, s); });
+    return PathRay{onward(s, x, reflect_direction(d, n), [&] { return reflect(at, s); }),
+                   reflect(at_path.cone, s, d), path.subpixel};
   };
   if (m.kind == MaterialDesc::Kind::mirror) {
     const double w = weight * m.color.maxCoeff();
@@ -90,19 +129,20 @@ Color Integrator::radiance(const RayDifferentials<double>& ray, int depth, doubl
   if (!rf.valid || weight * f > 1e-3)
     c += f * radiance(reflected(), depth + 1, weight * f, rf.valid ? nullptr : aov);
   if (rf.valid) {
-    const RayDifferentials<double> r =
-        onward(s, x, rf.direction, [&] { return refract(at, s, eta_i, eta_t); });
+    const PathRay r{onward(s, x, rf.direction, [&] { return refract(at, s, eta_i, eta_t); }),
+                    refract(at_path.cone, s, d, eta_i, eta_t), path.subpixel};
     c += (1 - f) * radiance(r, depth + 1, weight * (1 - f), aov);
   }
   return m.color.cwiseProduct(c);
 }
 
-Color Integrator::shade_diffuse(const SurfaceHit& hit, const RayDifferentials<double>& at,
+Color Integrator::shade_diffuse(const SurfaceHit& hit, const PathRay& at_path,
                                 const MaterialDesc& m, PathAov* aov) const {
   const FilterOptions& options = m.filter ? *m.filter : scene_.render.filter;
   const Texture* tex = m.texture >= 0 ? &world_.texture(m.texture) : nullptr;
   const Mat3<double>& object_from_world = world_.object_from_world(hit.object);
   const Vec3<double>& x = hit.surface.position;
+  const RayDifferentials<double> at = footprint_ray(at_path, x);
   Color albedo = m.color;
   double lod = 0;
   TexCoords tc;
@@ -116,6 +156,9 @@ Color Integrator::shade_diffuse(const SurfaceHit& hit, const RayDifferentials<do
   } else {
     const Wrap wrap = tex ? tex->wrap() : Wrap::clamp;
     tc = texture_coords(hit, at, m, object_from_world, tex ? &wrap : nullptr);
+    if (scene_.render.footprint == FootprintModel::cone)  // a circle of the ellipse's major axis
+      tc.j = isotropic_cone_jacobian(
+          tc.j, at.direction, m.mapping == Mapping::uv ? hit.surface.normal : hit.geometric_normal);
     if (tex) {
       const TextureSample ts = lookup(*tex, tc.uv, tc.j, options);
       albedo = albedo.cwiseProduct(rgb(ts, tex->channels()));

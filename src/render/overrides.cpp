@@ -25,6 +25,7 @@ void apply_overrides(Scene& scene, const SceneOverrides& o) {
   if (o.width) scene.camera.width = *o.width;
   if (o.height) scene.camera.height = *o.height;
   if (o.spp) scene.render.spp = *o.spp;
+  if (o.footprint) scene.render.footprint = *o.footprint;
   apply(scene.render.filter, o);
   for (MaterialDesc& m : scene.materials)
     if (m.filter) apply(*m.filter, o);

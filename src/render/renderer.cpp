@@ -76,7 +76,7 @@ Frame render_frame(const World& world, const RenderSettings& settings) {
   const Scene& scene = world.scene();
   const int w = scene.camera.width, h = scene.camera.height;
   const Camera<double> camera = make_scene_camera(scene.camera);
-  const detail::Integrator tracer(world);
+  const detail::Integrator tracer(world, camera);
   const int n = int(std::ceil(std::sqrt(double(scene.render.spp)) - 1e-9));
   // With n > 1 each sample carries its own sub-pixel's footprint. A footprint-filtered lookup
   // already integrates over that sub-pixel, so its sample sits at the sub-pixel's centre (as
@@ -117,16 +117,13 @@ Frame render_frame(const World& world, const RenderSettings& settings) {
                 hash(std::uint32_t(y * w + x) * 0x9e3779b9U + std::uint32_t(s));
             ij = Vec2<double>(x + (s % n + unit(seed)) / n, y + (s / n + unit(hash(seed))) / n);
           }
-          RayDifferentials<double> ray = camera_ray_differentials(camera, ij);
-          ray.dorigin_dij /= n;  // the sample's own sub-pixel footprint
-          ray.ddirection_dij /= n;
-          sum += ray.valid() ? tracer.radiance(ray, 0, 1, n == 1 ? want : nullptr)
-                             : scene.render.background;
+          const detail::PathRay ray = tracer.camera_ray(ij, n);
+          sum += ray.ray.valid() ? tracer.radiance(ray, 0, 1, n == 1 ? want : nullptr)
+                                 : scene.render.background;
         }
         if (want && n > 1) {
-          const RayDifferentials<double> centre =
-              camera_ray_differentials(camera, pixel_center<double>(x, y));
-          if (centre.valid()) tracer.radiance(centre, 0, 1, want);
+          const detail::PathRay centre = tracer.camera_ray(pixel_center<double>(x, y), 1);
+          if (centre.ray.valid()) tracer.radiance(centre, 0, 1, want);
         }
         const Color c = sum / double(n * n);
         for (int k = 0; k < 3; ++k)

@@ -251,6 +251,7 @@ class SceneReader {
     Fields f(j, "render");
     r.spp = f.integer("spp", r.spp, 1, kMaxSpp);
     read_filter(f, r.filter);
+    r.footprint = f.choice("footprint", r.footprint, kFootprintModelNames);
     r.max_depth = f.integer("max_depth", r.max_depth, 0, 64);
     r.background = color(f, "background", r.background);
     r.ambient = color(f, "ambient", r.ambient);

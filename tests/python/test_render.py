@@ -49,6 +49,28 @@ def test_a_dict_scene_with_a_filter_override(tmp_path, cli):
     np.testing.assert_array_equal(dgtex.load_image(out, transfer="linear"), from_dict)
 
 
+def test_the_footprint_model_is_the_clis_and_the_scenes(tmp_path, cli):
+    scene = dgtex.default_scene()
+    scene["camera"]["width"], scene["camera"]["height"] = 48, 27
+    assert dgtex.FOOTPRINTS == ("differentials", "cone", "aniso-cone", "camera")
+    images = {}
+    for model in dgtex.FOOTPRINTS:
+        out = tmp_path / (model + ".exr")
+        path = tmp_path / "scene.json"
+        import json
+        path.write_text(json.dumps(scene))
+        code, _, err = run([cli, "render", str(path), "-q", "-o", str(out), "--footprint", model])
+        assert code == 0, err
+        images[model], _ = dgtex.render(scene, footprint=model)
+        np.testing.assert_array_equal(dgtex.load_image(out, transfer="linear"), images[model])
+        keyed = dict(scene, render=dict(scene.get("render", {}), footprint=model))
+        np.testing.assert_array_equal(dgtex.render(keyed)[0], images[model])
+    # The mirror and glass balls show the models apart.
+    assert np.abs(images["camera"] - images["differentials"]).max() > 0.05
+    with pytest.raises(ValueError, match="footprint: expected one of"):
+        dgtex.render(footprint="beam")
+
+
 def test_bad_scenes_and_settings_say_what(tmp_path):
     bad = tmp_path / "bad.json"
     bad.write_text('{"camera": {"width": -3}}')

@@ -345,6 +345,56 @@ TEST(Renderer, SupersamplingConvergesToTheTruePixelIntegralForEveryFilter) {
   EXPECT_GE(ewa4, bilinear64);
 }
 
+TEST(Renderer, FootprintModelsAgreeAtTheCentreAndDifferAfterACurvedMirror) {
+  // The sigma AOV (the footprint's σ₁ ≥ σ₂ in (u,v)) under each model. Seen directly at the
+  // image centre, where the camera's cone is that pixel's own, the anisotropic cone and the
+  // camera-only model are the differentials, and the isotropic cone is a circle of their major
+  // axis (w/|n·d|). In a convex mirror's reflection the camera-only model ignores how the
+  // mirror spreads the footprint: far too small.
+  const auto sigmas = [](const std::string& json, FootprintModel model) {
+    return render_json(json, {Aov::sigma}, [&](Scene& s) { s.render.footprint = model; })
+        .frame.aovs;
+  };
+  const std::string plane = horizon_scene(97, 61);  // odd: a pixel centre on the optical axis
+  const Image d = sigmas(plane, FootprintModel::differentials);
+  const int cx = 48, cy = 30;  // the pixel on the optical axis (which looks 2.9° down)
+  for (const FootprintModel m : {FootprintModel::aniso_cone, FootprintModel::camera}) {
+    const Image o = sigmas(plane, m);
+    for (int k = 0; k < 2; ++k)
+      EXPECT_NEAR(o.at(cx, cy, k), d.at(cx, cy, k), 1e-4 * d.at(cx, cy, k))
+          << name_of(kFootprintModelNames, m) << " sigma " << k;
+  }
+  const Image iso = sigmas(plane, FootprintModel::cone);
+  EXPECT_NEAR(iso.at(cx, cy, 0), d.at(cx, cy, 0), 1e-4 * d.at(cx, cy, 0));
+  EXPECT_EQ(iso.at(cx, cy, 0), iso.at(cx, cy, 1));
+
+  const std::string mirror = specular_scene("mirror");
+  const Image dm = sigmas(mirror, FootprintModel::differentials);
+  const Image cm = sigmas(mirror, FootprintModel::camera);
+  const Image am = sigmas(mirror, FootprintModel::aniso_cone);
+  // The ball covers the image centre (radius 1 at distance 4, 28° field of view).
+  std::vector<double> ratio;
+  for (int y = 45; y < 75; ++y)
+    for (int x = 65; x < 95; ++x)
+      if (dm.at(x, y, 0) > 0 && cm.at(x, y, 0) > 0)
+        ratio.push_back(dm.at(x, y, 0) / cm.at(x, y, 0));
+  ASSERT_GT(ratio.size(), 500u);
+  std::sort(ratio.begin(), ratio.end());
+  EXPECT_GT(ratio[ratio.size() / 2], 3) << "camera-only should miss the mirror's spread";
+  // At the ball's centre (normal incidence on an umbilic surface) the cone is exact.
+  EXPECT_NEAR(am.at(80, 60, 0), dm.at(80, 60, 0), 0.05 * dm.at(80, 60, 0));
+}
+
+TEST(Renderer, EveryFootprintModelRendersFiniteImagesThroughGlass) {
+  for (const auto& [name, model] : kFootprintModelNames) {
+    const Frame f = render_json(specular_scene("glass"), {}, [&](Scene& s) {
+                      s.render.footprint = model;
+                    }).frame;
+    for (const float v : f.color.texels)
+      ASSERT_TRUE(std::isfinite(v)) << name;
+  }
+}
+
 TEST(Renderer, ImagesDoNotDependOnTheThreadCount) {
   SceneParse p = parse_scene(specular_scene("glass"), "t.json");
   ASSERT_TRUE(p.ok());

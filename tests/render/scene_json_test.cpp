@@ -107,6 +107,8 @@ TEST(SceneJson, WrongValuesNameTheElementAndWhatWasExpected) {
       {"{" + m + "\"objects\": [], \"render\": {\"filter\": \"gaussian\"}}", "\"filter\"",
        "render.filter: expected one of nearest, bilinear, trilinear, aniso, sat, ewa; got "
        "\"gaussian\""},
+      {"{" + m + "\"objects\": [], \"render\": {\"footprint\": \"beam\"}}", "\"footprint\"",
+       "render.footprint: expected one of differentials, cone, aniso-cone, camera; got \"beam\""},
   };
   for (const Case& c : cases) {
     const SceneParse p = parse_scene(c.text, "t.json");

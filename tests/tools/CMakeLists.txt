@@ -84,6 +84,8 @@ dgtex_cli_exit_test(cli_render_missing_scene_is_bad_input 1
   "render /nonexistent.json")
 dgtex_cli_exit_test(cli_render_unknown_filter_is_usage_error 2
   "render --filter gaussian")
+dgtex_cli_exit_test(cli_render_unknown_footprint_is_usage_error 2
+  "render --footprint beam" "--footprint: beam not in")
 dgtex_cli_exit_test(cli_render_aov_needs_exr_is_usage_error 2
   "render --aov uv -o x.png")
 dgtex_cli_exit_test(cli_render_unwritable_is_bad_input 1

@@ -41,6 +41,9 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
       ->capture_default_str();
   cmd->add_option("--filter", o.filter, "Texture filter for every material")
       ->check(CLI::IsMember(all_names(kFilterNames)));
+  cmd->add_option("--footprint", o.footprint,
+                  "Footprint model for texture lookups (docs/footprint-accuracy.md)")
+      ->check(CLI::IsMember(all_names(render::kFootprintModelNames)));
   cmd->add_option("--norm", o.norm, "Norm that sizes the trilinear LOD (formulas.md §13)")
       ->check(CLI::IsMember(all_names(kNormNames)));
   cmd->add_option("--max-aniso", o.max_aniso, "Largest anisotropy honoured (aniso, ewa)")
@@ -97,6 +100,7 @@ int run_render(const RenderOptions& o) {
   over.width = o.width, over.height = o.height, over.spp = o.spp;
   if (o.filter) over.filter = parse_name(kFilterNames, *o.filter);  // checked by CLI11
   if (o.norm) over.norm = parse_name(kNormNames, *o.norm);
+  if (o.footprint) over.footprint = parse_name(render::kFootprintModelNames, *o.footprint);
   over.fast_ewa = o.fast_ewa;
   over.max_anisotropy = o.max_aniso, over.lod_bias = o.lod_bias;
   over.ewa_cutoff = o.ewa_cutoff, over.ewa_minor_texels = o.ewa_minor_texels;

@@ -12,7 +12,7 @@ namespace dgtex::cli {
 struct RenderOptions {
   std::string scene;  ///< empty: the built-in scene
   std::string output = "dgtex-render.png";
-  std::optional<std::string> filter, norm;
+  std::optional<std::string> filter, norm, footprint;
   std::optional<float> max_aniso, lod_bias, ewa_cutoff, ewa_minor_texels;
   bool fast_ewa = false;  ///< FilterOptions::fast_ewa()'s knobs (the flags above override them)
   std::optional<int> spp, width, height;

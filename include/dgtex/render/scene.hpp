@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "dgtex/math/conventions.hpp"
+#include "dgtex/render/footprint_model.hpp"
 #include "dgtex/texture/filter_options.hpp"
 #include "dgtex/texture/image.hpp"
 
@@ -118,6 +119,7 @@ struct LightDesc {
 struct RenderDesc {
   int spp = 1;  ///< samples per pixel, stratified on a ⌈√spp⌉² grid
   FilterOptions filter;
+  FootprintModel footprint = FootprintModel::differentials;
   int max_depth = 8;  ///< specular bounces
   Color background = Color(0.55, 0.7, 0.9);
   Color ambient = Color(0.15, 0.15, 0.18);
