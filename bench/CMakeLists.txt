@@ -15,3 +15,7 @@ add_executable(dgtex_render_bench render_bench.cpp simd_context.cpp)
 target_link_libraries(dgtex_render_bench PRIVATE dgtex::render benchmark::benchmark_main dgtex_build_options)
 add_executable(dgtex_render_figures render_figures.cpp)
 target_link_libraries(dgtex_render_figures PRIVATE dgtex::render dgtex_build_options)
+
+# The footprint study's table and error maps (docs/footprint-accuracy.md).
+add_executable(dgtex_footprint_study footprint_study.cpp)
+target_link_libraries(dgtex_footprint_study PRIVATE dgtex::render dgtex_build_options)

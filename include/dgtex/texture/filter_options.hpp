@@ -29,7 +29,8 @@ struct FilterOptions {
   /// anisotropic and ewa: the largest major/minor ratio honoured; beyond it the minor axis is
   /// widened (blur rather than alias, and the cost stays bounded). 16, as common GPUs.
   float max_anisotropy = 16;
-  /// Added to every LOD (log2 units): > 0 blurs, < 0 sharpens (and aliases).
+  /// Added to every LOD (log2 units): > 0 blurs, < 0 sharpens (and aliases). EWA, whose level
+  /// follows its Gaussian, scales that Gaussian's σ by 2^bias instead: the same in effect.
   float lod_bias = 0;
   /// ewa: standard deviation of the Gaussian pixel filter, in pixels. 1/√12 ≈ 0.2887 is the
   /// box pixel's own standard deviation; σ = 0.5 would make ±1σ span the pixel and over-blur
