@@ -33,6 +33,7 @@ nlohmann::json parse_with_positions(std::string_view text, JsonPositions& positi
     int index = 0;    // arrays: the next element
     std::string key;  // objects: the current member
     std::string path;
+    std::unordered_map<std::string, std::size_t> keys;  // objects: each key's offset
   };
   std::vector<Frame> stack;
   std::size_t consumed = 0;
@@ -51,7 +52,7 @@ nlohmann::json parse_with_positions(std::string_view text, JsonPositions& positi
           path = child_path();
           if (stack.back().array) positions.record(path, consumed - 1);  // at the bracket
         }
-        stack.push_back(Frame{event == Event::array_start, 0, {}, path});
+        stack.push_back(Frame{event == Event::array_start, 0, {}, path, {}});
         break;
       }
       case Event::object_end:
@@ -65,7 +66,10 @@ nlohmann::json parse_with_positions(std::string_view text, JsonPositions& positi
         // The key's closing quote was just read: step back over the key to its opening quote
         // (exact unless the key has escapes).
         const std::size_t length = f.key.size() + 2;
-        positions.record(child_path(), consumed >= length ? consumed - length : 0);
+        const std::size_t at = consumed >= length ? consumed - length : 0;
+        if (const auto [it, fresh] = f.keys.emplace(f.key, at); !fresh)
+          throw DuplicateKey{child_path(), at, it->second};
+        positions.record(child_path(), at);
         break;
       }
       case Event::value:

@@ -12,6 +12,7 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <vector>
 
 namespace dgtex::render::detail {
 
@@ -63,7 +64,15 @@ class CountingIterator {
   std::size_t* consumed_ = nullptr;
 };
 
-/// Parses `text` (throws nlohmann::json::parse_error) and fills `positions`.
+/// A key that appears twice in one object: nlohmann-json would keep the last silently, so that
+/// a scene with a pasted-in second "camera" renders with half of what it says.
+struct DuplicateKey {
+  std::string path;    ///< the key, as in error messages
+  std::size_t offset;  ///< where its second occurrence starts
+  std::size_t first;   ///< where its first did
+};
+
+/// Parses `text` (throws nlohmann::json::parse_error, or DuplicateKey) and fills `positions`.
 nlohmann::json parse_with_positions(std::string_view text, JsonPositions& positions);
 
 }  // namespace dgtex::render::detail

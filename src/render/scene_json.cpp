@@ -357,7 +357,7 @@ class SceneReader {
       // One [x, y, z, degrees] or a list of them, applied in order.
       const bool single = r->is_array() && !r->empty() && (*r)[0].is_number();
       const json list = single ? json::array({*r}) : *r;
-      if (!list.is_array())
+      if (!list.is_array() || list.empty())
         throw SceneError{join(path, "rotate"), "expected [x, y, z, degrees] or a list of them"};
       for (std::size_t k = 0; k < list.size(); ++k) {
         const std::string p = single ? join(path, "rotate") : index(join(path, "rotate"), k);
@@ -472,6 +472,12 @@ SceneParse parse_scene(std::string_view text, const std::string& source,
     out.error =
         position_prefix(source, detail::JsonPositions::at(text, e.byte > 0 ? e.byte - 1 : 0)) +
         (colon == std::string::npos ? what : what.substr(colon + 2));
+    return out;
+  } catch (const detail::DuplicateKey& d) {
+    const detail::TextPosition first = detail::JsonPositions::at(text, d.first);
+    out.error = position_prefix(source, detail::JsonPositions::at(text, d.offset)) + d.path +
+                ": duplicate key (first at line " + std::to_string(first.line) + ", column " +
+                std::to_string(first.column) + ")";
     return out;
   } catch (const std::exception& e) {  // e.g. invalid UTF-8 reported by the DOM builder
     out.error = source + ": " + e.what();

@@ -386,7 +386,9 @@ TEST(Renderer, FootprintModelsAgreeAtTheCentreAndDifferAfterACurvedMirror) {
 }
 
 TEST(Renderer, EveryFootprintModelRendersFiniteImagesThroughGlass) {
-  for (const auto& [name, model] : kFootprintModelNames) {
+  for (const auto& entry : kFootprintModelNames) {
+    const FootprintModel model = entry.value;  // (clang 14 cannot capture a structured binding)
+    const std::string_view name = entry.name;
     const Frame f = render_json(specular_scene("glass"), {}, [&](Scene& s) {
                       s.render.footprint = model;
                     }).frame;

@@ -107,6 +107,10 @@ TEST(SceneJson, WrongValuesNameTheElementAndWhatWasExpected) {
       {"{" + m + "\"objects\": [], \"render\": {\"filter\": \"gaussian\"}}", "\"filter\"",
        "render.filter: expected one of nearest, bilinear, trilinear, aniso, sat, ewa; got "
        "\"gaussian\""},
+      {"{" + m +
+           "\"objects\": [{\"type\": \"sphere\", \"material\": \"m\", "
+           "\"transform\": {\"rotate\": []}}]}",
+       "\"rotate\"", "objects[0].transform.rotate: expected [x, y, z, degrees] or a list of them"},
       {"{" + m + "\"objects\": [], \"render\": {\"footprint\": \"beam\"}}", "\"footprint\"",
        "render.footprint: expected one of differentials, cone, aniso-cone, camera; got \"beam\""},
   };
@@ -115,6 +119,29 @@ TEST(SceneJson, WrongValuesNameTheElementAndWhatWasExpected) {
     ASSERT_FALSE(p.ok()) << c.text;
     EXPECT_EQ(p.error, position_of(c.text, c.needle) + c.message) << c.text;
   }
+}
+
+TEST(SceneJson, ADuplicateKeyIsAnErrorAtItsSecondOccurrence) {
+  // nlohmann-json keeps the last of two equal keys without a word; a scene says it.
+  const std::string text =
+      "{\"camera\": {\"width\": 16,\n  \"width\": 32}, \"materials\": {\"m\": {}}, \"objects\": "
+      "[]}";
+  const SceneParse p = parse_scene(text, "t.json");
+  ASSERT_FALSE(p.ok());
+  EXPECT_EQ(p.error, "t.json:2:3: camera.width: duplicate key (first at line 1, column 13)");
+  // The same key in two different objects is fine.
+  EXPECT_TRUE(parse_scene(R"({"camera": {"width": 16}, "render": {"spp": 1},
+    "materials": {"a": {"color": [1, 1, 1]}, "b": {"color": [1, 1, 1]}}, "objects": []})",
+                          "t.json")
+                  .ok());
+  // Also deep inside arrays, and for the top-level keys.
+  const SceneParse deep = parse_scene(
+      R"({"materials": {"m": {}}, "objects": [{"type": "sphere", "material": "m", "type": "cone"}]})",
+      "t.json");
+  EXPECT_NE(deep.error.find("objects[0].type: duplicate key"), std::string::npos) << deep.error;
+  const SceneParse top =
+      parse_scene(R"({"materials": {"m": {}}, "objects": [], "objects": []})", "t.json");
+  EXPECT_NE(top.error.find("objects: duplicate key"), std::string::npos) << top.error;
 }
 
 TEST(SceneJson, CameraLookingAlongUpIsAnError) {
