@@ -172,7 +172,8 @@ Color Integrator::shade_diffuse(const SurfaceHit& hit, const PathRay& at_path,
     aov->lod = lod;
   }
   // Two-sided: shade the side the ray arrives from.
-  const bool back = at.direction.dot(hit.geometric_normal) > 0;
+  // (The ray's own direction: the camera-only model's footprint looks along the line of sight.)
+  const bool back = at_path.ray.direction.dot(hit.geometric_normal) > 0;
   const Vec3<double> ng = back ? Vec3<double>(-hit.geometric_normal) : hit.geometric_normal;
   Vec3<double> n = back ? Vec3<double>(-hit.shading_normal) : hit.shading_normal;
   if (m.mapping != Mapping::solid) n = perturbed_normal(world_, hit, tc, m, options, n);

@@ -385,6 +385,33 @@ TEST(Renderer, FootprintModelsAgreeAtTheCentreAndDifferAfterACurvedMirror) {
   EXPECT_NEAR(am.at(80, 60, 0), dm.at(80, 60, 0), 0.05 * dm.at(80, 60, 0));
 }
 
+TEST(Renderer, WithoutTexturesTheFootprintModelChangesNothing) {
+  // The model sizes texture lookups and nothing else: shading, shadows and the two-sided rule
+  // follow the ray itself. Lit, untextured, seen directly and in a mirror and through glass —
+  // and a card whose lit front the eye sees while the mirror behind it shows its unlit back
+  // (the camera-only model's line of sight meets the card from the other side).
+  const std::string json = R"({
+    "camera": {"eye": [0, 1, 4], "target": [0, 0.3, 0], "width": 80, "height": 60},
+    "materials": {"chrome": {"type": "mirror"}, "glass": {"type": "glass"},
+                  "floor": {"color": [0.7, 0.6, 0.5]}, "card": {"color": [0.9, 0.9, 0.9]}},
+    "lights": [{"type": "point", "position": [0.3, 1.2, 3], "intensity": 8}],
+    "objects": [{"type": "sphere", "material": "chrome", "radius": 0.6,
+                 "transform": {"translate": [-0.5, 0.6, 0]}},
+                {"type": "sphere", "material": "glass", "radius": 0.4,
+                 "transform": {"translate": [0.9, 0.4, 0.5]}},
+                {"type": "plane", "material": "card", "size": [0.5, 0.5],
+                 "transform": {"translate": [-0.5, 0.7, 1.2]}},
+                {"type": "plane", "material": "floor", "transform": {"rotate": [1, 0, 0, -90]}}]
+  })";
+  const Image reference = render_json(json).frame.color;
+  for (const auto& entry : kFootprintModelNames) {
+    const FootprintModel model = entry.value;
+    const Image other =
+        render_json(json, {}, [&](Scene& s) { s.render.footprint = model; }).frame.color;
+    EXPECT_EQ(other.texels, reference.texels) << entry.name;
+  }
+}
+
 TEST(Renderer, EveryFootprintModelRendersFiniteImagesThroughGlass) {
   for (const auto& entry : kFootprintModelNames) {
     const FootprintModel model = entry.value;  // (clang 14 cannot capture a structured binding)
