@@ -181,14 +181,13 @@ Truth reduce(const Image& fine, int w, int h) {
   return t;
 }
 
+/// The scene at kFine× the resolution, every lookup bilinear at level 0.
 Image truth_render(Scene scene, int fine_spp) {
-  const int w = scene.camera.width, h = scene.camera.height;
   scene.camera.width *= kFine, scene.camera.height *= kFine;
   scene.render.spp = fine_spp;
   scene.render.filter.filter = Filter::bilinear;  // no footprint anywhere; jittered strata
   for (MaterialDesc& m : scene.materials)
     m.filter.reset();
-  (void)w, (void)h;
   return render_scene_once(scene).color;
 }
 
