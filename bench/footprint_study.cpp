@@ -339,22 +339,21 @@ int main(int argc, char** argv) {
       std::printf("---:|");
     std::printf("\n");
   };
-  std::printf("PSNR (dB) against the box-pixel truth / the Gaussian-pixel truth:\n\n");
-  header("model, filter");
-  for (std::size_t r = 0; r < table[0].size(); ++r) {
-    std::printf("| %s, %s |", table[0][r].model.c_str(), table[0][r].filter.c_str());
-    for (const std::vector<Cell>& cells : table)
-      std::printf(" %.1f / %.1f |", cells[r].box, cells[r].gaussian);
-    std::printf("\n");
-  }
-  std::printf("\nTime per pixel (ns, the whole 1-spp frame on 2 threads):\n\n");
-  header("model, filter");
-  for (std::size_t r = 0; r < table[0].size(); ++r) {
-    std::printf("| %s, %s |", table[0][r].model.c_str(), table[0][r].filter.c_str());
-    for (const std::vector<Cell>& cells : table)
-      std::printf(" %.0f |", cells[r].ns);
-    std::printf("\n");
-  }
+  // One row per model and filter, each cell as `cell` writes it.
+  const auto model_table = [&](const char* title, auto&& cell) {
+    std::printf("%s\n\n", title);
+    header("model, filter");
+    for (std::size_t r = 0; r < table[0].size(); ++r) {
+      std::printf("| %s, %s |", table[0][r].model.c_str(), table[0][r].filter.c_str());
+      for (const std::vector<Cell>& cells : table)
+        cell(cells[r]);
+      std::printf("\n");
+    }
+  };
+  model_table("PSNR (dB) against the box-pixel truth / the Gaussian-pixel truth:",
+              [](const Cell& c) { std::printf(" %.1f / %.1f |", c.box, c.gaussian); });
+  model_table("\nTime per pixel (ns, the whole 1-spp frame on 2 threads):",
+              [](const Cell& c) { std::printf(" %.0f |", c.ns); });
   std::printf(
       "\nSupersampling (differentials): PSNR (dB) against the box truth at 1, 4, 16 spp:\n\n");
   header("filter, spp");

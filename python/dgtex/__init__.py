@@ -62,7 +62,7 @@ def status_message(code):
 NORMS = ("L1", "Linf", "heckbert", "sigma1", "area")  # the filters' LOD norms (the CLI's --norm)
 MEASURES = NORMS + ("sigma2", "seed_printed_l2_incorrect")  # everything dgtex.norm() takes
 FILTERS = ("nearest", "bilinear", "trilinear", "aniso", "sat", "ewa")
-FOOTPRINTS = ("differentials", "cone", "aniso-cone", "camera")  # dgtex.render(footprint=)
+FOOTPRINTS = _core._footprint_names  # dgtex.render(footprint=): the library's name table
 AOVS = ("uv", "jacobian", "sigma", "lod", "normal", "depth", "curvature")
 
 

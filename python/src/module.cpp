@@ -5,6 +5,7 @@
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "dgtex/math/status.hpp"
+#include "dgtex/render/footprint_model.hpp"
 #include "dgtex/version.hpp"
 
 PYBIND11_MODULE(_core, m) {
@@ -20,6 +21,10 @@ PYBIND11_MODULE(_core, m) {
   for (const auto& [name, value] : kStatusNames)
     phrases[py::int_(int(value))] = std::string(to_string(value));
   m.attr("_status_phrases") = phrases;
+  py::tuple footprints(render::kFootprintModelNames.size());  // dgtex.FOOTPRINTS
+  for (std::size_t k = 0; k < render::kFootprintModelNames.size(); ++k)
+    footprints[k] = std::string(render::kFootprintModelNames[k].name);
+  m.attr("_footprint_names") = footprints;
   m.def("_conversions", &python::conversions,
         "How many input arrays were converted (dtype, layout or alignment) since import");
   python::bind_geometry(m);

@@ -157,8 +157,7 @@ Color Integrator::shade_diffuse(const SurfaceHit& hit, const PathRay& at_path,
     const Wrap wrap = tex ? tex->wrap() : Wrap::clamp;
     tc = texture_coords(hit, at, m, object_from_world, tex ? &wrap : nullptr);
     if (scene_.render.footprint == FootprintModel::cone)  // a circle of the ellipse's major axis
-      tc.j = isotropic_cone_jacobian(
-          tc.j, at.direction, m.mapping == Mapping::uv ? hit.surface.normal : hit.geometric_normal);
+      tc.j = isotropic_cone_jacobian(tc.j, at.direction, tc.normal);
     if (tex) {
       const TextureSample ts = lookup(*tex, tc.uv, tc.j, options);
       albedo = albedo.cwiseProduct(rgb(ts, tex->channels()));

@@ -82,7 +82,7 @@ Frame render_frame(const World& world, const RenderSettings& settings) {
   // already integrates over that sub-pixel, so its sample sits at the sub-pixel's centre (as
   // rendering at n× the resolution and box-downsampling): jittering it as well would add point-
   // sampling noise to a pre-filtered value, and supersampling would then converge more slowly
-  // than one sample (#23). Point-sampled scenes (nearest, bilinear, untextured) are jittered
+  // than one sample. Point-sampled scenes (nearest, bilinear, untextured) are jittered
   // within each stratum, which trades the regular grid's aliasing for noise.
   const bool jitter = n > 1 && !filters_by_footprint(scene);
   Frame frame;

@@ -29,12 +29,13 @@ TexCoords texture_coords(const SurfaceHit& hit, const RayDifferentials<double>& 
                          const Wrap* wrap) {
   TexCoords tc;
   const Vec3<double>& x = hit.surface.position;
+  tc.normal = m.mapping == Mapping::uv ? hit.surface.normal : hit.geometric_normal;
   if (m.mapping == Mapping::uv) {
     tc.uv = hit.uv;
     tc.has_tangents = hit.surface.valid() && hit.surface_uv;
     if (tc.has_tangents) {
       tc.tangents = hit.surface.tangents;
-      tc.j = jacobian_at_hit(at, x, hit.surface.normal, hit.surface.tangents);  // §8
+      tc.j = jacobian_at_hit(at, x, tc.normal, hit.surface.tangents);  // §8
     } else {
       tc.j.status = hit.surface.valid() ? Status::no_derivatives : hit.surface.status;
     }
@@ -44,7 +45,7 @@ TexCoords texture_coords(const SurfaceHit& hit, const RayDifferentials<double>& 
     if (ms.valid()) {
       // World → object → (u,v): ∂(u,v)/∂x_world = L⁻¹ ∂(u,v)/∂x_object (row convention).
       const Mat32<double> duv_dx = object_from_world * ms.duv_dxyz;
-      tc.j = jacobian_at_hit_by_map(at, x, hit.geometric_normal, duv_dx);  // §8, §11
+      tc.j = jacobian_at_hit_by_map(at, x, tc.normal, duv_dx);  // §8, §11
       const MapTangents<double> mt = tangents_from_map(duv_dx, hit.shading_normal);
       tc.has_tangents = mt.valid();
       tc.tangents = mt.tangents;

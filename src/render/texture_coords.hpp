@@ -19,6 +19,7 @@ struct TexCoords {
   TextureJacobian<double> j;
   Mat23<double> tangents = Mat23<double>::Zero();
   bool has_tangents = false;
+  Vec3<double> normal = Vec3<double>::Zero();  ///< the plane J was slid onto
 };
 
 /// `at`: the ray's differentials advanced to the hit. `object_from_world`: the object's L⁻¹.

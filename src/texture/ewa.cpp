@@ -66,10 +66,8 @@ Eigen::Array4f Texture::ewa(float u, float v, const Mat2<float>& jt, const Filte
     return trilinear(u, v, lod);
   }
   const auto minor_at = [&](int l) {
-    const Image& im = levels_[std::size_t(l)];
-    const double sx = double(im.width) / levels_[0].width,
-                 sy = double(im.height) / levels_[0].height;
-    return (target_minor - level_blur_[std::size_t(l)].maxCoeff()) * std::min(sx * sx, sy * sy);
+    return (target_minor - level_blur_[std::size_t(l)].maxCoeff()) *
+           level_scale(l).array().square().minCoeff();
   };
   int l = int(lod_d);
   while (l > 0 && minor_at(l) < m2)
@@ -233,6 +231,11 @@ float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc
 
 }  // namespace
 
+Vec2<double> Texture::level_scale(int l) const {
+  const Image& im = levels_[std::size_t(l)];
+  return Vec2<double>(double(im.width) / levels_[0].width, double(im.height) / levels_[0].height);
+}
+
 Eigen::Array4f Texture::ewa_level(int l, float u, float v, const Mat2<double>& cov,
                                   float cutoff) const {
   const Image& im = levels_[std::size_t(l)];
@@ -240,8 +243,7 @@ Eigen::Array4f Texture::ewa_level(int l, float u, float v, const Mat2<double>& c
   // Σ plus the tent's variance (1/6 texel²) over level 0's texels. Level l's texels already
   // average level 0's over level_blur_[l], so its Gaussian is what is left of that, in its own
   // texels (§ "EWA" in docs/texture.md). At level 0 this is Heckbert's reconstruction term.
-  const Vec2<double> scale(double(im.width) / levels_[0].width,
-                           double(im.height) / levels_[0].height);
+  const Vec2<double> scale = level_scale(l);
   Mat2<double> left = cov;
   left.diagonal() += Vec2<double>::Constant(kReconstructionVariance) - level_blur_[std::size_t(l)];
   Mat2<double> cl = scale.asDiagonal() * left * scale.asDiagonal();

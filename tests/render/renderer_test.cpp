@@ -297,10 +297,10 @@ double psnr_against(const Image& render, const Image& truth) {
 }
 
 TEST(Renderer, SupersamplingConvergesToTheTruePixelIntegralForEveryFilter) {
-  // Issue #23: each of the ⌈√spp⌉² samples carries its own sub-pixel's footprint, so a
-  // footprint filter's sample belongs at the sub-pixel's centre; jittered, EWA scored worse at
-  // 4 spp than at 1. For every filter, PSNR against the independent box-pixel integral must rise
-  // with spp, and EWA at 4 spp must reach bilinear's 64-spp figure (the issue's goal).
+  // Each of the ⌈√spp⌉² samples carries its own sub-pixel's footprint, so a footprint filter's
+  // sample belongs at the sub-pixel's centre (a jittered one adds point-sampling noise to a
+  // pre-filtered value). For every filter, PSNR against the independent box-pixel integral must
+  // rise with spp, and EWA at 4 spp must reach bilinear's 64-spp figure.
   const int w = 128, h = 72;
   const HorizonTruth exact(w, h);
   const Image truth = exact.integral(1024), coarse = exact.integral(512);

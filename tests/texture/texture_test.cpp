@@ -211,9 +211,9 @@ TEST(Texture, EwaHasTheStatedWidthAtAnEdge) {
   // a pixel d pixels from it, minified k texels per pixel (tilted, anisotropic). The truth is
   // the Gaussian's marginal across the edge, σ_x² = σ²(JᵀJ)₀₀ texels², integrated over the
   // bilinear interpolant of the texels (a ramp between the two texel centres) by quadrature —
-  // no pyramid. A level's own blur or the reconstruction term counted on top of σ (the filter
-  // as it was: σ about 0.34 px) puts 0.07 into the pixel next to the edge at d = ½ where the
-  // truth is 0.04; the bound is 0.006 (the 3σ truncation and the weight table are < 0.002).
+  // no pyramid. A level's own blur or the reconstruction term counted on top of σ widens the
+  // filter well past the bound, which leaves room only for the 3σ truncation and the weight
+  // table.
   // A LOD bias of 1 must double the Gaussian.
   const int n = 1024;
   const Texture t(filled(n, n, 1, [](int x, int, int) { return x >= n / 2 ? 1.0 : 0.0; }),
@@ -250,7 +250,7 @@ TEST(Texture, EwaHasTheStatedWidthAtAnEdge) {
                                              o);
             ASSERT_EQ(s.status, Status::ok);
             // At ewa_minor_texels ½ (a speed knob) the Gaussian left at a coarse level is half a
-            // texel wide, where the texel lattice shows in its sum (seen: 0.016).
+            // texel wide, where the texel lattice shows in its sum.
             EXPECT_NEAR(s.value(0), truth, minor_texels == 1 ? 0.006 : 0.02);
           }
 }
@@ -297,11 +297,9 @@ TEST(Texture, EwaOnAnyLevelIsTheExactGaussianAverage) {
             }
           worst = std::max(worst, std::abs(s.value(0) - acc / total));
         }
-        // The worst of 20 on white noise, where a coarser level's prefilter shows most. Bounds
-        // from 41 seeds (DGTEX_TEST_SEED 0–40: the worst at 3σ 0.0016, at 2σ 0.0074, where the
-        // cut of the narrower Gaussian left at a coarse level differs from the cut of the whole)
-        // with ~50 % margin. Counting a level's blur on top of σ, as EWA once did, gave 0.11,
-        // 0.044 and 0.011 at scales 4, 16 and 64.
+        // The worst of 20 on white noise, where a coarser level's prefilter shows most. Bounds:
+        // the worst over 41 seeds (DGTEX_TEST_SEED 0–40) with ~50 % margin; at 2σ the cut of the
+        // narrower Gaussian left at a coarse level differs from the cut of the whole.
         EXPECT_LT(worst, cutoff == 3 ? 0.0025 : 0.011) << "scale " << scale;
       }
     }

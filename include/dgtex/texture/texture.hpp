@@ -110,6 +110,8 @@ class Texture {
   Eigen::Array4f ewa(float u, float v, const Mat2<float>& jt, const FilterOptions& o,
                      float& lod) const;
   Eigen::Array4f ewa_level(int l, float u, float v, const Mat2<double>& cov, float cutoff) const;
+  /// Level l's texels per level-0 texel, (x, y).
+  Vec2<double> level_scale(int l) const;
 };
 
 /// J in texel units of level 0: columns scaled by (W, −H) (v up, rows down).
