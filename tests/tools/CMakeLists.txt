@@ -80,6 +80,12 @@ set_tests_properties(cli_render_bad_scene_says_where PROPERTIES
   PASS_REGULAR_EXPRESSION "bad-unknown-key\\.json:3:5: camera\\.eyes: unknown key \"eyes\"")
 dgtex_cli_exit_test(cli_render_bad_scene_is_bad_input 1
   "render ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-unknown-key.json -o bad.png")
+dgtex_cli_exit_test(cli_render_duplicate_key_is_bad_input 1
+  "render ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-duplicate-key.json -o bad.png"
+  "bad-duplicate-key\\.json:3:5: camera\\.width: duplicate key \\(first at line 2, column 14\\)")
+dgtex_cli_exit_test(cli_render_empty_rotate_is_bad_input 1
+  "render ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-empty-rotate.json -o bad.png"
+  "bad-empty-rotate\\.json:4:30: objects\\[0\\]\\.transform\\.rotate: expected \\[x, y, z, degrees\\]")
 dgtex_cli_exit_test(cli_render_missing_scene_is_bad_input 1
   "render /nonexistent.json")
 dgtex_cli_exit_test(cli_render_unknown_filter_is_usage_error 2
