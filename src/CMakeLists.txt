@@ -26,6 +26,10 @@ add_library(dgtex
   texture/summed_area_table.cpp
   texture/texture.cpp
   texture/trilinear_batch.cpp
+  shading/environment.cpp
+  shading/ggx.cpp
+  shading/glossy_brdf.cpp
+  shading/specular_aa.cpp
   wavefront/interface.cpp
   wavefront/ray_cone.cpp
   wavefront/ray_differential_tracing.cpp

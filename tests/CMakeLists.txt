@@ -78,6 +78,10 @@ dgtex_test(texture_test
   texture/texture_batch_test.cpp
   texture/solid_texture_test.cpp
   texture/filter_options_test.cpp)
+dgtex_test(shading_test
+  shading/ggx_test.cpp
+  shading/environment_test.cpp
+  shading/specular_aa_test.cpp)
 dgtex_test(mesh_test
   mesh/mesh_test.cpp
   mesh/mikktspace_test.cpp

@@ -208,13 +208,13 @@ float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc
       }
       // Across an edge: the row wrapped once, each column by the inline wrap_index (a black
       // border's texels weigh in with value 0).
-      const int yi = Inside ? r.y : wrap_index(r.y, im.height, tex.wrap());
+      const int yi = Inside ? r.y : wrap_index(r.y, im.height, tex.wrap_v());
       const float* row = yi >= 0 ? &im.texels[std::size_t(yi) * im.width * C] : nullptr;
       for (int x = r.x0; x <= r.x1; ++x, q += dq, dq += ddq) {
         if (!(q < e.cut2)) continue;
         const float w = gaussian_weight(q);
         total += w;
-        const int xi = Inside ? x : wrap_index(x, im.width, tex.wrap());
+        const int xi = Inside ? x : wrap_index(x, im.width, tex.wrap_u());
         if constexpr (!Inside)
           if (!row || xi < 0) continue;
         const float* t = row + std::size_t(xi) * C;

@@ -79,15 +79,15 @@ Mat2<float> jacobian_in_texels(const Mat2<float>& j, int width, int height) {
   return t;
 }
 
-Texture::Texture(Image base, Wrap wrap) : wrap_(wrap) {
+Texture::Texture(Image base, Wrap wrap_u, Wrap wrap_v) : wrap_u_(wrap_u), wrap_v_(wrap_v) {
   if (base.empty()) throw std::invalid_argument("Texture: empty image");
   if (base.channels > 4) throw std::invalid_argument("Texture: more than 4 channels");
   levels_.push_back(std::move(base));
   while (levels_.back().width > 1 || levels_.back().height > 1) {
     const Image& prev = levels_.back();
     const int w = std::max(1, (prev.width + 1) / 2), h = std::max(1, (prev.height + 1) / 2);
-    Image x = prev.width == w ? prev : downsample_axis(prev, 0, w, wrap);
-    levels_.push_back(x.height == h ? x : downsample_axis(x, 1, h, wrap));
+    Image x = prev.width == w ? prev : downsample_axis(prev, 0, w, wrap_u);
+    levels_.push_back(x.height == h ? x : downsample_axis(x, 1, h, wrap_v));
   }
   for (const Image& im : levels_)
     level_width_.push_back(float(im.width)), level_height_.push_back(float(im.height));
@@ -106,7 +106,7 @@ Texture::Texture(Image base, Wrap wrap) : wrap_(wrap) {
 Eigen::Array4f Texture::texel(int l, int x, int y) const {
   const Image& im = levels_[std::size_t(l)];
   Eigen::Array4f v = Eigen::Array4f::Zero();
-  const int xi = wrap_index(x, im.width, wrap_), yi = wrap_index(y, im.height, wrap_);
+  const int xi = wrap_index(x, im.width, wrap_u_), yi = wrap_index(y, im.height, wrap_v_);
   if (xi < 0 || yi < 0) return v;
   for (int c = 0; c < im.channels; ++c)
     v(c) = im.at(xi, yi, c);

@@ -53,30 +53,35 @@ double Texture::integral(const double* sat, double x, double y, int c) const {
     const double s01 = sat_at(sat, xi, yi + 1, c), s11 = sat_at(sat, xi + 1, yi + 1, c);
     return s00 + fx * (s10 - s00) + fy * (s01 - s00) + fx * fy * (s11 - s10 - s01 + s00);
   };
-  if (wrap_ == Wrap::repeat) {  // the periodic extension, tile by tile
-    const double qx = std::floor(x / w), qy = std::floor(y / h);
-    const double rx = x - qx * w, ry = y - qy * h;
-    return qx * qy * s(w, h) + qx * s(w, ry) + qy * s(rx, h) + s(rx, ry);
-  }
-  const double xc = std::clamp(x, 0.0, double(w)), yc = std::clamp(y, 0.0, double(h));
-  if (wrap_ == Wrap::black) return s(xc, yc);
-  // clamp (and mirror, integrated as clamp): beyond an edge the edge texels continue.
-  const double ex = x - xc, ey = y - yc;
-  const int edge_x = ex > 0 ? w - 1 : 0, edge_y = ey > 0 ? h - 1 : 0;
-  const double column = s(edge_x + 1, yc) - s(edge_x, yc);  // ∫₀^yc of the edge column
-  const double row = s(xc, edge_y + 1) - s(xc, edge_y);
-  const double corner = b.at(edge_x, edge_y, c);
-  return s(xc, yc) + ex * column + ey * row + ex * ey * corner;
+  // Axis by axis, the extension's integral from the image's over [0, n]: repeat adds whole
+  // periods (tile by tile), black stops at the edge, clamp (and mirror, integrated as clamp)
+  // continues the edge texels beyond it.
+  const auto along = [](double t, int n, Wrap wrap, const auto& f) {
+    if (wrap == Wrap::repeat) {
+      const double q = std::floor(t / n);
+      return q * f(double(n)) + f(t - q * n);
+    }
+    const double tc = std::clamp(t, 0.0, double(n));
+    if (wrap == Wrap::black || tc == t) return f(tc);
+    const int edge = t > tc ? n - 1 : 0;
+    return f(tc) + (t - tc) * (f(double(edge + 1)) - f(double(edge)));
+  };
+  return along(x, w, wrap_u_, [&](double xx) {
+    return along(y, h, wrap_v_, [&](double yy) { return s(xx, yy); });
+  });
 }
 
 Eigen::Array4f Texture::box_average(double x0, double y0, double x1, double y1) const {
   Eigen::Array4f v = Eigen::Array4f::Zero();
-  if (wrap_ == Wrap::repeat) {
-    // Periodicity: move the box's corner into the first tile, so that the table differences
-    // below never subtract two huge, nearly equal integrals (enormous footprints).
-    const double w = levels_[0].width, h = levels_[0].height;
-    const double sx = std::floor(x0 / w) * w, sy = std::floor(y0 / h) * h;
-    x0 -= sx, x1 -= sx, y0 -= sy, y1 -= sy;
+  // Periodicity: move the box's corner into the first tile, so that the table differences
+  // below never subtract two huge, nearly equal integrals (enormous footprints).
+  if (wrap_u_ == Wrap::repeat) {
+    const double w = levels_[0].width, sx = std::floor(x0 / w) * w;
+    x0 -= sx, x1 -= sx;
+  }
+  if (wrap_v_ == Wrap::repeat) {
+    const double h = levels_[0].height, sy = std::floor(y0 / h) * h;
+    y0 -= sy, y1 -= sy;
   }
   const double area = (x1 - x0) * (y1 - y0);
   if (!(area > 0)) return texel(0, int(std::floor(x0)), int(std::floor(y0)));

@@ -48,11 +48,11 @@ TextureSample Texture::sample(Vec2<float> uv, const TextureJacobian<float>& j,
   // Into one period (repeat: exact, x − ⌊x⌋ has no rounding; mirror: two), or near the texture
   // (clamp, black: everything farther out reads the edge or black anyway), so that texel
   // coordinates stay far inside int range whatever (u, v) a renderer passes.
-  auto reduce = [this](float x) {
-    const float r = reduce_to_period(x, wrap_, [](float y) { return std::floor(y); });
-    return periodic(wrap_) ? r : std::clamp(r, -2.0f, 3.0f);
+  auto reduce = [](float x, Wrap wrap) {
+    const float r = reduce_to_period(x, wrap, [](float y) { return std::floor(y); });
+    return periodic(wrap) ? r : std::clamp(r, -2.0f, 3.0f);
   };
-  const float u = reduce(uv(0)), v = reduce(uv(1));
+  const float u = reduce(uv(0), wrap_u_), v = reduce(uv(1), wrap_v_);
   const Image& b = levels_[0];
   if (o.filter == Filter::nearest) {
     s.value = texel(0, int(std::floor(u * b.width)), int(std::floor((1 - v) * b.height)));

@@ -55,8 +55,8 @@ struct LevelSizes {
 /// large for the float squares of the norms (|J| ≥ 10¹⁸ texels) or without derivatives is
 /// marked slow (fast = 0): the one-lookup path handles those.
 template <Norm Which>
-void lookup_lanes(const TextureLookup* in, int count, const LevelSizes& sizes, Wrap wrap,
-                  float lod_bias, LookupLanes& __restrict r) {
+void lookup_lanes(const TextureLookup* in, int count, const LevelSizes& sizes, Wrap wrap_u,
+                  Wrap wrap_v, float lod_bias, LookupLanes& __restrict r) {
   constexpr int N = kLookupBlock;
   constexpr float kBigUV = 4194304.0f, kBigJ = 1e18f;
   const float width = sizes.width[0], height = sizes.height[0];
@@ -81,22 +81,24 @@ void lookup_lanes(const TextureLookup* in, int count, const LevelSizes& sizes, W
   }
   // Into one period (or near the texture), as sample() does.
   const auto small_floor = [](float x) { return floor_small(x); };
-  switch (wrap) {
-    case Wrap::repeat:
-      for (int k = 0; k < N; ++k)
-        u[k] = reduce_to_period<Wrap::repeat>(u[k], small_floor),
-        v[k] = reduce_to_period<Wrap::repeat>(v[k], small_floor);
-      break;
-    case Wrap::mirror:
-      for (int k = 0; k < N; ++k)
-        u[k] = reduce_to_period<Wrap::mirror>(u[k], small_floor),
-        v[k] = reduce_to_period<Wrap::mirror>(v[k], small_floor);
-      break;
-    default:
-      for (int k = 0; k < N; ++k)
-        u[k] = std::clamp(u[k], -2.0f, 3.0f), v[k] = std::clamp(v[k], -2.0f, 3.0f);
-      break;
-  }
+  const auto reduce = [&](float* __restrict x, Wrap wrap) {
+    switch (wrap) {
+      case Wrap::repeat:
+        for (int k = 0; k < N; ++k)
+          x[k] = reduce_to_period<Wrap::repeat>(x[k], small_floor);
+        break;
+      case Wrap::mirror:
+        for (int k = 0; k < N; ++k)
+          x[k] = reduce_to_period<Wrap::mirror>(x[k], small_floor);
+        break;
+      default:
+        for (int k = 0; k < N; ++k)
+          x[k] = std::clamp(x[k], -2.0f, 3.0f);
+        break;
+    }
+  };
+  reduce(u, wrap_u);
+  reduce(v, wrap_v);
   for (int k = 0; k < N; ++k)
     lod[k] = std::max(lane_norm<Which>(a[k], b[k], c[k], d[k]), 1e-30f);
   log2_block(lod, lod);
@@ -150,7 +152,7 @@ void Texture::trilinear_block(const TextureLookup* in, int count, const FilterOp
   // Baseline only: an AVX2 instance (dispatch.hpp) is slower here (the level sizes' lookups
   // by lane do not become gathers, and their emulation costs more at 256 bits).
   with_norm(o.norm, [&](auto n) {
-    lookup_lanes<decltype(n)::value>(in, count, sizes, wrap_, o.lod_bias, r);
+    lookup_lanes<decltype(n)::value>(in, count, sizes, wrap_u_, wrap_v_, o.lod_bias, r);
   });
   const auto& [u, v, lod, fast, frac, level, offset, inside, tx, ty] = r;
 

@@ -114,26 +114,76 @@ TEST(Texture, SummedAreaTableMatchesBruteForce) {
   auto g = test::rng(504);
   const int w = 23, h = 17;
   const Image im = filled(w, h, 2, [&](int, int, int) { return test::uniform(g, 0, 1); });
-  for (Wrap wrap : {Wrap::repeat, Wrap::clamp, Wrap::black}) {
-    const Texture t(im, wrap);
-    for (int k = 0; k < 500; ++k) {
-      // Rectangles inside, across the borders and several periods wide.
-      const double x0 = test::uniform(g, -30, 40), y0 = test::uniform(g, -30, 40);
-      const double x1 = x0 + test::uniform(g, 0.1, 50), y1 = y0 + test::uniform(g, 0.1, 50);
-      const Eigen::Array4f got = t.box_average(x0, y0, x1, y1);
-      // Brute force: ∫ of the extended piecewise-constant image, texel by texel.
-      for (int c = 0; c < 2; ++c) {
-        double sum = 0;
-        for (int y = int(std::floor(y0)); y < int(std::ceil(y1)); ++y)
-          for (int x = int(std::floor(x0)); x < int(std::ceil(x1)); ++x) {
-            const double ox = std::min(x1, x + 1.0) - std::max(x0, double(x));
-            const double oy = std::min(y1, y + 1.0) - std::max(y0, double(y));
-            if (ox > 0 && oy > 0) sum += ox * oy * t.texel(0, x, y)(c);
-          }
-        ASSERT_NEAR(got(c), sum / ((x1 - x0) * (y1 - y0)), 1e-5);
+  for (Wrap wrap_u : {Wrap::repeat, Wrap::clamp, Wrap::black})
+    for (Wrap wrap_v : {Wrap::repeat, Wrap::clamp, Wrap::black}) {
+      const Texture t(im, wrap_u, wrap_v);  // a mode per axis, as a lat-long environment has
+      for (int k = 0; k < (wrap_u == wrap_v ? 500 : 150); ++k) {
+        // Rectangles inside, across the borders and several periods wide.
+        const double x0 = test::uniform(g, -30, 40), y0 = test::uniform(g, -30, 40);
+        const double x1 = x0 + test::uniform(g, 0.1, 50), y1 = y0 + test::uniform(g, 0.1, 50);
+        const Eigen::Array4f got = t.box_average(x0, y0, x1, y1);
+        // Brute force: ∫ of the extended piecewise-constant image, texel by texel.
+        for (int c = 0; c < 2; ++c) {
+          double sum = 0;
+          for (int y = int(std::floor(y0)); y < int(std::ceil(y1)); ++y)
+            for (int x = int(std::floor(x0)); x < int(std::ceil(x1)); ++x) {
+              const double ox = std::min(x1, x + 1.0) - std::max(x0, double(x));
+              const double oy = std::min(y1, y + 1.0) - std::max(y0, double(y));
+              if (ox > 0 && oy > 0) sum += ox * oy * t.texel(0, x, y)(c);
+            }
+          ASSERT_NEAR(got(c), sum / ((x1 - x0) * (y1 - y0)), 1e-5) << int(wrap_u) << int(wrap_v);
+        }
       }
     }
+}
+
+TEST(Texture, AWrapModePerAxisActsAlongItsAxisOnly) {
+  // Repeat along u and clamp along v (a lat-long environment): texels wrap along rows and
+  // clamp along columns; a lookup across the u seam away from the v edges is the repeat
+  // texture's, one at a v edge away from the u seam the clamp texture's — bit for bit, for
+  // every filter and for the batched call.
+  auto g = test::rng(905);
+  const int w = 32, h = 16;
+  const Image im = filled(w, h, 3, [&](int, int, int) { return test::uniform(g, 0, 1); });
+  const Texture mixed(im, Wrap::repeat, Wrap::clamp), repeat(im, Wrap::repeat),
+      clamp(im, Wrap::clamp);
+  EXPECT_EQ(mixed.wrap_u(), Wrap::repeat);
+  EXPECT_EQ(mixed.wrap_v(), Wrap::clamp);
+  for (int y = 0; y < h; ++y) {
+    EXPECT_EQ(mixed.texel(0, -1, y)(1), im.at(w - 1, y, 1));
+    EXPECT_EQ(mixed.texel(0, w + 2, y)(1), im.at(2, y, 1));
   }
+  for (int x = 0; x < w; ++x) {
+    EXPECT_EQ(mixed.texel(0, x, -3)(2), im.at(x, 0, 2));
+    EXPECT_EQ(mixed.texel(0, x, h + 1)(2), im.at(x, h - 1, 2));
+  }
+  const TextureJacobian<float> j = jacobian(1.3f / w, 0.4f / h, -0.3f / w, 0.9f / h);
+  for (Filter f : kAll) {
+    FilterOptions o;
+    o.filter = f;
+    for (const float u : {0.004f, 0.999f, 1.02f}) {  // across the seam, v in the middle
+      const Vec2<float> uv(u, 0.47f);
+      EXPECT_EQ(mixed.sample(uv, j, o).value.matrix(), repeat.sample(uv, j, o).value.matrix())
+          << int(f) << " u " << u;
+    }
+    for (const float v : {0.003f, 0.995f, 1.2f}) {  // at a pole, u in the middle
+      const Vec2<float> uv(0.53f, v);
+      EXPECT_EQ(mixed.sample(uv, j, o).value.matrix(), clamp.sample(uv, j, o).value.matrix())
+          << int(f) << " v " << v;
+    }
+  }
+  FilterOptions o;
+  o.filter = Filter::trilinear;
+  std::vector<TextureLookup> in;
+  for (int k = 0; k < 40; ++k)
+    in.push_back({Vec2<float>(float(test::uniform(g, -1.5, 2.5)), float(test::uniform(g, -1, 2))),
+                  random_jacobian(g, 0.05)});
+  std::vector<TextureSample> out(in.size());
+  mixed.sample(std::span(in), std::span(out), o);
+  for (std::size_t k = 0; k < in.size(); ++k)
+    EXPECT_NEAR((out[k].value - mixed.sample(in[k].uv, in[k].j, o).value).abs().maxCoeff(), 0,
+                2e-5)  // as TextureBatch.TrilinearEqualsTheOneLookupCall: log2 rounding
+        << k;
 }
 
 TEST(Texture, TrilinearLodFollowsTheChosenNorm) {

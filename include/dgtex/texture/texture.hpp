@@ -44,11 +44,17 @@ class Texture {
  public:
   Texture() = default;
   /// Builds the pyramid and the summed-area table of `base` (non-empty).
-  explicit Texture(Image base, Wrap wrap = Wrap::repeat);
+  explicit Texture(Image base, Wrap wrap = Wrap::repeat) : Texture(std::move(base), wrap, wrap) {}
+  /// The same with a wrap mode per axis: `wrap_u` along the rows (x, u), `wrap_v` along the
+  /// columns (y, v) — e.g. a lat-long environment, periodic in u and clamped at the poles.
+  Texture(Image base, Wrap wrap_u, Wrap wrap_v);
 
   int levels() const { return int(levels_.size()); }
   const Image& level(int l) const { return levels_[std::size_t(l)]; }
-  Wrap wrap() const { return wrap_; }
+  /// The wrap mode along u (that of both axes unless the texture was made with two).
+  Wrap wrap() const { return wrap_u_; }
+  Wrap wrap_u() const { return wrap_u_; }
+  Wrap wrap_v() const { return wrap_v_; }
   int channels() const { return levels_.empty() ? 0 : levels_[0].channels; }
 
   /// The texel (x, y) of level l after applying the wrap mode to out-of-range coordinates.
@@ -57,7 +63,7 @@ class Texture {
   Eigen::Array4f bilinear(int l, float u, float v) const;
   /// The average of the piecewise-constant level-0 image over the texel-space rectangle
   /// [x0, x1] × [y0, y1] (x, y in texels, y down), from the summed-area table, with the wrap mode
-  /// (mirror is integrated as clamp).
+  /// per axis (mirror is integrated as clamp).
   Eigen::Array4f box_average(double x0, double y0, double x1, double y1) const;
   /// The summed-area table's size in bytes — W·H·channels doubles, twice level 0's floats —
   /// building it if no lookup has yet (0 for a default-constructed texture).
@@ -98,7 +104,7 @@ class Texture {
   };
   std::shared_ptr<SummedAreaTable> sat_ = std::make_shared<SummedAreaTable>();
   const double* sat() const;
-  Wrap wrap_ = Wrap::repeat;
+  Wrap wrap_u_ = Wrap::repeat, wrap_v_ = Wrap::repeat;
 
   double sat_at(const double* sat, int x, int y, int c) const;
   double integral(const double* sat, double x, double y,
