@@ -94,7 +94,8 @@ dgtex_test(ply_test
 dgtex_test(render_test
   render/scene_json_test.cpp
   render/world_test.cpp
-  render/renderer_test.cpp)
+  render/renderer_test.cpp
+  render/shading_render_test.cpp)
 target_link_libraries(render_test PRIVATE dgtex::render PkgConfig::OIIO)
 target_compile_definitions(render_test PRIVATE DGTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

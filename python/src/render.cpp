@@ -28,7 +28,8 @@ py::tuple render_scene(const std::optional<std::string>& text,
                        const py::object& footprint, bool fast_ewa, const py::object& max_anisotropy,
                        const py::object& lod_bias, const py::object& ewa_cutoff,
                        const py::object& ewa_minor_texels,
-                       const std::vector<std::string>& aov_names, int threads) {
+                       const std::vector<std::string>& aov_names, int threads,
+                       const py::object& specular_aa) {
   using namespace dgtex::render;
   render::SceneOverrides o;
   o.width = optional_of<int>(width), o.height = optional_of<int>(height);
@@ -42,6 +43,7 @@ py::tuple render_scene(const std::optional<std::string>& text,
   if (!footprint.is_none())
     o.footprint = parse_choice(kFootprintModelNames, footprint.cast<std::string>(), "footprint");
   o.fast_ewa = fast_ewa;
+  o.specular_aa = optional_of<bool>(specular_aa);
   o.max_anisotropy = optional_of<float>(max_anisotropy);
   o.lod_bias = optional_of<float>(lod_bias);
   o.ewa_cutoff = optional_of<float>(ewa_cutoff);
@@ -99,7 +101,7 @@ void bind_render(py::module_& m) {
         py::arg("width"), py::arg("height"), py::arg("spp"), py::arg("filter"), py::arg("norm"),
         py::arg("footprint"), py::arg("fast_ewa"), py::arg("max_anisotropy"), py::arg("lod_bias"),
         py::arg("ewa_cutoff"), py::arg("ewa_minor_texels"), py::arg("aovs"), py::arg("threads"),
-        "dgtex.render()'s native half");
+        py::arg("specular_aa"), "dgtex.render()'s native half");
   m.def(
       "_default_scene_json", [] { return std::string(render::default_scene_json()); },
       "The built-in scene as JSON text");

@@ -1,6 +1,10 @@
 #include "integrator.hpp"
 
+#include <numbers>
+
 #include "dgtex/footprint/ray_jacobian.hpp"
+#include "dgtex/shading/glossy_brdf.hpp"
+#include "dgtex/shading/specular_aa.hpp"
 #include "dgtex/texture/solid_texture.hpp"
 #include "dgtex/wavefront/ray_differential_tracing.hpp"
 #include "normal_perturbation.hpp"
@@ -47,7 +51,46 @@ double epsilon(const Vec3<double>& p) {
   return 1e-4 * (1 + p.cwiseAbs().maxCoeff());
 }
 
+/// The power heuristic (Veach): the weight of a strategy with density a against one with b.
+double mis_weight(double a, double b) {
+  return a * a / (a * a + b * b);
+}
+
+/// GGX's α below which a glossy lobe is too sharp to sample and evaluate in double without
+/// overflowing D (a near-mirror; roughness 0.03).
+constexpr double kMinAlpha = 1e-3;
+
+/// Two unit vectors completing unit d to an orthonormal frame.
+Mat23<double> perpendicular_pair(const Vec3<double>& d) {
+  const Vec3<double> a = std::abs(d(0)) < 0.9 ? Vec3<double>(1, 0, 0) : Vec3<double>(0, 1, 0);
+  const Vec3<double> t = d.cross(a).normalized();
+  Mat23<double> m;
+  m << t, d.cross(t);
+  return m;
+}
+
+/// A cosine-distributed direction about unit n.
+Vec3<double> cosine_about(const Vec3<double>& n, double u1, double u2) {
+  const Mat23<double> tb = perpendicular_pair(n);
+  const double r = std::sqrt(u1), phi = 2 * std::numbers::pi * u2;
+  return r * std::cos(phi) * tb.row(0) + r * std::sin(phi) * tb.row(1) +
+         std::sqrt(std::max(0.0, 1 - u1)) * n;
+}
+
+std::uint32_t mix(std::uint32_t x) {  // Wellons' lowbias32
+  x ^= x >> 16;
+  x *= 0x7feb352dU;
+  x ^= x >> 15;
+  x *= 0x846ca68bU;
+  x ^= x >> 16;
+  return x;
+}
+
 }  // namespace
+
+double Sampler::next() {
+  return (mix(seed_ ^ mix(++count_ * 0x9e3779b9U)) >> 8) * (1.0 / 16777216.0);
+}
 
 Integrator::Integrator(const World& world, const Camera<double>& camera)
     : world_(world), scene_(world.scene()), camera_(camera), camera_cone_(camera_ray_cone(camera)) {
@@ -86,12 +129,38 @@ RayDifferentials<double> Integrator::footprint_ray(const PathRay& at, const Vec3
   return at.ray;
 }
 
-Color Integrator::radiance(const PathRay& path, int depth, double weight, PathAov* aov) const {
+Mat23<double> Integrator::direction_footprint(const PathRay& path) const {
+  const Vec3<double>& d = path.ray.direction;
+  switch (scene_.render.footprint) {
+    case FootprintModel::differentials:
+      return path.ray.valid() ? path.ray.ddirection_dij : Mat23<double>::Zero();
+    case FootprintModel::cone:
+    case FootprintModel::aniso_cone:
+      return path.cone.valid() ? Mat23<double>(path.cone.spread * perpendicular_pair(d))
+                               : Mat23<double>::Zero();
+    case FootprintModel::camera:  // the camera's own pixel spread, whatever the path
+      return camera_cone_.spread * path.subpixel * perpendicular_pair(d);
+  }
+  return Mat23<double>::Zero();
+}
+
+Color Integrator::miss(const PathRay& path) const {
+  const Environment* env = world_.environment();
+  if (!env) return scene_.render.background;
+  const Vec3<double>& d = path.ray.direction;
+  if (path.bsdf_pdf > 0) {
+    const Color l = env->radiance(d);
+    return scene_.environment->samples > 0 ? Color(l * mis_weight(path.bsdf_pdf, env->pdf(d))) : l;
+  }
+  return env->lookup(d, direction_footprint(path), scene_.render.filter);
+}
+
+Color Integrator::radiance(const PathRay& path, int depth, double weight, Sampler& rng,
+                           PathAov* aov) const {
   const RayDifferentials<double>& ray = path.ray;
   SurfaceHit hit;
   const double t_min = depth == 0 ? 0 : epsilon(ray.origin);
-  if (!world_.intersect(ray.origin, ray.direction, t_min, inf, hit))
-    return scene_.render.background;
+  if (!world_.intersect(ray.origin, ray.direction, t_min, inf, hit)) return miss(path);
   if (aov && depth == 0) {
     aov->primary = true;
     aov->normal = hit.shading_normal;
@@ -100,9 +169,11 @@ Color Integrator::radiance(const PathRay& path, int depth, double weight, PathAo
     aov->mean = hit.surface.mean_curvature;
   }
   const MaterialDesc& m = world_.materials()[std::size_t(hit.material)];
-  const PathRay at_path{advance(ray, hit.t), transfer(path.cone, hit.t), path.subpixel};
+  const PathRay at_path{advance(ray, hit.t), transfer(path.cone, hit.t), path.subpixel,
+                        path.bsdf_pdf};
   const RayDifferentials<double>& at = at_path.ray;
-  if (m.kind == MaterialDesc::Kind::diffuse) return shade_diffuse(hit, at_path, m, aov);
+  if (m.kind == MaterialDesc::Kind::diffuse || m.kind == MaterialDesc::Kind::glossy)
+    return shade_surface(hit, at_path, m, depth, weight, rng, aov);
   if (depth >= scene_.render.max_depth) return Color::Zero();
   const Vec3<double>& d = ray.direction;
   // The interface faces the ray (§12); where the surface has no W (a pole) the ray goes on
@@ -114,11 +185,11 @@ Color Integrator::radiance(const PathRay& path, int depth, double weight, PathAo
   const Vec3<double>& x = hit.surface.position;
   const auto reflected = [&]() {
     return PathRay{onward(s, x, reflect_direction(d, n), [&] { return reflect(at, s); }),
-                   reflect(at_path.cone, s, d), path.subpixel};
+                   reflect(at_path.cone, s, d), path.subpixel, path.bsdf_pdf};
   };
   if (m.kind == MaterialDesc::Kind::mirror) {
     const double w = weight * m.color.maxCoeff();
-    return m.color.cwiseProduct(radiance(reflected(), depth + 1, w, aov));
+    return m.color.cwiseProduct(radiance(reflected(), depth + 1, w, rng, aov));
   }
   // Glass: closed shapes have outward geometric normals, so d·n says which side we are on.
   const bool entering = d.dot(hit.geometric_normal) < 0;
@@ -127,17 +198,18 @@ Color Integrator::radiance(const PathRay& path, int depth, double weight, PathAo
   const double f = rf.valid ? fresnel(rf.cos_i, rf.cos_t, eta_i, eta_t) : 1;
   Color c = Color::Zero();
   if (!rf.valid || weight * f > 1e-3)
-    c += f * radiance(reflected(), depth + 1, weight * f, rf.valid ? nullptr : aov);
+    c += f * radiance(reflected(), depth + 1, weight * f, rng, rf.valid ? nullptr : aov);
   if (rf.valid) {
     const PathRay r{onward(s, x, rf.direction, [&] { return refract(at, s, eta_i, eta_t); }),
-                    refract(at_path.cone, s, d, eta_i, eta_t), path.subpixel};
-    c += (1 - f) * radiance(r, depth + 1, weight * (1 - f), aov);
+                    refract(at_path.cone, s, d, eta_i, eta_t), path.subpixel, path.bsdf_pdf};
+    c += (1 - f) * radiance(r, depth + 1, weight * (1 - f), rng, aov);
   }
   return m.color.cwiseProduct(c);
 }
 
-Color Integrator::shade_diffuse(const SurfaceHit& hit, const PathRay& at_path,
-                                const MaterialDesc& m, PathAov* aov) const {
+Color Integrator::shade_surface(const SurfaceHit& hit, const PathRay& at_path,
+                                const MaterialDesc& m, int depth, double weight, Sampler& rng,
+                                PathAov* aov) const {
   const FilterOptions& options = m.filter ? *m.filter : scene_.render.filter;
   const Texture* tex = m.texture >= 0 ? &world_.texture(m.texture) : nullptr;
   const Mat3<double>& object_from_world = world_.object_from_world(hit.object);
@@ -172,12 +244,74 @@ Color Integrator::shade_diffuse(const SurfaceHit& hit, const PathRay& at_path,
   }
   // Two-sided: shade the side the ray arrives from.
   // (The ray's own direction: the camera-only model's footprint looks along the line of sight.)
-  const bool back = at_path.ray.direction.dot(hit.geometric_normal) > 0;
+  const Vec3<double>& d = at_path.ray.direction;
+  const bool back = d.dot(hit.geometric_normal) > 0;
   const Vec3<double> ng = back ? Vec3<double>(-hit.geometric_normal) : hit.geometric_normal;
   Vec3<double> n = back ? Vec3<double>(-hit.shading_normal) : hit.shading_normal;
-  if (m.mapping != Mapping::solid) n = perturbed_normal(world_, hit, tc, m, options, n);
-  Color light = scene_.render.ambient;
+  double map_variance = 0;  // the normal map's own spread over the footprint (Toksvig)
+  if (m.mapping != Mapping::solid)
+    n = perturbed_normal(world_, hit, tc, m, options, n, &map_variance);
   const Vec3<double> origin = x + epsilon(x) * ng;
+
+  // The glossy lobe: roughness and metallic (× their textures over the same footprint), in a
+  // frame about the shading normal whose tangent follows the surface's first tangent.
+  const bool glossy = m.kind == MaterialDesc::Kind::glossy;
+  GlossyBrdf brdf;
+  Mat23<double> frame = perpendicular_pair(n);
+  if (glossy) {
+    const Vec3<double> t0 = hit.shading_tangents.row(0) - hit.shading_tangents.row(0).dot(n) * n;
+    if (t0.norm() > 1e-12 * (1 + hit.shading_tangents.row(0).norm())) {
+      frame.row(0) = t0.normalized();
+      frame.row(1) = n.cross(Vec3<double>(frame.row(0)));
+    }
+    Vec2<double> r = m.roughness;
+    brdf.metallic = m.metallic;
+    const auto channel0 = [&](int t) {
+      const Texture& tt = world_.texture(t);
+      return double(lookup(tt, tc.uv, tc.j, options).value(0));
+    };
+    if (m.roughness_texture >= 0 && m.mapping != Mapping::solid)
+      r *= std::clamp(channel0(m.roughness_texture), 0.0, 1.0);
+    if (m.metallic_texture >= 0 && m.mapping != Mapping::solid)
+      brdf.metallic *= std::clamp(channel0(m.metallic_texture), 0.0, 1.0);
+    brdf.base_color = albedo;
+    brdf.alpha = {std::max(kMinAlpha, r(0) * r(0)), std::max(kMinAlpha, r(1) * r(1))};
+    if (scene_.render.specular_aa) {
+      // The normal's spread over the pixel: the shape operator W = ∂n/∂x times the footprint
+      // on the surface (the model's: §12's after mirrors and glass), under the pixel filter's
+      // variance (EWA's σ, the box pixel's 1/12 by default); plus the normal map's own.
+      Mat2<double> sigma = map_variance * Mat2<double>::Identity();
+      if (hit.surface.valid()) {
+        const SlidDifferentials<double> sl = slide_ray_onto_surface(at, x, hit.surface.normal);
+        if (sl.valid()) {
+          const Mat23<double> dn_dij = sl.dx_dij * normal_gradient(hit.surface);
+          const double var = double(options.ewa_sigma) * options.ewa_sigma;
+          sigma += normal_covariance(dn_dij, frame, var);
+        }
+      }
+      const WidenedRoughness<double> w = widen_roughness(brdf.alpha, frame, sigma);
+      brdf.alpha = w.alpha;
+      frame = w.frame;
+    }
+  }
+  const auto local = [&](const Vec3<double>& w) {
+    return Vec3<double>(w.dot(frame.row(0)), w.dot(frame.row(1)), w.dot(n));
+  };
+  const Vec3<double> wo = local(-d);
+  // f·cos θ towards world direction wi (diffuse: albedo cos/π).
+  const auto eval_cos = [&](const Vec3<double>& wi) -> Color {
+    if (glossy) return brdf.eval_cos(wo, local(wi));
+    return albedo * (std::max(0.0, n.dot(wi)) / std::numbers::pi);
+  };
+  const auto bsdf_pdf = [&](const Vec3<double>& wi) {
+    return glossy ? brdf.pdf(wo, local(wi)) : std::max(0.0, n.dot(wi)) / std::numbers::pi;
+  };
+
+  // Point and directional lights; a light's intensity is the radiance of a white diffuse
+  // surface facing it (E/π), so a glossy surface reflects π f cos θ times it. The ambient term:
+  // the albedo (glossy: its normal-incidence reflectance) times the ambient radiance.
+  Color light = scene_.render.ambient;
+  Color specular = Color::Zero();
   for (const LightDesc& l : scene_.lights) {
     Vec3<double> dir;
     double distance = inf, falloff = 1;
@@ -193,9 +327,52 @@ Color Integrator::shade_diffuse(const SurfaceHit& hit, const PathRay& at_path,
     const double cos_n = n.dot(dir);
     if (cos_n <= 0 || ng.dot(dir) <= 0) continue;
     if (world_.occluded(origin, dir, 0, distance)) continue;
-    light += (l.intensity * falloff * cos_n) * l.color;
+    if (glossy)
+      specular += (l.intensity * falloff * std::numbers::pi) * l.color.cwiseProduct(eval_cos(dir));
+    else
+      light += (l.intensity * falloff * cos_n) * l.color;
   }
-  return albedo.cwiseProduct(light);
+  Color c = glossy ? Color(specular + brdf.ambient_reflectance().cwiseProduct(light))
+                   : Color(albedo.cwiseProduct(light));
+
+  // The environment as a light: per sample one direction from the map and one from the BRDF,
+  // weighted by the power heuristic. A glossy surface's BRDF direction is traced on (it sees
+  // the objects it reflects, lit directly) unless this path was itself drawn from a BRDF;
+  // otherwise it is a shadow ray to the map.
+  const Environment* env = world_.environment();
+  const int samples = env ? scene_.environment->samples : 0;
+  for (int k = 0; k < samples; ++k) {
+    const Environment::Sample es = env->sample(Vec2<double>(rng.next(), rng.next()));
+    if (es.pdf > 0 && ng.dot(es.direction) > 0) {
+      const Color f = eval_cos(es.direction);
+      if (f.maxCoeff() > 0 && !world_.occluded(origin, es.direction, 0, inf))
+        c += f.cwiseProduct(es.radiance) *
+             (mis_weight(es.pdf, bsdf_pdf(es.direction)) / (es.pdf * samples));
+    }
+    const double u0 = rng.next(), u1 = rng.next(), u2 = rng.next();
+    Vec3<double> wi;
+    Color throughput;
+    double p;
+    if (glossy) {
+      const GlossyBrdf::Sample bs = brdf.sample(wo, Vec3<double>(u0, u1, u2));
+      wi = bs.wi(0) * frame.row(0) + bs.wi(1) * frame.row(1) + bs.wi(2) * n;
+      throughput = bs.weight, p = bs.pdf;
+    } else {
+      wi = cosine_about(n, u1, u2);
+      throughput = albedo, p = bsdf_pdf(wi);
+    }
+    if (!(p > 0) || ng.dot(wi) <= 0) continue;
+    if (glossy && at_path.bsdf_pdf == 0 && depth < scene_.render.max_depth) {
+      PathRay r{without_derivatives(origin, wi, Status::ok), RayCone<double>{}, at_path.subpixel,
+                p};
+      r.cone.status = Status::no_derivatives;
+      const double w = weight * throughput.maxCoeff() / samples;
+      if (w > 1e-4) c += throughput.cwiseProduct(radiance(r, depth + 1, w, rng, nullptr)) / samples;
+    } else if (!world_.occluded(origin, wi, 0, inf)) {
+      c += throughput.cwiseProduct(env->radiance(wi)) * (mis_weight(p, env->pdf(wi)) / samples);
+    }
+  }
+  return c;
 }
 
 }  // namespace dgtex::render::detail

@@ -1,6 +1,8 @@
 // Private to the renderer: the integrator — radiance along a ray with its differentials through
-// mirrors and glass to diffuse shading, filling the pixel's AOV record on the way.
+// mirrors and glass to diffuse and glossy shading, filling the pixel's AOV record on the way.
 #pragma once
+
+#include <cstdint>
 
 #include "dgtex/camera/camera.hpp"
 #include "dgtex/camera/wavefront.hpp"
@@ -16,6 +18,20 @@ struct PathRay {
   RayDifferentials<double> ray;
   RayCone<double> cone;
   double subpixel = 1;  ///< the sample's share of the pixel's width (1/⌈√spp⌉)
+  /// > 0: the ray was drawn from a glossy BRDF with this density (no footprint; where it
+  /// escapes, the environment's radiance takes its multiple-importance weight).
+  double bsdf_pdf = 0;
+};
+
+/// A pixel sample's stream of uniform numbers in [0, 1): counter-based (a hash of the pixel,
+/// the sample and a running count), so that a render does not depend on the thread schedule.
+class Sampler {
+ public:
+  explicit Sampler(std::uint32_t seed) : seed_(seed) {}
+  double next();
+
+ private:
+  std::uint32_t seed_, count_ = 0;
 };
 
 class Integrator {
@@ -29,7 +45,7 @@ class Integrator {
 
   /// The radiance arriving along `ray` (depth: specular events so far; weight: the path's
   /// throughput, which prunes faint glass branches). `aov`, if given, is filled on the way.
-  Color radiance(const PathRay& ray, int depth, double weight, PathAov* aov) const;
+  Color radiance(const PathRay& ray, int depth, double weight, Sampler& rng, PathAov* aov) const;
 
  private:
   const World& world_;
@@ -38,8 +54,15 @@ class Integrator {
   RayCone<double> camera_cone_;  ///< the camera's pixel cone, for the camera-only model
   Vec3<double> eye_, forward_;   ///< the centre ray's origin and direction
 
-  Color shade_diffuse(const SurfaceHit& hit, const PathRay& at, const MaterialDesc& m,
-                      PathAov* aov) const;
+  /// Diffuse and glossy surfaces: textures over the footprint, point and directional lights,
+  /// the ambient term and the environment as a light.
+  Color shade_surface(const SurfaceHit& hit, const PathRay& at, const MaterialDesc& m, int depth,
+                      double weight, Sampler& rng, PathAov* aov) const;
+  /// What a ray that hits nothing sees: the background, or the environment — filtered over the
+  /// ray's direction footprint, or (a BRDF-drawn ray) its texel with the MIS weight.
+  Color miss(const PathRay& ray) const;
+  /// ∂direction/∂(i,j) of the scene's footprint model (for environment lookups).
+  Mat23<double> direction_footprint(const PathRay& ray) const;
   /// The differentials whose slide gives the model's footprint at the diffuse hit x.
   RayDifferentials<double> footprint_ray(const PathRay& at, const Vec3<double>& x) const;
 };

@@ -14,7 +14,8 @@ double luminance(const Color& c) {
 
 Vec3<double> perturbed_normal(const World& world, const SurfaceHit& hit, const TexCoords& tc,
                               const MaterialDesc& m, const FilterOptions& options,
-                              const Vec3<double>& n) {
+                              const Vec3<double>& n, double* variance) {
+  if (variance) *variance = 0;
   if (!tc.has_tangents) return n;
   const Vec3<double> xu = tc.tangents.row(0), xv = tc.tangents.row(1);
   const double area = xu.cross(xv).norm();
@@ -50,6 +51,10 @@ Vec3<double> perturbed_normal(const World& world, const SurfaceHit& hit, const T
                                                                           : 1;
     const Vec3<double> tv = sign * n.cross(tu);
     const Vec3<double> np = c(0) * tu + c(1) * tv + c(2) * n;
+    if (variance) {
+      const double l = std::min(np.norm(), 1.0);
+      *variance = l > 0 ? (1 - l * l) / (l * (3 - l * l)) : 1.0;
+    }
     return np.norm() > 0 ? Vec3<double>(np.normalized()) : n;
   }
   return n;

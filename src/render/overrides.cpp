@@ -26,6 +26,7 @@ void apply_overrides(Scene& scene, const SceneOverrides& o) {
   if (o.height) scene.camera.height = *o.height;
   if (o.spp) scene.render.spp = *o.spp;
   if (o.footprint) scene.render.footprint = *o.footprint;
+  if (o.specular_aa) scene.render.specular_aa = *o.specular_aa;
   apply(scene.render.filter, o);
   for (MaterialDesc& m : scene.materials)
     if (m.filter) apply(*m.filter, o);

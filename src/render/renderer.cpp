@@ -48,9 +48,14 @@ bool reads_footprint(Filter f) {
 }
 
 /// Whether any lookup in the scene is filtered by its footprint: a texture, bump or normal map
-/// under a footprint filter, or a solid texture (always box-filtered over its footprint).
+/// under a footprint filter, a solid texture (always box-filtered over its footprint), the
+/// environment, or a glossy highlight under specular anti-aliasing.
 bool filters_by_footprint(const Scene& scene) {
+  // The environment's lookups (background, mirrors, glass) under a footprint filter.
+  if (scene.environment && reads_footprint(scene.render.filter.filter)) return true;
   for (const MaterialDesc& m : scene.materials) {
+    // Specular anti-aliasing widens a glossy highlight over the sample's footprint.
+    if (m.kind == MaterialDesc::Kind::glossy && scene.render.specular_aa) return true;
     const bool looks_up = m.texture >= 0 || m.bump >= 0 || m.normal_map >= 0;
     if (m.mapping == Mapping::solid ||
         (looks_up && reads_footprint(m.filter.value_or(scene.render.filter).filter)))
@@ -118,12 +123,17 @@ Frame render_frame(const World& world, const RenderSettings& settings) {
             ij = Vec2<double>(x + (s % n + unit(seed)) / n, y + (s / n + unit(hash(seed))) / n);
           }
           const detail::PathRay ray = tracer.camera_ray(ij, n);
-          sum += ray.ray.valid() ? tracer.radiance(ray, 0, 1, n == 1 ? want : nullptr)
+          // The sample's own random numbers (environment light, glossy BRDF): a stream keyed
+          // by pixel and sample, apart from the jitter's.
+          detail::Sampler rng(
+              hash(hash(std::uint32_t(y * w + x) * 0x9e3779b9U + std::uint32_t(s)) ^ 0x68bc21ebU));
+          sum += ray.ray.valid() ? tracer.radiance(ray, 0, 1, rng, n == 1 ? want : nullptr)
                                  : scene.render.background;
         }
         if (want && n > 1) {
           const detail::PathRay centre = tracer.camera_ray(pixel_center<double>(x, y), 1);
-          if (centre.ray.valid()) tracer.radiance(centre, 0, 1, want);
+          detail::Sampler rng(hash(std::uint32_t(y * w + x) ^ 0x2545f491U));
+          if (centre.ray.valid()) tracer.radiance(centre, 0, 1, rng, want);
         }
         const Color c = sum / double(n * n);
         for (int k = 0; k < 3; ++k)

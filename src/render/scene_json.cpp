@@ -217,6 +217,9 @@ class SceneReader {
     if (!objects.is_array()) throw SceneError{"objects", "expected an array of objects"};
     for (std::size_t k = 0; k < objects.size(); ++k)
       scene.objects.push_back(read_object(objects[k], index("objects", k), scene));
+    if (const json* e = f.get("environment")) scene.environment = read_environment(*e);
+    if (scene.environment && scene.environment->samples > 0 && !ambient_given_)
+      scene.render.ambient = Color::Zero();  // the environment is the scene's sky light
     if (const json* l = f.get("lights")) {
       if (!l->is_array()) throw SceneError{"lights", "expected an array of lights"};
       for (std::size_t k = 0; k < l->size(); ++k)
@@ -227,6 +230,20 @@ class SceneReader {
 
  private:
   std::string base_dir_;
+  bool ambient_given_ = false;
+
+  EnvironmentDesc read_environment(const json& j) {
+    Fields f(j, "environment");
+    EnvironmentDesc e;
+    e.path = resolve(base_dir_, f.string("path", ""));
+    if (e.path.empty()) throw SceneError{"environment", "an environment needs a \"path\""};
+    e.rotation = f.number("rotation", e.rotation, -360, 360);
+    e.intensity = f.number("intensity", e.intensity, 0, max_magnitude);
+    e.samples = f.integer("samples", e.samples, 0, 1024);
+    e.fallback_sky = f.boolean("fallback_sky", e.fallback_sky);
+    f.finish();
+    return e;
+  }
 
   void read_camera(const json& j, CameraDesc& c) {
     Fields f(j, "camera");
@@ -254,7 +271,9 @@ class SceneReader {
     r.footprint = f.choice("footprint", r.footprint, kFootprintModelNames);
     r.max_depth = f.integer("max_depth", r.max_depth, 0, 64);
     r.background = color(f, "background", r.background);
+    ambient_given_ = f.has("ambient");
     r.ambient = color(f, "ambient", r.ambient);
+    r.specular_aa = f.boolean("specular_aa", r.specular_aa);
     f.finish();
   }
 
@@ -308,8 +327,11 @@ class SceneReader {
     m.kind = f.choice("type", m.kind,
                       Names<MaterialDesc::Kind>{{"diffuse", MaterialDesc::Kind::diffuse},
                                                 {"mirror", MaterialDesc::Kind::mirror},
-                                                {"glass", MaterialDesc::Kind::glass}});
-    m.color = color(f, "color", m.kind == MaterialDesc::Kind::diffuse ? m.color : Color(1, 1, 1));
+                                                {"glass", MaterialDesc::Kind::glass},
+                                                {"glossy", MaterialDesc::Kind::glossy}});
+    const bool surface =
+        m.kind == MaterialDesc::Kind::diffuse || m.kind == MaterialDesc::Kind::glossy;
+    m.color = color(f, "color", surface ? m.color : Color(1, 1, 1));
     m.texture = texture_ref(f, "texture", scene);
     m.mapping = f.choice("mapping", m.mapping,
                          Names<Mapping>{{"uv", Mapping::uv},
@@ -325,6 +347,18 @@ class SceneReader {
     m.bump = texture_ref(f, "bump", scene);
     m.bump_scale = f.number("bump_scale", m.bump_scale);
     m.normal_map = texture_ref(f, "normal_map", scene);
+    if (m.kind == MaterialDesc::Kind::glossy) {
+      if (const json* r = f.get("roughness")) {
+        const std::string rp = join(path, "roughness");
+        m.roughness = r->is_number() ? Vec2<double>::Constant(Fields::number_of(*r, rp, 0, 1))
+                                     : Fields::vector_of<2>(*r, rp);
+        if (!((m.roughness.array() >= 0).all() && (m.roughness.array() <= 1).all()))
+          throw SceneError{rp, "expected roughness in [0, 1] (one value, or [along u, along v])"};
+      }
+      m.metallic = f.number("metallic", m.metallic, 0, 1);
+      m.roughness_texture = texture_ref(f, "roughness_texture", scene);
+      m.metallic_texture = texture_ref(f, "metallic_texture", scene);
+    }
     if (const json* fo = f.get("filter")) {
       Fields ff(*fo, join(path, "filter"));
       FilterOptions o = scene.render.filter;

@@ -54,6 +54,7 @@ struct World::Impl {
   Scene scene;
   std::vector<MaterialDesc> materials;
   std::vector<Texture> textures;
+  std::optional<Environment> environment;
   std::vector<std::string> warnings;
   std::vector<Mat3<double>> inverse_linear;  ///< per object: L⁻¹
   std::vector<int> analytic;                 ///< objects intersected in closed form
@@ -137,6 +138,9 @@ const std::vector<MaterialDesc>& World::materials() const {
 }
 const Texture& World::texture(int index) const {
   return impl_->textures[std::size_t(index)];
+}
+const Environment* World::environment() const {
+  return impl_->environment ? &*impl_->environment : nullptr;
 }
 const Mat3<double>& World::object_from_world(int index) const {
   return impl_->inverse_linear[std::size_t(index)];
@@ -242,6 +246,28 @@ WorldLoad World::load(const Scene& scene) {
     }
     if (!l.warning.empty()) impl->warnings.push_back(l.warning);
     impl->textures.push_back(std::move(l.texture));
+  }
+
+  if (const std::optional<EnvironmentDesc>& e = scene.environment) {
+    EnvironmentLoad env = load_environment(e->path, e->rotation, e->intensity);
+    if (!env.ok() && e->fallback_sky) {
+      impl->warnings.push_back("environment: " + env.error +
+                               " (is blender-data installed?); using a procedural sky");
+      env.environment.emplace(
+          gradient_sky(128, Vec3<double>(0.25, 0.45, 0.9), Vec3<double>(0.8, 0.85, 0.9),
+                       Vec3<double>(0.3, 0.28, 0.25)),
+          e->rotation, e->intensity);
+      env.error.clear();
+    }
+    if (!env.ok()) {
+      out.error = scene.source + ": environment: " + env.error;
+      return out;
+    }
+    if (env.environment->clamped_texels() > 0)
+      impl->warnings.push_back("environment: " + std::to_string(env.environment->clamped_texels()) +
+                               " slightly negative texels of " + e->path +
+                               " (lossy-codec ringing) read as 0");
+    impl->environment = std::move(env.environment);
   }
 
   std::vector<detail::MeshData> meshes;

@@ -86,3 +86,25 @@ def test_bad_scenes_and_settings_say_what(tmp_path):
         dgtex.render(width=8, height=8, filter="gauss")
     with pytest.raises(ValueError, match="scene: expected None, a path or a dict"):
         dgtex.render(42)
+
+
+def test_specular_aa_is_the_clis_flag_and_the_scenes_key(tmp_path, cli):
+    sky = tmp_path / "sky.exr"
+    dgtex.save_image(sky, np.full((8, 16, 3), 0.7, np.float32))
+    scene = {"camera": {"eye": [0, 0, 4], "target": [0, 0, 0], "width": 32, "height": 32},
+             "environment": {"path": str(sky), "samples": 2},
+             "materials": {"m": {"type": "glossy", "roughness": 0.05, "color": [1, 1, 1]}},
+             "objects": [{"type": "torus", "material": "m", "radius": 1, "minor_radius": 0.3}],
+             "lights": [{"type": "point", "position": [1, 2, 3], "intensity": 30}]}
+    path = tmp_path / "glossy.json"
+    import json
+    path.write_text(json.dumps(scene))
+    on, _ = dgtex.render(scene)
+    off, _ = dgtex.render(scene, specular_aa=False)
+    assert not np.array_equal(on, off)  # the torus's curvature widens its highlights
+    scene["render"] = {"specular_aa": False}
+    np.testing.assert_array_equal(dgtex.render(scene)[0], off)
+    out = tmp_path / "off.exr"
+    code, _, err = run([cli, "render", str(path), "-q", "-o", str(out), "--no-specular-aa"])
+    assert code == 0, err
+    np.testing.assert_array_equal(dgtex.load_image(out, transfer="linear"), off)

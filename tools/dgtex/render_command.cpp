@@ -59,6 +59,8 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
                   "EWA's level: where the Gaussian's minor sigma spans this many texels")
       ->check(kFinite)
       ->check(in(kEwaMinorTexelsRange));
+  cmd->add_flag("--no-specular-aa", o.no_specular_aa,
+                "Glossy highlights without specular anti-aliasing (docs/shading.md)");
   cmd->add_flag("--fast-ewa", o.fast_ewa,
                 "EWA's speed settings (FilterOptions::fast_ewa(): cutoff 2, minor texels 0.5, "
                 "max anisotropy 8; texture.md)");
@@ -102,6 +104,7 @@ int run_render(const RenderOptions& o) {
   if (o.norm) over.norm = parse_name(kNormNames, *o.norm);
   if (o.footprint) over.footprint = parse_name(render::kFootprintModelNames, *o.footprint);
   over.fast_ewa = o.fast_ewa;
+  if (o.no_specular_aa) over.specular_aa = false;
   over.max_anisotropy = o.max_aniso, over.lod_bias = o.lod_bias;
   over.ewa_cutoff = o.ewa_cutoff, over.ewa_minor_texels = o.ewa_minor_texels;
   RenderSettings settings;

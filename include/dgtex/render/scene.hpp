@@ -67,7 +67,9 @@ enum class Mapping {
 };
 
 struct MaterialDesc {
-  enum class Kind { diffuse, mirror, glass };
+  /// glossy: a GGX specular layer over a diffuse base (shading/glossy_brdf.hpp, glTF 2.0's
+  /// metallic–roughness model), `color` its base colour.
+  enum class Kind { diffuse, mirror, glass, glossy };
   std::string name;
   Kind kind = Kind::diffuse;
   Color color = Color(0.8, 0.8, 0.8);  ///< diffuse albedo (× texture), mirror/glass tint
@@ -75,11 +77,18 @@ struct MaterialDesc {
   Mapping mapping = Mapping::uv;
   Vec2<double> uv_scale = Vec2<double>(1, 1);  ///< (u,v) ← (u,v)·scale + offset
   Vec2<double> uv_offset = Vec2<double>(0, 0);
-  double solid_scale = 4;               ///< solid: checker cells per object-space unit
-  double ior = 1.5;                     ///< glass: index of refraction (outside is 1)
-  int bump = -1;                        ///< height texture (its luminance), −1 for none
-  double bump_scale = 0.01;             ///< height per unit luminance, in object-space units
-  int normal_map = -1;                  ///< tangent-space normal map, −1 for none
+  double solid_scale = 4;    ///< solid: checker cells per object-space unit
+  double ior = 1.5;          ///< glass: index of refraction (outside is 1)
+  int bump = -1;             ///< height texture (its luminance), −1 for none
+  double bump_scale = 0.01;  ///< height per unit luminance, in object-space units
+  int normal_map = -1;       ///< tangent-space normal map, −1 for none
+  /// glossy: perceptual roughness r ∈ [0, 1] along the surface's tangent and bitangent
+  /// (α = r², as glTF), and metallic ∈ [0, 1]; each × its texture's first channel if given
+  /// (filtered by the same footprint as the colour).
+  Vec2<double> roughness = Vec2<double>(0.4, 0.4);
+  double metallic = 0;
+  int roughness_texture = -1;
+  int metallic_texture = -1;
   std::optional<FilterOptions> filter;  ///< overrides the render's filter for this material
 };
 
@@ -116,13 +125,33 @@ struct LightDesc {
   double intensity = 1;  ///< directional: irradiance; point: intensity (falls off as 1/r²)
 };
 
+/// A distant lat-long HDR environment (shading/environment.hpp): the background, what mirrors,
+/// glass and glossy surfaces reflect, and a light.
+struct EnvironmentDesc {
+  std::string path;      ///< resolved against the scene file's directory
+  double rotation = 0;   ///< degrees about +y
+  double intensity = 1;  ///< × the map's radiance
+  /// Light samples per diffuse or glossy shading point (each one from the map and one from
+  /// the BRDF, combined by multiple importance sampling); 0: the map lights nothing (it is
+  /// still seen and reflected).
+  int samples = 1;
+  /// When the file is missing, a procedural sky instead (with a warning): set only by the
+  /// built-in scene, so that it renders without blender-data.
+  bool fallback_sky = false;
+};
+
 struct RenderDesc {
   int spp = 1;  ///< samples per pixel, stratified on a ⌈√spp⌉² grid
   FilterOptions filter;
   FootprintModel footprint = FootprintModel::differentials;
-  int max_depth = 8;  ///< specular bounces
-  Color background = Color(0.55, 0.7, 0.9);
+  int max_depth = 8;                         ///< specular bounces
+  Color background = Color(0.55, 0.7, 0.9);  ///< without an environment
+  /// Uniform light from every direction on diffuse and glossy surfaces (the radiance of a sky
+  /// that casts no shadows); 0 by default when an environment lights the scene.
   Color ambient = Color(0.15, 0.15, 0.18);
+  /// Glossy highlights widened by the normal's spread over the pixel footprint
+  /// (shading/specular_aa.hpp); false: plain roughness, for comparison.
+  bool specular_aa = true;
 };
 
 struct Scene {
@@ -133,6 +162,7 @@ struct Scene {
   std::vector<MaterialDesc> materials;
   std::vector<ObjectDesc> objects;
   std::vector<LightDesc> lights;
+  std::optional<EnvironmentDesc> environment;
 };
 
 }  // namespace dgtex::render

@@ -16,6 +16,7 @@
 
 #include "dgtex/render/hit.hpp"
 #include "dgtex/render/scene.hpp"
+#include "dgtex/shading/environment.hpp"
 #include "dgtex/texture/texture.hpp"
 
 namespace dgtex::render {
@@ -42,6 +43,8 @@ class World {
   /// The scene's materials, then one per (mesh, file material) pair.
   const std::vector<MaterialDesc>& materials() const;
   const Texture& texture(int index) const;
+  /// The scene's environment, loaded; nullptr without one.
+  const Environment* environment() const;
   /// L⁻¹ of object `index`'s linear part (x_object = (x_world − t)·L⁻¹).
   const Mat3<double>& object_from_world(int index) const;
   /// Non-fatal notes from loading (e.g. a built-in texture replaced by a procedural one).
