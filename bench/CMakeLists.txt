@@ -19,3 +19,7 @@ target_link_libraries(dgtex_render_figures PRIVATE dgtex::render dgtex_build_opt
 # The footprint study's table and error maps (docs/footprint-accuracy.md).
 add_executable(dgtex_footprint_study footprint_study.cpp)
 target_link_libraries(dgtex_footprint_study PRIVATE dgtex::render dgtex_build_options)
+
+# The shading study's table and crops (docs/shading.md).
+add_executable(dgtex_shading_study shading_study.cpp)
+target_link_libraries(dgtex_shading_study PRIVATE dgtex::render dgtex_build_options)

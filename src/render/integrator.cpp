@@ -335,12 +335,38 @@ Color Integrator::shade_surface(const SurfaceHit& hit, const PathRay& at_path,
   Color c = glossy ? Color(specular + brdf.ambient_reflectance().cwiseProduct(light))
                    : Color(albedo.cwiseProduct(light));
 
+  const Environment* env = world_.environment();
+  const int samples = env ? scene_.environment->samples : 0;
+  if (glossy && env && samples == 0) {
+    // The map is not sampled as a light: the surface reflects it by one lookup along the
+    // mirror direction (without shadowing), over the reflected wavefront's footprint (§12:
+    // the surface's curvature spreads it) widened by the lobe — a reflected direction varies
+    // twice the microfacet slope, 2α² rad² per axis on average — and weighted by Schlick's
+    // Fresnel at the view angle.
+    const Vec3<double> r = reflect_direction(d, n);
+    const Interface<double> s = hit.interface(d);
+    Mat23<double> dr = Mat23<double>::Zero();
+    if (s.valid()) {
+      const PathRay reflected{reflect(at_path.ray, s), reflect(at_path.cone, s, d),
+                              at_path.subpixel};
+      if (reflected.ray.valid() || scene_.render.footprint != FootprintModel::differentials)
+        dr = direction_footprint(reflected);
+    }
+    const double pixel_variance = double(options.ewa_sigma) * options.ewa_sigma;
+    const Mat23<double> wide = widened_direction_footprint(
+        dr, r, brdf.alpha.x * brdf.alpha.x + brdf.alpha.y * brdf.alpha.y, pixel_variance);
+    const Color l = env->lookup(r, wide, options);
+    const double cos_o = std::clamp(n.dot(-d), 0.0, 1.0);
+    for (int k = 0; k < 3; ++k) {
+      const double f0 = (1 - brdf.metallic) * 0.04 + brdf.metallic * brdf.base_color(k);
+      c(k) += schlick_fresnel(f0, cos_o) * l(k);
+    }
+  }
+
   // The environment as a light: per sample one direction from the map and one from the BRDF,
   // weighted by the power heuristic. A glossy surface's BRDF direction is traced on (it sees
   // the objects it reflects, lit directly) unless this path was itself drawn from a BRDF;
   // otherwise it is a shadow ray to the map.
-  const Environment* env = world_.environment();
-  const int samples = env ? scene_.environment->samples : 0;
   for (int k = 0; k < samples; ++k) {
     const Environment::Sample es = env->sample(Vec2<double>(rng.next(), rng.next()));
     if (es.pdf > 0 && ng.dot(es.direction) > 0) {

@@ -263,10 +263,8 @@ WorldLoad World::load(const Scene& scene) {
       out.error = scene.source + ": environment: " + env.error;
       return out;
     }
-    if (env.environment->clamped_texels() > 0)
-      impl->warnings.push_back("environment: " + std::to_string(env.environment->clamped_texels()) +
-                               " slightly negative texels of " + e->path +
-                               " (lossy-codec ringing) read as 0");
+    // (Slightly negative texels, a lossy codec's ringing, read as 0: documented, not warned
+    // about — every Blender HDRI has some; Environment::clamped_texels() counts them.)
     impl->environment = std::move(env.environment);
   }
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "dgtex/math/finite.hpp"
+#include "dgtex/math/symmetric_eigen2.hpp"
 
 namespace dgtex {
 
@@ -202,6 +203,24 @@ double Environment::pdf(const Vec3<double>& direction) const {
   const int k = texel_index(coords(direction).uv, x, y);
   // dω = 2π² sin θ du dv, and a texel covers 1/(W H) of (u, v).
   return texel_probability_[std::size_t(k)] * width_ * height_ / (2 * pi * pi * sin_theta);
+}
+
+Mat23<double> widened_direction_footprint(const Mat23<double>& dr_dij, const Vec3<double>& r,
+                                          double variance, double pixel_variance) {
+  // In a basis (e1, e2) ⊥ r: C = MᵀM + (variance/σ_p²) I with M = dr_dij [e1 e2], and A = C^½.
+  const Vec3<double> u = r.normalized();
+  const Vec3<double> a = std::abs(u(0)) < 0.9 ? Vec3<double>(1, 0, 0) : Vec3<double>(0, 1, 0);
+  const Vec3<double> e1 = u.cross(a).normalized(), e2 = u.cross(e1);
+  Mat32<double> basis;
+  basis << e1.transpose(), e2.transpose();
+  const Mat2<double> m = dr_dij * basis;
+  Mat2<double> c = m.transpose() * m;
+  c.diagonal().array() += variance / pixel_variance;
+  const SymmetricEigen2<double> e = symmetric_eigen2(c(0, 0), c(0, 1), c(1, 1));
+  const Vec2<double> v1 = e.v1, v2(-e.v1(1), e.v1(0));
+  const Mat2<double> root = std::sqrt(std::max(0.0, e.lambda1)) * v1.transpose() * v1 +
+                            std::sqrt(std::max(0.0, e.lambda2)) * v2.transpose() * v2;
+  return root * basis.transpose();
 }
 
 EnvironmentLoad load_environment(const std::string& path, double rotation_degrees,

@@ -547,20 +547,26 @@ TEST(Renderer, AovsAreNamedExrChannels) {
   EXPECT_EQ(save_frame(r.frame, "x.png"), "x.png: AOVs need an .exr output");
 }
 
-TEST(Renderer, BuiltInSceneSaysWhatIsMissingWithoutAssimpTestmodels) {
+TEST(Renderer, BuiltInSceneSaysWhatIsMissingWithoutAssimpTestmodelsOrBlenderData) {
   SceneParse p = default_scene();
   ASSERT_TRUE(p.ok());
   for (TextureDesc& t : p.scene.textures)
     if (t.kind == TextureDesc::Kind::image) t.path = "/nonexistent/" + t.name + ".jpg";
   for (ObjectDesc& o : p.scene.objects)
     if (o.kind == ObjectDesc::Kind::mesh) o.path = "/nonexistent/spider.obj";
+  ASSERT_TRUE(p.scene.environment);
+  p.scene.environment->path = "/nonexistent/courtyard.exr";
   p.scene.camera.width = 64;
   p.scene.camera.height = 36;
   const WorldLoad w = World::load(p.scene);
   ASSERT_TRUE(w.ok()) << w.error;
-  ASSERT_EQ(w.world->warnings().size(), 3u);  // two textures replaced, the spider left out
-  for (const std::string& warning : w.world->warnings())
-    EXPECT_NE(warning.find("assimp-testmodels"), std::string::npos) << warning;
+  // Three textures replaced, a procedural sky, the spider left out.
+  const std::vector<std::string>& warnings = w.world->warnings();
+  ASSERT_EQ(warnings.size(), 5u);
+  for (const std::size_t k : {0, 1, 2, 4})
+    EXPECT_NE(warnings[k].find("assimp-testmodels"), std::string::npos) << warnings[k];
+  EXPECT_NE(warnings[3].find("courtyard.exr"), std::string::npos) << warnings[3];
+  EXPECT_NE(warnings[3].find("blender-data"), std::string::npos) << warnings[3];
   const Frame f = render_frame(*w.world);
   for (const float v : f.color.texels)
     ASSERT_TRUE(std::isfinite(v));
@@ -575,7 +581,8 @@ TEST(Renderer, BuiltInSceneMatchesTheGoldenImage) {
   p.scene.camera.height = 72;
   const WorldLoad w = World::load(p.scene);
   ASSERT_TRUE(w.ok()) << w.error;
-  ASSERT_TRUE(w.world->warnings().empty()) << "assimp-testmodels is needed for the golden image";
+  ASSERT_TRUE(w.world->warnings().empty())
+      << "assimp-testmodels and blender-data are needed for the golden image";
   const Frame f = render_frame(*w.world);
   const std::string golden =
       std::string(DGTEX_SOURCE_DIR) + "/tests/render/golden/default-128x72.png";

@@ -38,8 +38,11 @@ TEST(SceneJson, MinimalSceneParsesWithDefaults) {
 TEST(SceneJson, DefaultSceneParses) {
   const SceneParse p = default_scene();
   ASSERT_TRUE(p.ok()) << p.error;
-  EXPECT_EQ(p.scene.objects.size(), 6u);
-  EXPECT_EQ(p.scene.textures.size(), 3u);
+  EXPECT_EQ(p.scene.objects.size(), 7u);
+  EXPECT_EQ(p.scene.textures.size(), 4u);
+  ASSERT_TRUE(p.scene.environment);
+  EXPECT_TRUE(p.scene.environment->fallback_sky);
+  EXPECT_EQ(p.scene.environment->samples, 0);  // seen and reflected, not sampled: no noise
   EXPECT_EQ(p.scene.camera.width, 1280);
   EXPECT_EQ(p.scene.camera.height, 720);
 }

@@ -194,6 +194,31 @@ TEST(Environment, FilteringKeepsAConstantAndIsContinuousAcrossTheSeam) {
   EXPECT_TRUE(pole.allFinite());
 }
 
+TEST(Environment, AWidenedFootprintAddsTheSpreadToItsCovariance) {
+  auto g = test::rng(3105);
+  for (int k = 0; k < 20; ++k) {
+    const Vec3<double> r = random_direction(g);
+    // A footprint ⊥ r (as a unit direction's derivative is).
+    Mat23<double> dr;
+    for (int a = 0; a < 2; ++a) {
+      const Vec3<double> v = random_direction(g) * test::uniform(g, 0, 0.1);
+      dr.row(a) = v - v.dot(r) * r;
+    }
+    const double var = test::uniform(g, 0, 0.05), sp = 1.0 / 12;
+    const Mat23<double> a = widened_direction_footprint(dr, r, var, sp);
+    const Mat3<double> want =
+        sp * dr.transpose() * dr + var * (Mat3<double>::Identity() - r.transpose() * r);
+    EXPECT_LT((sp * a.transpose() * a - want).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((a * r.transpose()).norm(), 1e-12);  // rows ⊥ r
+  }
+  // No spread: the same ellipse (AᵀA = drᵀdr).
+  const Vec3<double> r(0, 0, 1);
+  Mat23<double> dr;
+  dr << 0.02, 0.01, 0, -0.005, 0.03, 0;
+  const Mat23<double> a = widened_direction_footprint(dr, r, 0, 0.1);
+  EXPECT_LT((a.transpose() * a - dr.transpose() * dr).cwiseAbs().maxCoeff(), 1e-15);
+}
+
 TEST(Environment, BadInputIsRefusedWithItsReason) {
   const auto why = [](Image im, double rot = 0, double intensity = 1) -> std::string {
     try {

@@ -132,8 +132,10 @@ struct EnvironmentDesc {
   double rotation = 0;   ///< degrees about +y
   double intensity = 1;  ///< × the map's radiance
   /// Light samples per diffuse or glossy shading point (each one from the map and one from
-  /// the BRDF, combined by multiple importance sampling); 0: the map lights nothing (it is
-  /// still seen and reflected).
+  /// the BRDF, combined by multiple importance sampling). 0: the map is not a light — it is
+  /// seen, mirrors and glass show it, and glossy surfaces reflect it by one filtered lookup
+  /// along the mirror direction (no shadowing, no noise); diffuse surfaces get the ambient
+  /// term instead.
   int samples = 1;
   /// When the file is missing, a procedural sky instead (with a warning): set only by the
   /// built-in scene, so that it renders without blender-data.

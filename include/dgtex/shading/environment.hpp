@@ -94,6 +94,13 @@ struct EnvironmentLoad {
   bool ok() const { return error.empty(); }
 };
 
+/// A direction footprint ∂r/∂(i,j) widened by an angular spread: the returned rows A satisfy
+/// σ_p² AᵀA = σ_p² dr_dijᵀ dr_dij + variance · (I − r̂ᵀr̂) — what a lookup filtered with pixel
+/// variance σ_p² (EWA's σ²) over A sees is the footprint's ellipse convolved with an isotropic
+/// Gaussian of `variance` (rad²) per axis about r (e.g. a glossy lobe's). Rows ⊥ r.
+Mat23<double> widened_direction_footprint(const Mat23<double>& dr_dij, const Vec3<double>& r,
+                                          double variance, double pixel_variance);
+
 /// Reads a lat-long HDR (EXR, HDR, or any load_image() format; 8/16-bit files are decoded from
 /// sRGB) and checks it as Environment's constructor does.
 EnvironmentLoad load_environment(const std::string& path, double rotation_degrees = 0,

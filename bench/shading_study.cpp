@@ -1,0 +1,139 @@
+// The shading study (docs/shading.md, bench/RESULTS.md): scenes/glossy.json at 1 spp with and
+// without specular anti-aliasing against the same program's 1024-spp reference (anti-aliasing
+// off), the samples per pixel that plain shading needs to reach the anti-aliased PSNR, the cost
+// of anti-aliasing per frame, and the figures: the three images and side-by-side crops.
+//
+// PSNR is over linear RGB with peak 1 (highlights above 1 count in full). The renders take
+// `env` environment samples per shading point (1: the scene's; 16: the light's Monte Carlo
+// noise held below the highlights' aliasing) — the reference's expectation does not depend on it.
+//
+// Usage: dgtex_shading_study SCENE [FIGURE_DIR]   (SCENE: scenes/glossy.json)
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "dgtex/render/renderer.hpp"
+#include "dgtex/render/scene_json.hpp"
+
+using namespace dgtex;
+using namespace dgtex::render;
+
+namespace {
+
+constexpr int kWidth = 192, kHeight = 108;
+
+double psnr(const Image& a, const Image& b) {
+  double se = 0;
+  for (std::size_t k = 0; k < a.texels.size(); ++k)
+    se += (double(a.texels[k]) - b.texels[k]) * (double(a.texels[k]) - b.texels[k]);
+  return 10 * std::log10(1 / (se / double(a.texels.size())));
+}
+
+double mean_luminance(const Image& im) {
+  double s = 0;
+  for (std::size_t k = 0; k < im.texels.size(); k += 3)
+    s += 0.2126 * im.texels[k] + 0.7152 * im.texels[k + 1] + 0.0722 * im.texels[k + 2];
+  return s / double(im.texels.size() / 3);
+}
+
+struct Run {
+  Image image;
+  double seconds;
+};
+
+Run render_with(const Scene& base, bool aa, int spp, int env_samples, int repeats = 1) {
+  Scene s = base;
+  s.render.specular_aa = aa;
+  s.render.spp = spp;
+  s.environment->samples = env_samples;
+  const WorldLoad w = World::load(s);
+  if (!w.ok()) {
+    std::fprintf(stderr, "%s\n", w.error.c_str());
+    std::exit(1);
+  }
+  std::vector<double> times;
+  Run r;
+  for (int k = 0; k < repeats; ++k) {
+    Frame f = render_frame(*w.world);
+    times.push_back(f.seconds);
+    r.image = std::move(f.color);
+  }
+  std::sort(times.begin(), times.end());
+  r.seconds = times[times.size() / 2];
+  return r;
+}
+
+/// Side by side: the same window of each image, 3× enlarged (nearest), left to right.
+Image crops(const std::vector<const Image*>& images, int x0, int y0, int w, int h) {
+  constexpr int z = 3, gap = 4;
+  const int n = int(images.size());
+  Image out = make_image(n * w * z + (n - 1) * gap, h * z, 3);
+  for (int k = 0; k < n; ++k)
+    for (int y = 0; y < h * z; ++y)
+      for (int x = 0; x < w * z; ++x)
+        for (int c = 0; c < 3; ++c)
+          out.at(k * (w * z + gap) + x, y, c) =
+              images[std::size_t(k)]->at(x0 + x / z, y0 + y / z, c);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: dgtex_shading_study SCENE [FIGURE_DIR]\n");
+    return 2;
+  }
+  SceneParse p = load_scene(argv[1]);
+  if (!p.ok() || !p.scene.environment) {
+    std::fprintf(stderr, "%s\n", p.ok() ? "the scene has no environment" : p.error.c_str());
+    return 1;
+  }
+  p.scene.camera.width = kWidth, p.scene.camera.height = kHeight;
+  const Run reference = render_with(p.scene, false, 1024, 1);
+  std::printf("scenes/glossy.json %dx%d; reference: 1024 spp, specular AA off (%.1f s)\n\n", kWidth,
+              kHeight, reference.seconds);
+  std::printf(
+      "| env samples | AA 1 spp | plain 1 | plain 4 | plain 16 | plain 64 | plain 256 | "
+      "plain spp to reach AA 1 spp |\n|---|---|---|---|---|---|---|---|\n");
+  Run aa16, plain16;
+  for (const int env : {1, 16}) {
+    const Run aa = render_with(p.scene, true, 1, env);
+    const double target = psnr(aa.image, reference.image);
+    std::printf("| %d | %.2f", env, target);
+    int reach = 0;
+    for (const int spp : {1, 4, 16, 64, 256}) {
+      const Run plain = render_with(p.scene, false, spp, env);
+      const double q = psnr(plain.image, reference.image);
+      if (!reach && q >= target) reach = spp;
+      std::printf(" | %.2f", q);
+      if (env == 16 && spp == 1) plain16 = plain;
+    }
+    std::printf(" | %s |\n", reach ? ("≤ " + std::to_string(reach)).c_str() : "> 256");
+    if (env == 16) aa16 = aa;
+  }
+  std::printf("\nmean luminance: AA 1 spp %.4f, plain 1 spp %.4f, reference %.4f (env 16)\n",
+              mean_luminance(aa16.image), mean_luminance(plain16.image),
+              mean_luminance(reference.image));
+  // Cost: the frame at 1 spp with the scene's own environment samples, median of 7.
+  const Run on = render_with(p.scene, true, 1, 1, 7), off = render_with(p.scene, false, 1, 1, 7);
+  std::printf("frame time at 1 spp (median of 7): AA %.4f s, none %.4f s: AA costs %.1f %%\n",
+              on.seconds, off.seconds, 100 * (on.seconds - off.seconds) / on.seconds);
+  if (argc > 2) {
+    const std::filesystem::path dir = argv[2];
+    std::filesystem::create_directories(dir);
+    const auto save = [&](const Image& im, const std::string& name) {
+      const std::string e = save_image(im, (dir / name).string());
+      if (!e.empty()) std::fprintf(stderr, "%s\n", e.c_str());
+    };
+    save(crops({&plain16.image, &aa16.image, &reference.image}, 0, 60, 96, 48),
+         "shading-glossy-crops.png");
+    save(crops({&plain16.image, &aa16.image, &reference.image}, 30, 28, 60, 40),
+         "shading-torus-crops.png");
+  }
+  return 0;
+}
