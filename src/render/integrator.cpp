@@ -248,9 +248,9 @@ Color Integrator::shade_surface(const SurfaceHit& hit, const PathRay& at_path,
   const bool back = d.dot(hit.geometric_normal) > 0;
   const Vec3<double> ng = back ? Vec3<double>(-hit.geometric_normal) : hit.geometric_normal;
   Vec3<double> n = back ? Vec3<double>(-hit.shading_normal) : hit.shading_normal;
-  double map_variance = 0;  // the normal map's own spread over the footprint (Toksvig)
+  Mat3<double> map_spread = Mat3<double>::Zero();  // the normal map's own, from its moments
   if (m.mapping != Mapping::solid)
-    n = perturbed_normal(world_, hit, tc, m, options, n, &map_variance);
+    n = perturbed_normal(world_, hit, tc, m, options, n, &map_spread);
   const Vec3<double> origin = x + epsilon(x) * ng;
 
   // The glossy lobe: roughness and metallic (× their textures over the same footprint), in a
@@ -280,7 +280,7 @@ Color Integrator::shade_surface(const SurfaceHit& hit, const PathRay& at_path,
       // The normal's spread over the pixel: the shape operator W = ∂n/∂x times the footprint
       // on the surface (the model's: §12's after mirrors and glass), under the pixel filter's
       // variance (EWA's σ, the box pixel's 1/12 by default); plus the normal map's own.
-      Mat2<double> sigma = map_variance * Mat2<double>::Identity();
+      Mat2<double> sigma = frame * map_spread * frame.transpose();
       if (hit.surface.valid()) {
         const SlidDifferentials<double> sl = slide_ray_onto_surface(at, x, hit.surface.normal);
         if (sl.valid()) {

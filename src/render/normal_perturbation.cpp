@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "dgtex/shading/specular_aa.hpp"
+
 namespace dgtex::render::detail {
 
 namespace {
@@ -14,8 +16,8 @@ double luminance(const Color& c) {
 
 Vec3<double> perturbed_normal(const World& world, const SurfaceHit& hit, const TexCoords& tc,
                               const MaterialDesc& m, const FilterOptions& options,
-                              const Vec3<double>& n, double* variance) {
-  if (variance) *variance = 0;
+                              const Vec3<double>& n, Mat3<double>* spread) {
+  if (spread) spread->setZero();
   if (!tc.has_tangents) return n;
   const Vec3<double> xu = tc.tangents.row(0), xv = tc.tangents.row(1);
   const double area = xu.cross(xv).norm();
@@ -51,9 +53,15 @@ Vec3<double> perturbed_normal(const World& world, const SurfaceHit& hit, const T
                                                                           : 1;
     const Vec3<double> tv = sign * n.cross(tu);
     const Vec3<double> np = c(0) * tu + c(1) * tv + c(2) * n;
-    if (variance) {
-      const double l = std::min(np.norm(), 1.0);
-      *variance = l > 0 ? (1 - l * l) / (l * (3 - l * l)) : 1.0;
+    if (spread) {
+      if (const Texture* moments = world.normal_moments(m.normal_map)) {
+        const TextureSample sm = lookup(*moments, tc.uv, tc.j, options);
+        const Mat2<double> cov = normal_map_covariance(
+            Vec2<double>(c(0), c(1)), Vec3<double>(sm.value(0), sm.value(1), sm.value(2)));
+        Mat23<double> t;
+        t << tu, tv;
+        *spread = t.transpose() * cov * t;
+      }
     }
     return np.norm() > 0 ? Vec3<double>(np.normalized()) : n;
   }

@@ -9,6 +9,7 @@
 #include "dgtex/geometry/neighborhood.hpp"
 #include "dgtex/mesh/mesh.hpp"
 #include "dgtex/mesh/mikktspace.hpp"
+#include "dgtex/shading/specular_aa.hpp"
 #include "dgtex/texture/procedural.hpp"
 #include "exact_shapes.hpp"
 #include "mesh_scene.hpp"
@@ -54,6 +55,7 @@ struct World::Impl {
   Scene scene;
   std::vector<MaterialDesc> materials;
   std::vector<Texture> textures;
+  std::vector<std::optional<Texture>> normal_moments;  ///< by texture index
   std::optional<Environment> environment;
   std::vector<std::string> warnings;
   std::vector<Mat3<double>> inverse_linear;  ///< per object: L⁻¹
@@ -138,6 +140,12 @@ const std::vector<MaterialDesc>& World::materials() const {
 }
 const Texture& World::texture(int index) const {
   return impl_->textures[std::size_t(index)];
+}
+const Texture* World::normal_moments(int index) const {
+  const auto& m = impl_->normal_moments;
+  return index >= 0 && std::size_t(index) < m.size() && m[std::size_t(index)]
+             ? &*m[std::size_t(index)]
+             : nullptr;
 }
 const Environment* World::environment() const {
   return impl_->environment ? &*impl_->environment : nullptr;
@@ -247,6 +255,15 @@ WorldLoad World::load(const Scene& scene) {
     if (!l.warning.empty()) impl->warnings.push_back(l.warning);
     impl->textures.push_back(std::move(l.texture));
   }
+
+  // Normal maps' second moments (one pyramid the size of the map's), for specular AA.
+  impl->normal_moments.resize(impl->textures.size());
+  for (const MaterialDesc& m : impl->materials)
+    if (m.normal_map >= 0 && !impl->normal_moments[std::size_t(m.normal_map)]) {
+      const Texture& t = impl->textures[std::size_t(m.normal_map)];
+      impl->normal_moments[std::size_t(m.normal_map)].emplace(normal_map_moments(t.level(0)),
+                                                              t.wrap_u(), t.wrap_v());
+    }
 
   if (const std::optional<EnvironmentDesc>& e = scene.environment) {
     EnvironmentLoad env = load_environment(e->path, e->rotation, e->intensity);

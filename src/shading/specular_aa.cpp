@@ -33,6 +33,30 @@ WidenedRoughness<S> widen_roughness(const GgxRoughness<S>& alpha, const Mat23<S>
   return w;
 }
 
+Image normal_map_moments(const Image& normal_map) {
+  Image m = make_image(normal_map.width, normal_map.height, 3);
+  for (int y = 0; y < normal_map.height; ++y)
+    for (int x = 0; x < normal_map.width; ++x) {
+      const double tx = 2.0 * normal_map.at(x, y, 0) - 1;
+      const double ty = normal_map.channels > 1 ? 2.0 * normal_map.at(x, y, 1) - 1 : 0.0;
+      m.at(x, y, 0) = float(tx * tx);
+      m.at(x, y, 1) = float(ty * ty);
+      m.at(x, y, 2) = float(tx * ty);
+    }
+  return m;
+}
+
+Mat2<double> normal_map_covariance(const Vec2<double>& mean, const Vec3<double>& second) {
+  const double a = std::max(0.0, second(0) - mean(0) * mean(0));
+  const double c = std::max(0.0, second(1) - mean(1) * mean(1));
+  double b = second(2) - mean(0) * mean(1);
+  const double bound = std::sqrt(a * c);  // |b| ≤ √(ac): positive semi-definite
+  b = std::clamp(b, -bound, bound);
+  Mat2<double> cov;
+  cov << a, b, b, c;
+  return cov;
+}
+
 #define DGTEX_INSTANTIATE(S)                                                            \
   template Mat2<S> normal_covariance(const Mat23<S>&, const Mat23<S>&, S);              \
   template WidenedRoughness<S> widen_roughness(const GgxRoughness<S>&, const Mat23<S>&, \

@@ -2,8 +2,8 @@
 // irradiance (L·albedo) and a near-mirror glossy metal with L; a mirror sphere's environment
 // filtered through the wavefront at 1 spp is closer to its 256-spp reference than unfiltered
 // lookups; scenes/glossy.json at 1 spp with specular anti-aliasing is closer to the same
-// program's 1024-spp reference (AA off; a golden file) than without, with the mean luminance
-// of the render without it; and bad environments and glossy keys are refused with file and key.
+// program's 1024-spp reference (AA off; a golden file) than without, its mean luminance
+// closer to the reference's; and bad environments and glossy keys are refused with file and key.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -165,13 +165,14 @@ TEST(Shading, SpecularAntiAliasingIsCloserToTheReferenceAndKeepsTheEnergy) {
       "luminance %.4f / %.4f / reference %.4f\n",
       with_aa, without, mean_luminance(on), mean_luminance(off), mean_luminance(reference));
   EXPECT_GT(with_aa, without + 1);  // the stated margin (measured +4.5 dB)
-  // Highlights are widened, not lost: the same mean as without anti-aliasing.
-  EXPECT_NEAR(mean_luminance(on) / mean_luminance(off), 1, 0.01);
-  // Against the reference the mean is 5.6 % high with or without anti-aliasing: a pixel-wide
-  // normal-map lookup averages the ribs' normals (a flatter floor reflects more of the bright
-  // courtyard at grazing angles), which Toksvig's widening does not undo; without the normal
-  // map the means agree to 1 %. The 2 % is not met (docs/shading.md).
-  EXPECT_NEAR(mean_luminance(on) / mean_luminance(reference), 1, 0.07);
+  // Highlights are widened, not lost: the mean moves towards the reference's, not away. It
+  // stays 3.8 % high (without AA 5.8 %): a pixel-wide normal-map lookup averages the ribs'
+  // normals (a flatter floor reflects more of the bright courtyard at grazing angles), which
+  // widening the lobe by the normals' covariance only partly undoes; without the normal map the
+  // means agree to 1 %. The 2 % is not met (docs/shading.md).
+  const double ref = mean_luminance(reference);
+  EXPECT_LT(std::abs(mean_luminance(on) - ref), std::abs(mean_luminance(off) - ref));
+  EXPECT_NEAR(mean_luminance(on) / ref, 1, 0.05);
 }
 
 TEST(Shading, BadEnvironmentsAndGlossyKeysAreRefusedWithFileAndKey) {

@@ -9,6 +9,7 @@
 
 #include <cmath>
 
+#include "dgtex/texture/texture.hpp"
 #include "support/finite_differences.hpp"
 
 namespace dgtex {
@@ -91,6 +92,41 @@ TYPED_TEST(SpecularAaTest, WidenedRoughnessAddsTheSpreadToTheSlopeCovariance) {
   w = widen_roughness<S>(a, f, Mat2<S>::Identity() * S(10), S(0.8));
   EXPECT_NEAR(double(w.alpha.x), 0.8, tol);
   EXPECT_NEAR(double(w.alpha.y), 0.8, tol);
+}
+
+TEST(NormalMapMoments, TheCovarianceOfStripesIsAcrossThemAndOfAConstantIsZero) {
+  // Stripes of two normals t1, t2 alternating along x (ribs): under a footprint many stripes
+  // wide, half of each — covariance (t1 − t2)(t1 − t2)ᵀ/4 in (x, y), zero along y; a constant
+  // map: zero.
+  const Vec3<double> t1 = Vec3<double>(0.4, 0.0, 1).normalized(),
+                     t2 = Vec3<double>(-0.4, 0.0, 1).normalized();
+  Image ribs = make_image(64, 64, 3), flat = make_image(64, 64, 3);
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x)
+      for (int c = 0; c < 3; ++c) {
+        ribs.at(x, y, c) = float(((x % 2 ? t1 : t2)(c) + 1) / 2);
+        flat.at(x, y, c) = float((t1(c) + 1) / 2);
+      }
+  const auto covariance = [](const Image& map) {
+    const Texture t(map), m(normal_map_moments(map));
+    TextureJacobian<float> j;
+    j.duv_dij << 16.0f / 64, 0, 0, 16.0f / 64;  // 16 texels a pixel: many stripes
+    j.status = Status::ok;
+    const Vec2<float> uv(0.5f, 0.5f);
+    const Eigen::Array4f first = t.sample(uv, j).value, second = m.sample(uv, j).value;
+    return normal_map_covariance(Vec2<double>(2.0 * first(0) - 1, 2.0 * first(1) - 1),
+                                 Vec3<double>(second(0), second(1), second(2)));
+  };
+  const Mat2<double> c = covariance(ribs);
+  const double want = (t1(0) - t2(0)) * (t1(0) - t2(0)) / 4;
+  EXPECT_NEAR(c(0, 0), want, 0.02 * want);
+  EXPECT_NEAR(c(1, 1), 0, 1e-6);
+  EXPECT_NEAR(c(0, 1), 0, 1e-6);
+  EXPECT_LT(covariance(flat).cwiseAbs().maxCoeff(), 1e-6);
+  // Positive semi-definite whatever filtering rounds to.
+  const Mat2<double> psd =
+      normal_map_covariance(Vec2<double>(0.5, 0.5), Vec3<double>(0.2, 0.3, 0.9));
+  EXPECT_GE(psd(0, 0) * psd(1, 1) - psd(0, 1) * psd(1, 0), -1e-15);
 }
 
 }  // namespace

@@ -9,12 +9,16 @@
 // scaled to its sub-pixel, so that a supersampled render is a box-filtered reference of the
 // same scene.
 //
-// Shading: diffuse = albedo·(ambient + Σ lights E·max(0, n·l)·visibility) with hard shadows
-// (every object, glass included, casts them); a light's intensity is the radiance of a white
-// surface facing it. Mirror: tint × the reflected radiance. Glass: exact dielectric Fresnel
-// between the reflected and refracted rays (outside index 1), total internal reflection
-// inside. Bump maps (the filtered height's derivative, Blinn 1978) and tangent-space normal
-// maps perturb the shading normal through the hit's tangent frame (meshes: §2 tangents).
+// Shading (docs/shading.md): diffuse = albedo·(ambient + Σ lights E·max(0, n·l)·visibility)
+// with hard shadows (every object, glass included, casts them); a light's intensity is the
+// radiance of a white surface facing it. Glossy: shading/glossy_brdf.hpp's GGX over a diffuse
+// base, its roughness widened by the normal's spread over the footprint (specular AA). An
+// environment (shading/environment.hpp) is the background and what mirrors and glass see,
+// filtered over the ray's direction footprint, and a light (map and BRDF samples, MIS).
+// Mirror: tint × the reflected radiance. Glass: exact dielectric Fresnel between the reflected
+// and refracted rays (outside index 1), total internal reflection inside. Bump maps (the
+// filtered height's derivative, Blinn 1978) and tangent-space normal maps perturb the shading
+// normal through the hit's tangent frame (meshes: §2 tangents).
 #pragma once
 
 #include <array>

@@ -43,6 +43,9 @@ class World {
   /// The scene's materials, then one per (mesh, file material) pair.
   const std::vector<MaterialDesc>& materials() const;
   const Texture& texture(int index) const;
+  /// The second-moment texture of texture `index` where a material uses it as a normal map
+  /// (shading/specular_aa.hpp: normal_map_moments), for specular anti-aliasing; else nullptr.
+  const Texture* normal_moments(int index) const;
   /// The scene's environment, loaded; nullptr without one.
   const Environment* environment() const;
   /// L⁻¹ of object `index`'s linear part (x_object = (x_world − t)·L⁻¹).

@@ -11,9 +11,17 @@
 // diag(α_x², α_y²)/2 (Beckmann's; used for GGX as Kaplanyan et al. do), so the widened lobe's
 // slope covariance is that plus Σ: its eigenvectors are the new frame (rotated in the tangent
 // plane: the widening is anisotropic), 2 × its eigenvalues the new α².
+//
+// Normal maps add their own spread, from moments (LEAN mapping's idea, Olano & Baker 2010, on
+// the normal's tangential components t = (n_x, n_y) rather than on slopes — the same to first
+// order in the tilt): a companion texture of E[t_x²], E[t_y²], E[t_x t_y] filtered over the
+// same footprint as the map, whose filtered value gives E[t]; the covariance E[t tᵀ] − E[t]E[t]ᵀ
+// is the spread of the map's normals under the footprint, anisotropic (ribs spread across
+// themselves, not along).
 #pragma once
 
 #include "dgtex/shading/ggx.hpp"
+#include "dgtex/texture/image.hpp"
 
 namespace dgtex {
 
@@ -33,5 +41,14 @@ struct WidenedRoughness {
 template <class S>
 WidenedRoughness<S> widen_roughness(const GgxRoughness<S>& alpha, const Mat23<S>& frame,
                                     const Mat2<S>& covariance, S max_alpha = S(1));
+
+/// The second-moment image of a tangent-space normal map (rgb = (t + 1)/2): three channels
+/// t_x², t_y², t_x t_y per texel (at most 4 channels in; the first three are the normal).
+Image normal_map_moments(const Image& normal_map);
+
+/// The covariance of the map's tangential normal components under a footprint, from the map's
+/// filtered first moments t̄ = (t̄_x, t̄_y) and its moment image's filtered (E[t_x²], E[t_y²],
+/// E[t_x t_y]), clamped to be positive semi-definite (filtering rounds).
+Mat2<double> normal_map_covariance(const Vec2<double>& mean, const Vec3<double>& second);
 
 }  // namespace dgtex
