@@ -175,6 +175,34 @@ TEST(Shading, SpecularAntiAliasingIsCloserToTheReferenceAndKeepsTheEnergy) {
   EXPECT_NEAR(mean_luminance(on) / ref, 1, 0.05);
 }
 
+TEST(Shading, RoughnessAndMetallicTexturesScaleTheirParameters) {
+  // A constant texture of 0.5 on roughness 0.6 is roughness 0.3; on metallic 1, metallic 0.5 —
+  // the same image, bit for bit; a varying texture changes it.
+  const std::string env = write_latlong("sky.exr", 16, [](int x, int y, int c) {
+    return 0.2f + 0.6f * float((x + 2 * y + c) % 7) / 7;
+  });
+  const auto scene = [&](const std::string& material) {
+    return R"({"camera": {"eye": [0, 0.5, 4], "target": [0, 0, 0], "width": 40, "height": 30},
+      "environment": {"path": ")" +
+           env + R"(", "samples": 0},
+      "textures": {"half": {"type": "checker", "squares": 2, "resolution": 8,
+                            "colors": [[0.5, 0.5, 0.5], [0.5, 0.5, 0.5]], "transfer": "linear"},
+                   "stripes": {"type": "checker", "squares": 8, "resolution": 64,
+                               "colors": [[1, 1, 1], [0.1, 0.1, 0.1]], "transfer": "linear"}},
+      "materials": {"m": )" +
+           material + R"(},
+      "objects": [{"type": "torus", "material": "m", "radius": 1, "minor_radius": 0.35}],
+      "lights": [{"type": "point", "position": [2, 3, 4], "intensity": 10}]})";
+  };
+  const Image plain = render(scene(R"({"type": "glossy", "roughness": 0.3, "metallic": 0.5})")).color;
+  const Image textured = render(scene(R"({"type": "glossy", "roughness": 0.6, "metallic": 1,
+      "roughness_texture": "half", "metallic_texture": "half"})")).color;
+  EXPECT_EQ(plain.texels, textured.texels);
+  const Image varying = render(scene(R"({"type": "glossy", "roughness": 0.6, "metallic": 1,
+      "roughness_texture": "stripes"})")).color;
+  EXPECT_NE(plain.texels, varying.texels);
+}
+
 TEST(Shading, BadEnvironmentsAndGlossyKeysAreRefusedWithFileAndKey) {
   std::string error;
   const std::string ok_env = write_latlong("ok.exr", 8, [](int, int, int) { return 1.0f; });
