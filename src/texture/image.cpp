@@ -63,6 +63,11 @@ ImageLoad load_image(const std::string& path, Transfer transfer, ImageUse use) {
     return out;
   }
   Image im = make_image(spec.width, spec.height, channels);
+  if (spec.x != spec.full_x || spec.y != spec.full_y || spec.width != spec.full_width ||
+      spec.height != spec.full_height) {
+    im.x_origin = spec.x - spec.full_x, im.y_origin = spec.y - spec.full_y;
+    im.full_width = spec.full_width, im.full_height = spec.full_height;
+  }
   if (int(spec.channelnames.size()) >= channels)
     im.channel_names.assign(spec.channelnames.begin(), spec.channelnames.begin() + channels);
   if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, im.texels.data())) {
@@ -117,6 +122,16 @@ std::string save_image(const Image& im, const std::string& path, Transfer transf
   const bool encode = integer && transfer != Transfer::linear;
   OIIO::ImageSpec spec(im.width, im.height, im.channels,
                        integer ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+  if (im.is_window()) {
+    if (!has_extension(path, ".exr"))
+      return path + ": a window of a larger image (a crop) needs an .exr output";
+    if (im.x_origin < 0 || im.y_origin < 0 || im.x_origin + im.width > im.full_width ||
+        im.y_origin + im.height > im.full_height)
+      return path + ": the window does not lie inside its full image";
+    spec.x = im.x_origin, spec.y = im.y_origin;
+    spec.full_x = 0, spec.full_y = 0;
+    spec.full_width = im.full_width, spec.full_height = im.full_height;
+  }
   if (!im.channel_names.empty()) {
     if (int(im.channel_names.size()) != im.channels) return path + ": channel names do not match";
     spec.channelnames = im.channel_names;

@@ -108,3 +108,36 @@ def test_specular_aa_is_the_clis_flag_and_the_scenes_key(tmp_path, cli):
     code, _, err = run([cli, "render", str(path), "-q", "-o", str(out), "--no-specular-aa"])
     assert code == 0, err
     np.testing.assert_array_equal(dgtex.load_image(out, transfer="linear"), off)
+
+
+def test_crops_rendered_apart_and_merged_by_the_cli_equal_the_full_render(tmp_path, cli):
+    # A render farm's way: each node renders a window (--crop) into an EXR whose data window is
+    # the crop; `dgtex merge` puts them together, bit for bit the full render.
+    size = ["--width", "40", "--height", "24", "--spp", "2", "-q"]
+    full = tmp_path / "full.exr"
+    code, _, err = run([cli, "render", *size, "-o", str(full)])
+    assert code == 0, err
+    crops = []
+    for k, window in enumerate(["0,0,40,9", "0,9,25,24", "25,9,40,24"]):
+        crops.append(tmp_path / ("crop%d.exr" % k))
+        code, out, err = run([cli, "render", *size, "--crop", window, "-o", str(crops[-1])])
+        assert code == 0, err
+        assert "cropped to" in out
+    merged = tmp_path / "merged.exr"
+    code, _, err = run([cli, "merge", *map(str, crops), "-o", str(merged)])
+    assert code == 0, err
+    np.testing.assert_array_equal(dgtex.load_image(merged, transfer="linear"),
+                                  dgtex.load_image(full, transfer="linear"))
+    # Overlapping or incomplete sets say which files, exit 1; the output may not be an input.
+    code, _, err = run([cli, "merge", str(crops[0]), str(crops[0]), "-o", str(merged)])
+    assert code == 1 and "overlaps" in err and str(crops[0]) in err
+    code, _, err = run([cli, "merge", str(crops[0]), "-o", str(merged)])
+    assert code == 1 and "do not cover pixel (0, 9)" in err
+    code, _, err = run([cli, "merge", str(crops[0]), str(crops[1]), str(crops[2]),
+                        "-o", str(crops[1])])
+    assert code == 2 and "is one of the crops" in err
+    # A cropped PNG is just the window.
+    png = tmp_path / "crop.png"
+    code, _, err = run([cli, "render", *size, "--crop", "5,3,15,11", "-o", str(png)])
+    assert code == 0, err
+    assert dgtex.load_image(png).shape == (8, 10, 3)

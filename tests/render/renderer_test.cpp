@@ -572,6 +572,70 @@ TEST(Renderer, BuiltInSceneSaysWhatIsMissingWithoutAssimpTestmodelsOrBlenderData
     ASSERT_TRUE(std::isfinite(v));
 }
 
+TEST(Renderer, CropsRenderedSeparatelyMergeIntoTheFullRenderBitForBit) {
+  // A render farm's frame: four windows rendered apart (each its own render_frame with
+  // RenderSettings::window), written as EXR crops, merged — equal to one full render, colour
+  // and AOVs; and every malformed set of crops refused with the files named.
+  SceneParse p = default_scene();
+  ASSERT_TRUE(p.ok());
+  p.scene.camera.width = 50;
+  p.scene.camera.height = 30;
+  p.scene.render.spp = 4;
+  const WorldLoad w = World::load(p.scene);
+  ASSERT_TRUE(w.ok()) << w.error;
+  RenderSettings s;
+  s.aovs = {Aov::uv, Aov::depth};
+  const Frame full = render_frame(*w.world, s);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "dgtex-crop-test";
+  std::filesystem::create_directories(dir);
+  const std::array<std::array<int, 4>, 4> windows{
+      {{0, 0, 17, 11}, {17, 0, 50, 11}, {0, 11, 33, 30}, {33, 11, 50, 30}}};
+  std::vector<std::string> paths;
+  for (std::size_t k = 0; k < windows.size(); ++k) {
+    RenderSettings part = s;
+    part.threads = 1 + int(k % 2);  // and any thread count
+    part.window = windows[k];
+    const Frame f = crop_frame(render_frame(*w.world, part), windows[k]);
+    paths.push_back((dir / ("crop" + std::to_string(k) + ".exr")).string());
+    ASSERT_EQ(save_frame(f, paths.back()), "");
+  }
+  const ImageLoad merged = merge_crops(paths);
+  ASSERT_TRUE(merged.ok()) << merged.error;
+  ASSERT_EQ(merged.image.width, 50);
+  ASSERT_EQ(merged.image.channels, 3 + full.aovs.channels);
+  EXPECT_FALSE(merged.image.is_window());
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 50; ++x) {
+      for (int c = 0; c < 3; ++c)
+        ASSERT_EQ(merged.image.at(x, y, c), full.color.at(x, y, c)) << x << " " << y;
+      for (int c = 0; c < full.aovs.channels; ++c) {
+        // (EXR keeps channels in name order after R, G, B: matched by name.)
+        const auto& names = merged.image.channel_names;
+        const int m =
+            int(std::find(names.begin(), names.end(), full.aovs.channel_names[c]) - names.begin());
+        ASSERT_LT(m, merged.image.channels);
+        const float a = merged.image.at(x, y, m), b = full.aovs.at(x, y, c);
+        ASSERT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << x << " " << y << " aov " << c;
+      }
+    }
+  // Missing a crop, a crop twice, a crop of another frame size.
+  ImageLoad bad = merge_crops({paths[0], paths[1], paths[2]});
+  EXPECT_NE(bad.error.find("do not cover pixel (33, 11)"), std::string::npos) << bad.error;
+  bad = merge_crops({paths[0], paths[1], paths[2], paths[3], paths[1]});
+  EXPECT_NE(bad.error.find("overlaps"), std::string::npos) << bad.error;
+  EXPECT_NE(bad.error.find(paths[1]), std::string::npos) << bad.error;
+  Frame other;
+  other.color = make_image(60, 30, 3);
+  const std::string odd = (dir / "other.exr").string();
+  ASSERT_EQ(save_frame(crop_frame(other, {0, 0, 10, 10}), odd), "");
+  bad = merge_crops({paths[0], odd});
+  EXPECT_NE(bad.error.find(odd), std::string::npos) << bad.error;
+  EXPECT_NE(merge_crops({}).error, "");
+  EXPECT_THROW(crop_frame(full, {10, 10, 5, 20}), std::invalid_argument);
+  // A crop needs an EXR: its window has nowhere to go in a PNG.
+  EXPECT_NE(save_frame(crop_frame(other, {0, 0, 10, 10}), (dir / "x.png").string()), "");
+}
+
 /// 8-bit sRGB comparison: RMSE ≤ 2 levels and ≤ 1% of pixels off by more than 16 levels (a
 /// different compiler or CPU may move a few silhouette or shadow-edge pixels; nothing more).
 TEST(Renderer, BuiltInSceneMatchesTheGoldenImage) {

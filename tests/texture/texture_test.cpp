@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <numbers>
@@ -627,6 +628,31 @@ TEST(Image, RoundTripsAndErrorsNameTheFile) {
   std::ofstream(dir + "/notes.txt") << "hello";
   EXPECT_FALSE(load_image(dir + "/notes.txt").ok());
   EXPECT_NE(save_image(Image{}, dir + "/empty.png"), "");
+}
+
+TEST(Image, AnExrWindowKeepsItsPlaceInTheFullImage) {
+  Image im = make_image(5, 3, 2);
+  for (std::size_t k = 0; k < im.texels.size(); ++k)
+    im.texels[k] = float(k);
+  im.x_origin = 7, im.y_origin = 2, im.full_width = 20, im.full_height = 10;
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "dgtex-window-test.exr").string();
+  ASSERT_EQ(save_image(im, path), "");
+  const ImageLoad back = load_image(path, Transfer::linear, ImageUse::data);
+  ASSERT_TRUE(back.ok()) << back.error;
+  EXPECT_EQ(back.image.width, 5);
+  EXPECT_EQ(back.image.x_origin, 7);
+  EXPECT_EQ(back.image.y_origin, 2);
+  EXPECT_EQ(back.image.full_width, 20);
+  EXPECT_EQ(back.image.full_height, 10);
+  EXPECT_EQ(back.image.texels, im.texels);
+  // Not EXR, or not inside its full image: refused, the file named.
+  EXPECT_NE(save_image(im, path + ".png").find(".png"), std::string::npos);
+  im.x_origin = 17;
+  EXPECT_NE(save_image(im, path).find("inside"), std::string::npos);
+  // A whole image is no window.
+  ASSERT_EQ(save_image(make_image(4, 4, 1), path), "");
+  EXPECT_FALSE(load_image(path, Transfer::linear, ImageUse::data).image.is_window());
 }
 
 TEST(Image, DataImagesKeepEveryChannelAndNonFiniteValues) {

@@ -94,6 +94,16 @@ dgtex_cli_exit_test(cli_render_unknown_footprint_is_usage_error 2
   "render --footprint beam" "--footprint: beam not in")
 dgtex_cli_exit_test(cli_render_aov_needs_exr_is_usage_error 2
   "render --aov uv -o x.png")
+dgtex_cli_exit_test(cli_render_crop_outside_is_usage_error 2
+  "render --width 16 --height 8 --crop 0,0,17,8 -o x.exr" "--crop 0,0,17,8: expected 0 <= x0 < x1 <= 16")
+dgtex_cli_exit_test(cli_render_empty_crop_is_usage_error 2
+  "render --width 16 --height 8 --crop 4,2,4,6 -o x.exr" "expected 0 <= x0 < x1")
+dgtex_cli_exit_test(cli_render_crop_of_three_is_usage_error 2
+  "render --crop 1,2,3")
+dgtex_cli_exit_test(cli_merge_needs_exr_is_usage_error 2
+  "merge a.exr -o full.png" "the output must be .exr")
+dgtex_cli_exit_test(cli_merge_missing_crop_is_bad_input 1
+  "merge /nonexistent/a.exr -o full.exr" "/nonexistent/a.exr")
 dgtex_cli_exit_test(cli_render_unwritable_is_bad_input 1
   "render --width 8 --height 8 -o /nonexistent-dir/x.png")
 add_test(NAME cli_render_aovs_exr

@@ -11,6 +11,7 @@
 #include "curvature_command.hpp"
 #include "dgtex/version.hpp"
 #include "footprint_command.hpp"
+#include "merge_command.hpp"
 #include "neighborhood_command.hpp"
 #include "render_command.hpp"
 #include "tangents_command.hpp"
@@ -37,6 +38,8 @@ int main(int argc, char** argv) {
   dgtex::cli::add_curvature_command(app, curvature)->callback([&] {
     code = dgtex::cli::run_curvature(curvature);
   });
+  dgtex::cli::MergeOptions merge;
+  dgtex::cli::add_merge_command(app, merge)->callback([&] { code = dgtex::cli::run_merge(merge); });
   dgtex::cli::RenderOptions render;
   dgtex::cli::add_render_command(app, render)->callback([&] {
     code = dgtex::cli::run_render(render);

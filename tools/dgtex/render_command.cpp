@@ -76,6 +76,11 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
                   "AOVs as EXR channels: uv,jacobian,sigma,lod,normal,depth,curvature")
       ->delimiter(',')
       ->check(CLI::IsMember(all_names(render::kAovNames)));
+  cmd->add_option("--crop", o.crop,
+                  "Render only pixels [x0, x1) x [y0, y1): an .exr keeps the full size as its "
+                  "display window (dgtex merge puts crops together), other formats are cropped")
+      ->delimiter(',')
+      ->expected(4);
   cmd->add_flag("-q,--quiet", o.quiet, "No progress bar");
   cmd->add_flag("--print-scene", o.print_scene, "Print the built-in scene's JSON and exit");
   return cmd;
@@ -109,6 +114,19 @@ int run_render(const RenderOptions& o) {
   over.ewa_cutoff = o.ewa_cutoff, over.ewa_minor_texels = o.ewa_minor_texels;
   RenderSettings settings;
   settings.threads = o.threads;
+  std::optional<std::array<int, 4>> crop;
+  if (!o.crop.empty()) {
+    const int w = o.width.value_or(scene.camera.width), h = o.height.value_or(scene.camera.height);
+    const std::array<int, 4> c{o.crop[0], o.crop[1], o.crop[2], o.crop[3]};
+    if (!(0 <= c[0] && c[0] < c[2] && c[2] <= w && 0 <= c[1] && c[1] < c[3] && c[3] <= h)) {
+      std::cerr << "dgtex render: --crop " << c[0] << "," << c[1] << "," << c[2] << "," << c[3]
+                << ": expected 0 <= x0 < x1 <= " << w << " and 0 <= y0 < y1 <= " << h
+                << " (the image is " << w << "x" << h << ")\n";
+      return 2;
+    }
+    crop = c;
+    settings.window = c;
+  }
   settings.progress = !o.quiet && isatty(STDERR_FILENO);  // no \r updates into a log file
   for (const std::string& a : o.aovs)
     settings.aovs.push_back(*parse_aov(a));
@@ -119,14 +137,22 @@ int run_render(const RenderOptions& o) {
   }
   for (const std::string& w : rendered.warnings)
     std::cerr << "dgtex render: warning: " << w << '\n';
-  const Frame& frame = rendered.frame;
+  Frame frame = crop ? crop_frame(rendered.frame, *crop) : rendered.frame;
+  if (crop && !has_extension(o.output, ".exr")) {  // a plain cropped picture
+    frame.color.x_origin = frame.color.y_origin = 0;
+    frame.color.full_width = frame.color.full_height = 0;
+  }
   if (const std::string e = save_frame(frame, o.output); !e.empty()) {
     std::cerr << "dgtex render: " << e << '\n';
     return 1;
   }
   std::cout << "dgtex render: wrote " << std::filesystem::absolute(o.output).string() << " ("
-            << scene.camera.width << "x" << scene.camera.height << ", " << scene.render.spp
-            << " spp, " << (o.filter ? *o.filter : std::string("scene filters")) << ", ";
+            << scene.camera.width << "x" << scene.camera.height;
+  if (crop)
+    std::cout << " cropped to [" << (*crop)[0] << ", " << (*crop)[2] << ") x [" << (*crop)[1]
+              << ", " << (*crop)[3] << ")";
+  std::cout << ", " << scene.render.spp << " spp, "
+            << (o.filter ? *o.filter : std::string("scene filters")) << ", ";
   if (const FilterOptions& f = scene.render.filter; f.filter == Filter::ewa)
     std::cout << "EWA cutoff " << f.ewa_cutoff << " sigma, minor " << f.ewa_minor_texels
               << " texels, max aniso " << f.max_anisotropy << ", ";

@@ -19,6 +19,7 @@ struct RenderOptions {
   std::optional<int> spp, width, height;
   int threads = 0;
   std::vector<std::string> aovs;
+  std::vector<int> crop;  ///< x0, y0, x1, y1 (pixels, x1 and y1 exclusive); empty: the whole image
   bool quiet = false;
   bool print_scene = false;
 };

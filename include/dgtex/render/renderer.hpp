@@ -55,7 +55,21 @@ struct Frame {
 Frame render_frame(const World& world, const RenderSettings& settings = {});
 
 /// Writes colour (and AOVs, as extra named channels) to `path`: .exr keeps linear floats and
-/// every channel; other formats get 8-bit sRGB colour only. Returns an error, or empty.
+/// every channel; other formats get 8-bit sRGB colour only. A cropped frame (crop_frame) is an
+/// EXR whose data window is the crop inside the full display window. Returns an error, or
+/// empty.
 std::string save_frame(const Frame& frame, const std::string& path);
+
+/// The pixels [x0, x1) × [y0, y1) of `frame` (window = {x0, y0, x1, y1}, inside it) as a frame
+/// of their own that knows where it sits (Image::x_origin, …): what a render-farm node renders
+/// with RenderSettings::window and writes. Pixels do not depend on the window (each pixel's
+/// samples are keyed by its own position), so crops merge into the full render bit for bit.
+Frame crop_frame(const Frame& frame, const std::array<int, 4>& window);
+
+/// The full picture from crops of it (EXR files written from crop_frame()): each crop the
+/// same full size and channels (names included), the crops disjoint and together covering
+/// every pixel. Errors name the file — and the overlapping pair, or the first pixel no crop
+/// covers.
+ImageLoad merge_crops(const std::vector<std::string>& paths);
 
 }  // namespace dgtex::render

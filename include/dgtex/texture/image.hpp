@@ -21,6 +21,12 @@ struct Image {
   std::vector<float> texels;  ///< row-major, row 0 at the top, channels interleaved
   /// Names written by save_image (e.g. EXR layers "uv.u"); empty: the format's defaults.
   std::vector<std::string> channel_names;
+  /// Where this image sits in a larger picture (an EXR data window inside its display window,
+  /// e.g. one crop of a render): its pixel (0, 0) is pixel (x_origin, y_origin) of a
+  /// full_width × full_height image. full_width = 0 (the default): it is the whole picture.
+  /// load_image() reads it from EXR files; save_image() writes it to EXR only.
+  int x_origin = 0, y_origin = 0, full_width = 0, full_height = 0;
+  bool is_window() const { return full_width > 0; }
 
   float& at(int x, int y, int c) { return texels[(std::size_t(y) * width + x) * channels + c]; }
   float at(int x, int y, int c) const {
