@@ -30,6 +30,7 @@ add_library(dgtex
   shading/ggx.cpp
   shading/glossy_brdf.cpp
   shading/specular_aa.cpp
+  shading/texture_system.cpp
   wavefront/interface.cpp
   wavefront/ray_cone.cpp
   wavefront/ray_differential_tracing.cpp

@@ -81,7 +81,10 @@ dgtex_test(texture_test
 dgtex_test(shading_test
   shading/ggx_test.cpp
   shading/environment_test.cpp
-  shading/specular_aa_test.cpp)
+  shading/specular_aa_test.cpp
+  shading/texture_system_test.cpp)
+# The TextureSystem test drives OpenImageIO's TextureSystem beside dgtex's.
+target_link_libraries(shading_test PRIVATE PkgConfig::OIIO)
 dgtex_test(mesh_test
   mesh/mesh_test.cpp
   mesh/mikktspace_test.cpp

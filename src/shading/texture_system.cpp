@@ -1,0 +1,271 @@
+#include "dgtex/shading/texture_system.hpp"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <unordered_map>
+
+#include "dgtex/shading/environment.hpp"
+#include "dgtex/texture/texture.hpp"
+
+namespace dgtex {
+
+struct TextureSystem::Perthread {};
+
+struct TextureSystem::TextureHandle {
+  std::string filename;
+  std::once_flag loaded;
+  bool ok = false;
+  Image image;
+  std::string error;
+  Wrap file_s = Wrap::black, file_t = Wrap::black;  ///< the file's "wrapmodes" (OIIO: black)
+  std::mutex mutex;                                 ///< guards the two below
+  std::map<std::pair<Wrap, Wrap>, std::unique_ptr<Texture>> textures;
+  std::unique_ptr<Environment> environment;
+  std::string environment_error;
+};
+
+struct TextureSystem::Impl {
+  std::mutex mutex;
+  std::unordered_map<std::string, std::unique_ptr<TextureHandle>> files;
+  std::string errors;
+  Perthread shared;
+  void error(const std::string& e) {
+    std::lock_guard<std::mutex> lock(mutex);
+    errors += (errors.empty() ? "" : "\n") + e;
+  }
+};
+
+namespace {
+
+Wrap wrap_of(const std::string& name, Wrap fallback) {
+  if (name == "black") return Wrap::black;
+  if (name == "clamp") return Wrap::clamp;
+  if (name == "periodic") return Wrap::repeat;
+  if (name == "mirror") return Wrap::mirror;
+  return fallback;
+}
+
+Wrap wrap_of(TextureOpt::Wrap w, Wrap file) {
+  switch (w) {
+    case TextureOpt::Wrap::black:
+      return Wrap::black;
+    case TextureOpt::Wrap::clamp:
+      return Wrap::clamp;
+    case TextureOpt::Wrap::periodic:
+      return Wrap::repeat;
+    case TextureOpt::Wrap::mirror:
+      return Wrap::mirror;
+    default:
+      return file;
+  }
+}
+
+void fill_missing(const TextureOpt& o, int nchannels, float* result, float* ds, float* dt,
+                  int stride = 1) {
+  for (int c = 0; c < nchannels; ++c) {
+    result[c * stride] = o.missingcolor ? o.missingcolor[c] : o.fill;
+    if (ds) ds[c * stride] = 0;
+    if (dt) dt[c * stride] = 0;
+  }
+}
+
+}  // namespace
+
+TextureSystem::TextureSystem() : impl_(std::make_unique<Impl>()) {}
+TextureSystem::~TextureSystem() = default;
+
+TextureSystem* TextureSystem::create() {
+  return new TextureSystem();
+}
+void TextureSystem::destroy(TextureSystem* ts) {
+  delete ts;
+}
+
+TextureSystem::Perthread* TextureSystem::get_perthread_info(Perthread* thread_info) {
+  return thread_info ? thread_info : &impl_->shared;
+}
+TextureSystem::Perthread* TextureSystem::create_thread_info() {
+  return new Perthread();
+}
+void TextureSystem::destroy_thread_info(Perthread* thread_info) {
+  if (thread_info != &impl_->shared) delete thread_info;
+}
+
+TextureSystem::TextureHandle* TextureSystem::get_texture_handle(const std::string& filename,
+                                                                Perthread*) {
+  TextureHandle* h;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    std::unique_ptr<TextureHandle>& slot = impl_->files[filename];
+    if (!slot) {
+      slot = std::make_unique<TextureHandle>();
+      slot->filename = filename;
+    }
+    h = slot.get();
+  }
+  std::call_once(h->loaded, [&] {
+    // OIIO's TextureSystem returns the stored values: no colour decoding here.
+    ImageLoad l = load_image(filename, Transfer::linear, ImageUse::texture);
+    if (!l.ok()) {
+      h->error = l.error;
+      impl_->error(l.error);
+      return;
+    }
+    if (auto in = OIIO::ImageInput::open(filename)) {
+      const OIIO::ImageSpec& spec = in->spec();
+      const std::string modes = spec.get_string_attribute("wrapmodes");
+      const std::size_t comma = modes.find(',');
+      h->file_s = wrap_of(modes.substr(0, comma), Wrap::black);
+      h->file_t = wrap_of(comma == std::string::npos ? modes : modes.substr(comma + 1), h->file_s);
+    }
+    h->image = std::move(l.image);
+    h->ok = true;
+  });
+  return h;
+}
+
+bool TextureSystem::good(TextureHandle* handle) {
+  return handle && handle->ok;
+}
+
+bool TextureSystem::texture(TextureHandle* h, Perthread*, TextureOpt& o, float s, float t,
+                            float dsdx, float dtdx, float dsdy, float dtdy, int nchannels,
+                            float* result, float* dresultds, float* dresultdt) {
+  if (!h || !h->ok) {
+    fill_missing(o, nchannels, result, dresultds, dresultdt);
+    return false;
+  }
+  const Wrap ws = wrap_of(o.swrap, h->file_s), wt = wrap_of(o.twrap, h->file_t);
+  const Texture* tex;
+  {
+    std::lock_guard<std::mutex> lock(h->mutex);
+    std::unique_ptr<Texture>& slot = h->textures[{ws, wt}];
+    if (!slot) slot = std::make_unique<Texture>(h->image, ws, wt);
+    tex = slot.get();
+  }
+  // OIIO's (s, t, ∂/∂x, ∂/∂y) → dgtex's (u, v) and J (v = 1 − t; rows ∂/∂x, ∂/∂y).
+  TextureJacobian<float> j;
+  j.duv_dij << dsdx * o.swidth, -dtdx * o.twidth, dsdy * o.swidth, -dtdy * o.twidth;
+  j.status = Status::ok;
+  const float blur[2] = {o.sblur, o.tblur};
+  for (int a = 0; a < 2; ++a) {
+    if (!(blur[a] > 0)) continue;
+    const float extent = j.duv_dij.col(a).norm();
+    if (extent > 0)
+      j.duv_dij.col(a) *= (extent + blur[a]) / extent;
+    else
+      j.duv_dij(a, a) = blur[a];
+  }
+  FilterOptions fo;
+  fo.filter = o.filter;
+  fo.max_anisotropy = float(std::clamp(o.anisotropic, 1, 1024));
+  const auto lookup = [&](float u, float v) { return tex->sample(Vec2<float>(u, v), j, fo).value; };
+  const Eigen::Array4f value = lookup(s, 1 - t);
+  const int channels = tex->channels();
+  const auto channel = [&](const Eigen::Array4f& v, int c) {
+    const int ch = o.firstchannel + c;
+    return ch >= 0 && ch < channels ? v(ch) : o.fill;
+  };
+  for (int c = 0; c < nchannels; ++c)
+    result[c] = channel(value, c);
+  if (dresultds || dresultdt) {
+    // ∂result/∂s and ∂t by central differences of the filtered lookup, half a footprint (at
+    // least half a texel) apart: the derivative of what is returned, not of the raw texels.
+    const Image& base = tex->level(0);
+    const float hs = std::max(0.5f / base.width, 0.5f * j.duv_dij.col(0).norm());
+    const float ht = std::max(0.5f / base.height, 0.5f * j.duv_dij.col(1).norm());
+    const Eigen::Array4f sp = lookup(s + hs, 1 - t), sm = lookup(s - hs, 1 - t);
+    const Eigen::Array4f tp = lookup(s, 1 - (t + ht)), tm = lookup(s, 1 - (t - ht));
+    for (int c = 0; c < nchannels; ++c) {
+      if (dresultds) dresultds[c] = (channel(sp, c) - channel(sm, c)) / (2 * hs);
+      if (dresultdt) dresultdt[c] = (channel(tp, c) - channel(tm, c)) / (2 * ht);
+    }
+  }
+  return true;
+}
+
+bool TextureSystem::texture(const std::string& filename, TextureOpt& o, float s, float t,
+                            float dsdx, float dtdx, float dsdy, float dtdy, int nchannels,
+                            float* result, float* dresultds, float* dresultdt) {
+  return texture(get_texture_handle(filename), nullptr, o, s, t, dsdx, dtdx, dsdy, dtdy, nchannels,
+                 result, dresultds, dresultdt);
+}
+
+bool TextureSystem::texture(TextureHandle* h, Perthread* thread_info, TextureOpt& o, RunMask mask,
+                            const float* s, const float* t, const float* dsdx, const float* dtdx,
+                            const float* dsdy, const float* dtdy, int nchannels, float* result,
+                            float* dresultds, float* dresultdt) {
+  constexpr int W = kTextureBatchWidth;
+  bool ok = true;
+  float one[4 * 3];  // up to 4 channels per lane, then scattered to SOA
+  for (int k = 0; k < W; ++k) {
+    if (!(mask >> k & 1)) continue;
+    const int n = std::min(nchannels, 4);
+    ok = texture(h, thread_info, o, s[k], t[k], dsdx[k], dtdx[k], dsdy[k], dtdy[k], n, one,
+                 dresultds ? one + 4 : nullptr, dresultdt ? one + 8 : nullptr) &&
+         ok;
+    for (int c = 0; c < nchannels; ++c) {
+      result[c * W + k] = c < 4 ? one[c] : o.fill;
+      if (dresultds) dresultds[c * W + k] = c < 4 ? one[4 + c] : 0;
+      if (dresultdt) dresultdt[c * W + k] = c < 4 ? one[8 + c] : 0;
+    }
+  }
+  return ok;
+}
+
+bool TextureSystem::environment(TextureHandle* h, Perthread*, TextureOpt& o, const Vec3<float>& R,
+                                const Vec3<float>& dRdx, const Vec3<float>& dRdy, int nchannels,
+                                float* result) {
+  if (!h || !h->ok) {
+    fill_missing(o, nchannels, result, nullptr, nullptr);
+    return false;
+  }
+  const Environment* env;
+  {
+    std::lock_guard<std::mutex> lock(h->mutex);
+    if (!h->environment && h->environment_error.empty()) {
+      try {
+        h->environment = std::make_unique<Environment>(h->image);
+      } catch (const std::invalid_argument& e) {
+        h->environment_error = h->filename + ": " + e.what();
+        impl_->error(h->environment_error);
+      }
+    }
+    env = h->environment.get();
+  }
+  if (!env) {
+    fill_missing(o, nchannels, result, nullptr, nullptr);
+    return false;
+  }
+  FilterOptions fo;
+  fo.filter = o.filter;
+  fo.max_anisotropy = float(std::clamp(o.anisotropic, 1, 1024));
+  Mat23<double> dr;
+  dr << (dRdx * o.swidth).cast<double>(), (dRdy * o.twidth).cast<double>();
+  const Vec3<double> v = env->lookup(R.cast<double>(), dr, fo);
+  const int channels = h->image.channels <= 2 ? 1 : 3;
+  for (int c = 0; c < nchannels; ++c) {
+    const int ch = o.firstchannel + c;
+    result[c] = ch >= 0 && ch < channels ? float(v(ch)) : o.fill;
+  }
+  return true;
+}
+
+bool TextureSystem::environment(const std::string& filename, TextureOpt& o, const Vec3<float>& R,
+                                const Vec3<float>& dRdx, const Vec3<float>& dRdy, int nchannels,
+                                float* result) {
+  return environment(get_texture_handle(filename), nullptr, o, R, dRdx, dRdy, nchannels, result);
+}
+
+std::string TextureSystem::geterror() {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  std::string e;
+  std::swap(e, impl_->errors);
+  return e;
+}
+
+}  // namespace dgtex
