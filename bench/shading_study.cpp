@@ -4,8 +4,9 @@
 // of anti-aliasing per frame, and the figures: the three images and side-by-side crops.
 //
 // PSNR is over linear RGB with peak 1 (highlights above 1 count in full). The renders take
-// `env` environment samples per shading point (1: the scene's; 16: the light's Monte Carlo
-// noise held below the highlights' aliasing) — the reference's expectation does not depend on it.
+// `env` environment samples per shading point (0: the environment as lookups, no Monte Carlo
+// noise; 1; 16: the scene's) — a sampled environment's expectation does not depend on the
+// count, so 1 and 16 share a reference; 0 has its own.
 //
 // Usage: dgtex_shading_study SCENE [FIGURE_DIR]   (SCENE: scenes/glossy.json)
 #include <algorithm>
@@ -26,10 +27,15 @@ namespace {
 
 constexpr int kWidth = 192, kHeight = 108;
 
-double psnr(const Image& a, const Image& b) {
+/// Linear RGB, peak 1; `display`: both clamped to [0, 1] first (what an 8-bit picture shows:
+/// a glint of 50 counts as 1).
+double psnr(const Image& a, const Image& b, bool display = false) {
   double se = 0;
-  for (std::size_t k = 0; k < a.texels.size(); ++k)
-    se += (double(a.texels[k]) - b.texels[k]) * (double(a.texels[k]) - b.texels[k]);
+  for (std::size_t k = 0; k < a.texels.size(); ++k) {
+    double x = a.texels[k], y = b.texels[k];
+    if (display) x = std::clamp(x, 0.0, 1.0), y = std::clamp(y, 0.0, 1.0);
+    se += (x - y) * (x - y);
+  }
   return 10 * std::log10(1 / (se / double(a.texels.size())));
 }
 
@@ -94,31 +100,40 @@ int main(int argc, char** argv) {
     return 1;
   }
   p.scene.camera.width = kWidth, p.scene.camera.height = kHeight;
-  const Run reference = render_with(p.scene, false, 1024, 1);
-  std::printf("scenes/glossy.json %dx%d; reference: 1024 spp, specular AA off (%.1f s)\n\n", kWidth,
-              kHeight, reference.seconds);
+  // Per environment setting, its own reference (the expectation differs between a sampled
+  // environment light and `samples` 0's lookups). 0: no Monte Carlo noise at all — what is left
+  // is aliasing and filtering, which is what specular anti-aliasing acts on.
+  std::printf("scenes/glossy.json %dx%d; references: 1024 spp, specular AA off\n\n", kWidth,
+              kHeight);
   std::printf(
-      "| env samples | AA 1 spp | plain 1 | plain 4 | plain 16 | plain 64 | plain 256 | "
-      "plain spp to reach AA 1 spp |\n|---|---|---|---|---|---|---|---|\n");
-  Run aa16, plain16;
-  for (const int env : {1, 16}) {
+      "| environment samples (reference's) | AA 1 spp | plain 1 | plain 4 | plain 9 | "
+      "plain 16 | plain 64 | plain 256 | plain spp to reach AA 1 spp |\n"
+      "|---|---|---|---|---|---|---|---|---|\n");
+  Run aa16, plain16, reference16;
+  for (const auto& [env, ref_env] : {std::pair{0, 0}, std::pair{1, 1}, std::pair{16, 1}}) {
+    const Run reference = render_with(p.scene, false, 1024, ref_env);
     const Run aa = render_with(p.scene, true, 1, env);
-    const double target = psnr(aa.image, reference.image);
-    std::printf("| %d | %.2f", env, target);
-    int reach = 0;
-    for (const int spp : {1, 4, 16, 64, 256}) {
-      const Run plain = render_with(p.scene, false, spp, env);
-      const double q = psnr(plain.image, reference.image);
-      if (!reach && q >= target) reach = spp;
-      std::printf(" | %.2f", q);
-      if (env == 16 && spp == 1) plain16 = plain;
+    for (const bool display : {false, true}) {
+      const double target = psnr(aa.image, reference.image, display);
+      std::printf("| %d (%d)%s | %.2f", env, ref_env, display ? ", display" : "", target);
+      int reach = 0;
+      for (const int spp : {1, 4, 9, 16, 64, 256}) {
+        const Run plain = render_with(p.scene, false, spp, env);
+        const double q = psnr(plain.image, reference.image, display);
+        if (!reach && q >= target) reach = spp;
+        std::printf(" | %.2f", q);
+        if (env == 16 && spp == 1) plain16 = plain;
+      }
+      std::printf(" | %s |\n", reach ? ("≤ " + std::to_string(reach)).c_str() : "> 256");
     }
-    std::printf(" | %s |\n", reach ? ("≤ " + std::to_string(reach)).c_str() : "> 256");
-    if (env == 16) aa16 = aa;
+    if (env == 16) aa16 = aa, reference16 = reference;
+    if (env == 0)
+      std::printf("|   mean luminance AA / reference | %.4f / %.4f |\n", mean_luminance(aa.image),
+                  mean_luminance(reference.image));
   }
   std::printf("\nmean luminance: AA 1 spp %.4f, plain 1 spp %.4f, reference %.4f (env 16)\n",
               mean_luminance(aa16.image), mean_luminance(plain16.image),
-              mean_luminance(reference.image));
+              mean_luminance(reference16.image));
   // Cost: the frame at 1 spp with the scene's own environment samples, median of 7.
   const Run on = render_with(p.scene, true, 1, 1, 7), off = render_with(p.scene, false, 1, 1, 7);
   std::printf("frame time at 1 spp (median of 7): AA %.4f s, none %.4f s: AA costs %.1f %%\n",
@@ -130,9 +145,9 @@ int main(int argc, char** argv) {
       const std::string e = save_image(im, (dir / name).string());
       if (!e.empty()) std::fprintf(stderr, "%s\n", e.c_str());
     };
-    save(crops({&plain16.image, &aa16.image, &reference.image}, 0, 60, 96, 48),
+    save(crops({&plain16.image, &aa16.image, &reference16.image}, 0, 60, 96, 48),
          "shading-glossy-crops.png");
-    save(crops({&plain16.image, &aa16.image, &reference.image}, 30, 28, 60, 40),
+    save(crops({&plain16.image, &aa16.image, &reference16.image}, 30, 28, 60, 40),
          "shading-torus-crops.png");
   }
   return 0;

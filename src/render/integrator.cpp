@@ -290,6 +290,13 @@ Color Integrator::shade_surface(const SurfaceHit& hit, const PathRay& at_path,
         }
       }
       const WidenedRoughness<double> w = widen_roughness(brdf.alpha, frame, sigma);
+      // The widened lobe keeps the original's albedo: a wider GGX lobe loses more energy to
+      // (unmodelled) multiple scattering, which would darken highlights instead of widening
+      // them. (Isotropic albedo at the geometric mean α.)
+      const double mu = std::clamp(n.dot(-d), 0.0, 1.0);
+      const double before = ggx_albedo(mu, std::sqrt(brdf.alpha.x * brdf.alpha.y));
+      const double after = ggx_albedo(mu, std::sqrt(w.alpha.x * w.alpha.y));
+      if (after > 0) brdf.specular_scale = std::clamp(before / after, 1.0, 4.0);
       brdf.alpha = w.alpha;
       frame = w.frame;
     }
@@ -359,7 +366,7 @@ Color Integrator::shade_surface(const SurfaceHit& hit, const PathRay& at_path,
     const double cos_o = std::clamp(n.dot(-d), 0.0, 1.0);
     for (int k = 0; k < 3; ++k) {
       const double f0 = (1 - brdf.metallic) * 0.04 + brdf.metallic * brdf.base_color(k);
-      c(k) += schlick_fresnel(f0, cos_o) * l(k);
+      c(k) += schlick_fresnel(f0, cos_o) * l(k);  // (the lobe's own albedo: not applied)
     }
   }
 

@@ -26,7 +26,7 @@ Vec3<double> GlossyBrdf::eval_cos(const Vec3<double>& wo, const Vec3<double>& wi
   if (!(wo(2) > 0) || !(wi(2) > 0)) return Vec3<double>::Zero();
   const Vec3<double> h = (wo + wi).normalized();
   const double oh = std::clamp(wo.dot(h), 0.0, 1.0);
-  const double spec = ggx_reflection_cos(wo, wi, alpha);  // D G2 / (4 wo_z) = spec · wi_z
+  const double spec = specular_scale * ggx_reflection_cos(wo, wi, alpha);  // D G2/(4 wo_z)
   const double f_d = schlick_fresnel(kDielectricF0, oh);
   const Vec3<double> diffuse = base_color * (wi(2) / std::numbers::pi);
   const Vec3<double> dielectric = (1 - f_d) * diffuse + Vec3<double>::Constant(f_d * spec);

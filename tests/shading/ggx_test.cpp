@@ -150,6 +150,23 @@ TYPED_TEST(GgxTest, WhiteFurnaceSingleScatteringAlbedo) {
     }
 }
 
+TEST(Ggx, TheAlbedoTableIsTheWhiteFurnaceQuadrature) {
+  // ggx_albedo against the half-vector quadrature of WhiteFurnaceSingleScatteringAlbedo, between
+  // the table's nodes too.
+  for (const double alpha : {0.02, 0.1, 0.27, 0.5, 0.73, 1.0})
+    for (const double mu : {0.05, 0.31, 0.6, 0.87, 1.0}) {
+      const Vec3<double> wo(std::sqrt(1 - mu * mu), 0, mu);
+      const GgxRoughness<double> a{alpha, alpha};
+      const double quad = hemisphere([&](const Vec3<double>& h) {
+        const Vec3<double> wi = 2 * wo.dot(h) * h - wo;
+        if (!(wi(2) > 0) || !(wo.dot(h) > 0)) return 0.0;
+        return ggx_distribution(h, a) * ggx_masking_shadowing(wo, wi, a) * wo.dot(h) / wo(2);
+      });
+      EXPECT_NEAR(ggx_albedo(mu, alpha), quad, 0.01) << "α " << alpha << " μ " << mu;
+    }
+  EXPECT_LE(ggx_albedo(1, 1), ggx_albedo(1, 0.1));  // rougher loses more
+}
+
 TEST(GlossyBrdf, SamplerMatchesItsPdfAndEnergyIsConserved) {
   auto g = test::rng(2403);
   for (const double metallic : {0.0, 0.5, 1.0})

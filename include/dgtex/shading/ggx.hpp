@@ -54,6 +54,13 @@ S ggx_visible_normal_pdf(const Vec3<S>& wo, const Vec3<S>& h, const GgxRoughness
 template <class S>
 S ggx_reflection_pdf(const Vec3<S>& wo, const Vec3<S>& wi, const GgxRoughness<S>& a);
 
+/// E(μ, α): the single-scattering albedo ∫ D G2 / (4 μ) dω_i of an isotropic GGX layer with
+/// F = 1, seen at cos θ_o = μ — what the white furnace returns (< 1: the energy multiple
+/// scattering would return is lost). Interpolated (bilinearly in μ and √α) from a 17 × 17 table
+/// that the first call tabulates by quadrature over half-vectors (≈ 10 ms); within 0.5 % of
+/// the quadrature (tests/shading).
+double ggx_albedo(double mu, double alpha);
+
 /// Schlick's Fresnel F = f0 + (1 − f0)(1 − cos θ)⁵ for cos θ = wo·h ∈ [0, 1].
 template <class S>
 S schlick_fresnel(S f0, S cos_theta) {

@@ -18,6 +18,9 @@ struct GlossyBrdf {
   Vec3<double> base_color = Vec3<double>(0.8, 0.8, 0.8);
   double metallic = 0;                   ///< [0, 1]
   GgxRoughness<double> alpha{0.1, 0.1};  ///< α = roughness² per frame axis, in (0, 1]
+  /// Multiplies the specular layer (1: as defined). Specular anti-aliasing sets it to
+  /// E(μ, α₀)/E(μ, α) so that a widened lobe keeps the albedo of the original (ggx_albedo).
+  double specular_scale = 1;
 
   /// f(wo, wi) · cos θ_i (zero unless both are above the surface).
   Vec3<double> eval_cos(const Vec3<double>& wo, const Vec3<double>& wi) const;
