@@ -1,7 +1,10 @@
 // The shading study (docs/shading.md, bench/RESULTS.md): scenes/glossy.json at 1 spp with and
 // without specular anti-aliasing against the same program's 1024-spp reference (anti-aliasing
-// off), the samples per pixel that plain shading needs to reach the anti-aliased PSNR, the cost
-// of anti-aliasing per frame, and the figures: the three images and side-by-side crops.
+// off, every lookup point-sampled: bilinear at level 0, so that it converges to the true pixel
+// integral of the normal map's ribs — a footprint-filtered normal map would average them within
+// each sample, and supersampling would converge to that flattened floor instead), the samples
+// per pixel plain shading needs to reach the anti-aliased PSNR, the cost of anti-aliasing per
+// frame, and the figures: side-by-side crops.
 //
 // PSNR is over linear RGB with peak 1 (highlights above 1 count in full). The renders take
 // `env` environment samples per shading point (0: the environment as lookups, no Monte Carlo
@@ -51,8 +54,16 @@ struct Run {
   double seconds;
 };
 
-Run render_with(const Scene& base, bool aa, int spp, int env_samples, int repeats = 1) {
+/// `point`: every lookup bilinear at level 0 (no footprint anywhere): with many samples, the
+/// true pixel integral of the textures and normal maps.
+Run render_with(const Scene& base, bool aa, int spp, int env_samples, int repeats = 1,
+                bool point = false) {
   Scene s = base;
+  if (point) {
+    s.render.filter.filter = Filter::bilinear;
+    for (MaterialDesc& m : s.materials)
+      if (m.filter) m.filter->filter = Filter::bilinear;
+  }
   s.render.specular_aa = aa;
   s.render.spp = spp;
   s.environment->samples = env_samples;
@@ -111,29 +122,28 @@ int main(int argc, char** argv) {
       "|---|---|---|---|---|---|---|---|---|\n");
   Run aa16, plain16, reference16;
   for (const auto& [env, ref_env] : {std::pair{0, 0}, std::pair{1, 1}, std::pair{16, 1}}) {
-    const Run reference = render_with(p.scene, false, 1024, ref_env);
+    const Run reference = render_with(p.scene, false, 1024, ref_env, 1, true);
     const Run aa = render_with(p.scene, true, 1, env);
+    std::vector<Run> plain;
+    for (const int spp : {1, 4, 9, 16, 64, 256})
+      plain.push_back(render_with(p.scene, false, spp, env));
     for (const bool display : {false, true}) {
       const double target = psnr(aa.image, reference.image, display);
       std::printf("| %d (%d)%s | %.2f", env, ref_env, display ? ", display" : "", target);
       int reach = 0;
-      for (const int spp : {1, 4, 9, 16, 64, 256}) {
-        const Run plain = render_with(p.scene, false, spp, env);
-        const double q = psnr(plain.image, reference.image, display);
-        if (!reach && q >= target) reach = spp;
+      const int spps[] = {1, 4, 9, 16, 64, 256};
+      for (std::size_t k = 0; k < plain.size(); ++k) {
+        const double q = psnr(plain[k].image, reference.image, display);
+        if (!reach && q >= target) reach = spps[k];
         std::printf(" | %.2f", q);
-        if (env == 16 && spp == 1) plain16 = plain;
       }
       std::printf(" | %s |\n", reach ? ("≤ " + std::to_string(reach)).c_str() : "> 256");
     }
-    if (env == 16) aa16 = aa, reference16 = reference;
-    if (env == 0)
-      std::printf("|   mean luminance AA / reference | %.4f / %.4f |\n", mean_luminance(aa.image),
-                  mean_luminance(reference.image));
+    std::printf("|   mean luminance AA / plain 1 spp / reference | %.4f / %.4f / %.4f |\n",
+                mean_luminance(aa.image), mean_luminance(plain[0].image),
+                mean_luminance(reference.image));
+    if (env == 16) aa16 = aa, plain16 = plain[0], reference16 = reference;
   }
-  std::printf("\nmean luminance: AA 1 spp %.4f, plain 1 spp %.4f, reference %.4f (env 16)\n",
-              mean_luminance(aa16.image), mean_luminance(plain16.image),
-              mean_luminance(reference16.image));
   // Cost: the frame at 1 spp with the scene's own environment samples, median of 7.
   const Run on = render_with(p.scene, true, 1, 1, 7), off = render_with(p.scene, false, 1, 1, 7);
   std::printf("frame time at 1 spp (median of 7): AA %.4f s, none %.4f s: AA costs %.1f %%\n",
