@@ -148,9 +148,11 @@ Color Integrator::miss(const PathRay& path) const {
   const Environment* env = world_.environment();
   if (!env) return scene_.render.background;
   const Vec3<double>& d = path.ray.direction;
-  if (path.bsdf_pdf > 0) {
+  if (path.bsdf_pdf != 0) {  // drawn from a BRDF: the texel (what sampling the map returns)
     const Color l = env->radiance(d);
-    return scene_.environment->samples > 0 ? Color(l * mis_weight(path.bsdf_pdf, env->pdf(d))) : l;
+    return path.bsdf_pdf > 0 && scene_.environment->samples > 0
+               ? Color(l * mis_weight(path.bsdf_pdf, env->pdf(d)))
+               : l;
   }
   return env->lookup(d, direction_footprint(path), scene_.render.filter);
 }
@@ -174,6 +176,8 @@ Color Integrator::radiance(const PathRay& path, int depth, double weight, Sample
   const RayDifferentials<double>& at = at_path.ray;
   if (m.kind == MaterialDesc::Kind::diffuse || m.kind == MaterialDesc::Kind::glossy)
     return shade_surface(hit, at_path, m, depth, weight, rng, aov);
+  // Past a specular event a BRDF-drawn ray is out of environment sampling's reach.
+  const double onward_pdf = path.bsdf_pdf != 0 ? -1.0 : 0.0;
   if (depth >= scene_.render.max_depth) return Color::Zero();
   const Vec3<double>& d = ray.direction;
   // The interface faces the ray (§12); where the surface has no W (a pole) the ray goes on
@@ -185,7 +189,7 @@ Color Integrator::radiance(const PathRay& path, int depth, double weight, Sample
   const Vec3<double>& x = hit.surface.position;
   const auto reflected = [&]() {
     return PathRay{onward(s, x, reflect_direction(d, n), [&] { return reflect(at, s); }),
-                   reflect(at_path.cone, s, d), path.subpixel, path.bsdf_pdf};
+                   reflect(at_path.cone, s, d), path.subpixel, onward_pdf};
   };
   if (m.kind == MaterialDesc::Kind::mirror) {
     const double w = weight * m.color.maxCoeff();
@@ -201,7 +205,7 @@ Color Integrator::radiance(const PathRay& path, int depth, double weight, Sample
     c += f * radiance(reflected(), depth + 1, weight * f, rng, rf.valid ? nullptr : aov);
   if (rf.valid) {
     const PathRay r{onward(s, x, rf.direction, [&] { return refract(at, s, eta_i, eta_t); }),
-                    refract(at_path.cone, s, d, eta_i, eta_t), path.subpixel, path.bsdf_pdf};
+                    refract(at_path.cone, s, d, eta_i, eta_t), path.subpixel, onward_pdf};
     c += (1 - f) * radiance(r, depth + 1, weight * (1 - f), rng, aov);
   }
   return m.color.cwiseProduct(c);
@@ -395,7 +399,7 @@ Color Integrator::shade_surface(const SurfaceHit& hit, const PathRay& at_path,
       throughput = albedo, p = bsdf_pdf(wi);
     }
     if (!(p > 0) || ng.dot(wi) <= 0) continue;
-    if (glossy && at_path.bsdf_pdf == 0 && depth < scene_.render.max_depth) {
+    if (glossy && at_path.bsdf_pdf == 0 && depth < scene_.render.max_depth) {  // once a path
       PathRay r{without_derivatives(origin, wi, Status::ok), RayCone<double>{}, at_path.subpixel,
                 p};
       r.cone.status = Status::no_derivatives;

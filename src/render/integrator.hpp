@@ -19,7 +19,8 @@ struct PathRay {
   RayCone<double> cone;
   double subpixel = 1;  ///< the sample's share of the pixel's width (1/⌈√spp⌉)
   /// > 0: the ray was drawn from a glossy BRDF with this density (no footprint; where it
-  /// escapes, the environment's radiance takes its multiple-importance weight).
+  /// escapes, the environment's radiance takes its multiple-importance weight). < 0: such a
+  /// ray after a mirror or glass, which environment sampling cannot reach (its weight is 1).
   double bsdf_pdf = 0;
 };
 

@@ -95,6 +95,44 @@ TEST(Shading, AConstantEnvironmentGivesTheAnalyticRadiance) {
   }
 }
 
+TEST(Shading, AMirrorBesideAGlossyBallChangesNothingInAConstantEnvironment) {
+  // In a constant sky a mirror (tint 1) shows the same radiance as the sky it hides: a rough
+  // glossy ball beside one must look as it does alone. Its BRDF rays that reach the sky by the
+  // mirror must not take the multiple-importance weight of environment sampling, which cannot
+  // reach them (it did: the ball was darker).
+  const std::string env = write_latlong("grey.exr", 16, [](int, int, int) { return 0.7f; });
+  const auto scene = [&](bool mirror) {
+    return R"({"camera": {"eye": [0, 0, 4], "target": [0, 0, 0], "fov_y": 30, "width": 48,
+                          "height": 48},
+               "environment": {"path": ")" +
+           env + R"(", "samples": 16},
+               "materials": {"g": {"type": "glossy", "color": [1, 1, 1], "roughness": 1},
+                             "m": {"type": "mirror", "color": [1, 1, 1]}},
+               "objects": [{"type": "sphere", "material": "g", "radius": 1})" +
+           (mirror ? std::string(R"(, {"type": "sphere", "material": "m", "radius": 3,
+                                       "transform": {"translate": [4.2, 0, -1]}})")
+                   : std::string()) +
+           "]}";
+  };
+  const auto mean_on_ball = [](const Image& im) {
+    double sum = 0;
+    int n = 0;
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 48; ++x) {
+        const double dx = (x + 0.5 - 24) / 24, dy = (y + 0.5 - 24) / 24;
+        if (dx * dx + dy * dy > 0.3) continue;
+        sum += im.at(x, y, 1), ++n;
+      }
+    return sum / n;
+  };
+  const double alone = mean_on_ball(render(scene(false)).color);
+  const double beside = mean_on_ball(render(scene(true)).color);
+  std::printf("glossy ball alone %.5f, beside a mirror %.5f\n", alone, beside);
+  // Measured: 0.12 % apart (Monte Carlo noise over ~700 pixels × 16 samples); with the
+  // weight wrongly applied, 0.85 % darker.
+  EXPECT_NEAR(beside / alone, 1, 0.004) << alone << " " << beside;
+}
+
 TEST(Shading, FilteredEnvironmentInAMirrorSphereIsCloserToItsReference) {
   // A fine checker of 64 × 32 cells on the sky: a small mirror ball minifies it strongly.
   const std::string env = write_latlong(
@@ -168,9 +206,9 @@ TEST(Shading, SpecularAntiAliasingIsCloserToTheReferenceAndKeepsTheEnergy) {
       "glossy.json 96x54, PSNR vs 1024 spp: specular AA %.2f dB, none %.2f dB; mean "
       "luminance %.4f / %.4f / reference %.4f\n",
       with_aa, without, mean_luminance(on), mean_luminance(off), mean_luminance(reference));
-  EXPECT_GT(with_aa, without + 1);  // the stated margin (measured +5.2 dB)
+  EXPECT_GT(with_aa, without + 1);  // the stated margin (measured +4.9 dB)
   // Highlights are widened, not lost: the mean moves towards the reference's, not away. It
-  // stays 9 % high (without AA 11 %): a pixel-wide normal-map lookup averages the ribs'
+  // stays 9.5 % high (without AA 10.6 %): a pixel-wide normal-map lookup averages the ribs'
   // normals (a flatter floor reflects more of the bright courtyard at grazing angles), which
   // widening the lobe by the normals' covariance only partly undoes. The issue's 2 % is not
   // met (docs/shading.md).
