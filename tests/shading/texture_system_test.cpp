@@ -42,9 +42,11 @@ std::string write_exr(const std::string& name, int w, int h, int c, unsigned see
   return path;
 }
 
+/// OpenImageIO's shared TextureSystem, never destroyed: destroying a private one deletes it
+/// through a base pointer of the wrong size (AddressSanitizer's new-delete-type-mismatch, inside
+/// OpenImageIO 2.4's TextureSystem::destroy).
 struct Oiio {
-  OIIO::TextureSystem* ts = OIIO::TextureSystem::create(false);
-  ~Oiio() { OIIO::TextureSystem::destroy(ts); }
+  OIIO::TextureSystem* ts = OIIO::TextureSystem::create(true);
 };
 
 TEST(TextureSystem, NearestAndBilinearAtLevelZeroAreOpenImageIOsWithTheSameWrapAndOrientation) {
