@@ -1,8 +1,9 @@
 // libFuzzer target for scene files: arbitrary bytes as scene JSON. Parsing must either fail
 // with an error that starts with the source name (and a position) or give a scene that loads
-// and renders — its image textures replaced by small procedural ones and its meshes dropped,
-// so that no file is read, and the image clamped to 8×6 pixels — with no NaN in any pixel,
-// never a crash or a sanitizer report.
+// and renders — its image textures replaced by small procedural ones, its meshes dropped and
+// its environment replaced by the procedural sky (its fallback), so that no file is read, and
+// the image clamped to 8×6 pixels — with no NaN in any pixel, never a crash or a sanitizer
+// report.
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -25,6 +26,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     t.resolution = std::min(t.resolution, 16);
   }
   std::erase_if(s.objects, [](const ObjectDesc& o) { return o.kind == ObjectDesc::Kind::mesh; });
+  if (s.environment) {
+    s.environment->path = "/nonexistent/fuzz-sky.exr";  // → the procedural sky
+    s.environment->fallback_sky = true;
+    s.environment->samples = std::min(s.environment->samples, 2);
+  }
   s.camera.width = std::min(s.camera.width, 8);
   s.camera.height = std::min(s.camera.height, 6);
   s.render.spp = std::min(s.render.spp, 4);
