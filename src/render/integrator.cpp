@@ -77,19 +77,10 @@ Vec3<double> cosine_about(const Vec3<double>& n, double u1, double u2) {
          std::sqrt(std::max(0.0, 1 - u1)) * n;
 }
 
-std::uint32_t mix(std::uint32_t x) {  // Wellons' lowbias32
-  x ^= x >> 16;
-  x *= 0x7feb352dU;
-  x ^= x >> 15;
-  x *= 0x846ca68bU;
-  x ^= x >> 16;
-  return x;
-}
-
 }  // namespace
 
 double Sampler::next() {
-  return (mix(seed_ ^ mix(++count_ * 0x9e3779b9U)) >> 8) * (1.0 / 16777216.0);
+  return unit_interval(hash32(seed_ ^ hash32(++count_ * 0x9e3779b9U)));
 }
 
 Integrator::Integrator(const World& world, const Camera<double>& camera)

@@ -24,6 +24,21 @@ struct PathRay {
   double bsdf_pdf = 0;
 };
 
+/// A 32-bit integer hash (Wellons' lowbias32): the renderer's per-pixel jitter and the
+/// samplers' streams, deterministic whatever the thread schedule.
+inline std::uint32_t hash32(std::uint32_t x) {
+  x ^= x >> 16;
+  x *= 0x7feb352dU;
+  x ^= x >> 15;
+  x *= 0x846ca68bU;
+  x ^= x >> 16;
+  return x;
+}
+/// A hash's top 24 bits as a uniform number in [0, 1).
+inline double unit_interval(std::uint32_t h) {
+  return (h >> 8) * (1.0 / 16777216.0);
+}
+
 /// A pixel sample's stream of uniform numbers in [0, 1): counter-based (a hash of the pixel,
 /// the sample and a running count), so that a render does not depend on the thread schedule.
 class Sampler {

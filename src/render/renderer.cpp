@@ -20,19 +20,8 @@ namespace {
 
 constexpr int tile = 16;
 
-/// A 32-bit integer hash (Wellons' lowbias32) for per-sample jitter: deterministic whatever the
-/// thread schedule.
-std::uint32_t hash(std::uint32_t x) {
-  x ^= x >> 16;
-  x *= 0x7feb352dU;
-  x ^= x >> 15;
-  x *= 0x846ca68bU;
-  x ^= x >> 16;
-  return x;
-}
-double unit(std::uint32_t h) {
-  return (h >> 8) * (1.0 / 16777216.0);
-}
+using detail::hash32;
+using detail::unit_interval;
 
 Camera<double> make_scene_camera(const CameraDesc& c) {
   // (The parser has checked the look-at frame and the size.)
@@ -119,20 +108,21 @@ Frame render_frame(const World& world, const RenderSettings& settings) {
             ij = Vec2<double>(x + (s % n + 0.5) / n, y + (s / n + 0.5) / n);
           } else if (n > 1) {
             const std::uint32_t seed =
-                hash(std::uint32_t(y * w + x) * 0x9e3779b9U + std::uint32_t(s));
-            ij = Vec2<double>(x + (s % n + unit(seed)) / n, y + (s / n + unit(hash(seed))) / n);
+                hash32(std::uint32_t(y * w + x) * 0x9e3779b9U + std::uint32_t(s));
+            ij = Vec2<double>(x + (s % n + unit_interval(seed)) / n,
+                              y + (s / n + unit_interval(hash32(seed))) / n);
           }
           const detail::PathRay ray = tracer.camera_ray(ij, n);
           // The sample's own random numbers (environment light, glossy BRDF): a stream keyed
           // by pixel and sample, apart from the jitter's.
-          detail::Sampler rng(
-              hash(hash(std::uint32_t(y * w + x) * 0x9e3779b9U + std::uint32_t(s)) ^ 0x68bc21ebU));
+          detail::Sampler rng(hash32(
+              hash32(std::uint32_t(y * w + x) * 0x9e3779b9U + std::uint32_t(s)) ^ 0x68bc21ebU));
           sum += ray.ray.valid() ? tracer.radiance(ray, 0, 1, rng, n == 1 ? want : nullptr)
                                  : scene.render.background;
         }
         if (want && n > 1) {
           const detail::PathRay centre = tracer.camera_ray(pixel_center<double>(x, y), 1);
-          detail::Sampler rng(hash(std::uint32_t(y * w + x) ^ 0x2545f491U));
+          detail::Sampler rng(hash32(std::uint32_t(y * w + x) ^ 0x2545f491U));
           if (centre.ray.valid()) tracer.radiance(centre, 0, 1, rng, want);
         }
         const Color c = sum / double(n * n);
