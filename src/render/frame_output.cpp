@@ -53,9 +53,7 @@ Image cut(const Image& im, const std::array<int, 4>& w) {
 }  // namespace
 
 Frame crop_frame(const Frame& frame, const std::array<int, 4>& window) {
-  const int w = frame.color.width, h = frame.color.height;
-  if (!(0 <= window[0] && window[0] < window[2] && window[2] <= w && 0 <= window[1] &&
-        window[1] < window[3] && window[3] <= h))
+  if (!window_inside(window, frame.color.width, frame.color.height))
     throw std::invalid_argument("crop_frame: the window is not a non-empty part of the frame");
   Frame out;
   out.color = cut(frame.color, window);

@@ -3,6 +3,7 @@
 #include <numbers>
 
 #include "dgtex/footprint/ray_jacobian.hpp"
+#include "dgtex/math/orthonormal_frame.hpp"
 #include "dgtex/shading/glossy_brdf.hpp"
 #include "dgtex/shading/specular_aa.hpp"
 #include "dgtex/texture/solid_texture.hpp"
@@ -60,21 +61,13 @@ double mis_weight(double a, double b) {
 /// overflowing D (a near-mirror; roughness 0.03).
 constexpr double kMinAlpha = 1e-3;
 
-/// Two unit vectors completing unit d to an orthonormal frame.
+/// Two unit vectors completing unit d to an orthonormal frame (rows).
 Mat23<double> perpendicular_pair(const Vec3<double>& d) {
-  const Vec3<double> a = std::abs(d(0)) < 0.9 ? Vec3<double>(1, 0, 0) : Vec3<double>(0, 1, 0);
-  const Vec3<double> t = d.cross(a).normalized();
+  Vec3<double> e1, e2;
+  orthonormal_frame<double>(d, e1, e2);
   Mat23<double> m;
-  m << t, d.cross(t);
+  m << e1, e2;
   return m;
-}
-
-/// A cosine-distributed direction about unit n.
-Vec3<double> cosine_about(const Vec3<double>& n, double u1, double u2) {
-  const Mat23<double> tb = perpendicular_pair(n);
-  const double r = std::sqrt(u1), phi = 2 * std::numbers::pi * u2;
-  return r * std::cos(phi) * tb.row(0) + r * std::sin(phi) * tb.row(1) +
-         std::sqrt(std::max(0.0, 1 - u1)) * n;
 }
 
 }  // namespace
@@ -359,10 +352,9 @@ Color Integrator::shade_surface(const SurfaceHit& hit, const PathRay& at_path,
         dr, r, brdf.alpha.x * brdf.alpha.x + brdf.alpha.y * brdf.alpha.y, pixel_variance);
     const Color l = env->lookup(r, wide, options);
     const double cos_o = std::clamp(n.dot(-d), 0.0, 1.0);
-    for (int k = 0; k < 3; ++k) {
-      const double f0 = (1 - brdf.metallic) * 0.04 + brdf.metallic * brdf.base_color(k);
-      c(k) += schlick_fresnel(f0, cos_o) * l(k);  // (the lobe's own albedo: not applied)
-    }
+    const Vec3<double> f0 = brdf.f0();
+    for (int k = 0; k < 3; ++k)
+      c(k) += schlick_fresnel(f0(k), cos_o) * l(k);  // (the lobe's own albedo: not applied)
   }
 
   // The environment as a light: per sample one direction from the map and one from the BRDF,
@@ -386,7 +378,8 @@ Color Integrator::shade_surface(const SurfaceHit& hit, const PathRay& at_path,
       wi = bs.wi(0) * frame.row(0) + bs.wi(1) * frame.row(1) + bs.wi(2) * n;
       throughput = bs.weight, p = bs.pdf;
     } else {
-      wi = cosine_about(n, u1, u2);
+      const Vec3<double> l = cosine_direction(u1, u2);  // in the frame (t, b, n)
+      wi = l(0) * frame.row(0) + l(1) * frame.row(1) + l(2) * n;
       throughput = albedo, p = bsdf_pdf(wi);
     }
     if (!(p > 0) || ng.dot(wi) <= 0) continue;

@@ -2,17 +2,10 @@
 
 #include <algorithm>
 
+#include "dgtex/shading/luminance.hpp"
 #include "dgtex/shading/specular_aa.hpp"
 
 namespace dgtex::render::detail {
-
-namespace {
-
-double luminance(const Color& c) {
-  return 0.2126 * c(0) + 0.7152 * c(1) + 0.0722 * c(2);
-}
-
-}  // namespace
 
 Vec3<double> perturbed_normal(const World& world, const SurfaceHit& hit, const TexCoords& tc,
                               const MaterialDesc& m, const FilterOptions& options,

@@ -7,17 +7,15 @@
 #include <stdexcept>
 
 #include "dgtex/math/finite.hpp"
+#include "dgtex/math/orthonormal_frame.hpp"
 #include "dgtex/math/symmetric_eigen2.hpp"
+#include "dgtex/shading/luminance.hpp"
 
 namespace dgtex {
 
 namespace {
 
 constexpr double pi = std::numbers::pi;
-
-double luminance(const Vec3<double>& c) {
-  return 0.2126 * c(0) + 0.7152 * c(1) + 0.0722 * c(2);
-}
 
 /// The map's frame: spherical_map (z up, u = ½ + atan2(y, x)/2π) on (z, −x, y) is OIIO's y-up
 /// lat-long, s = ½ + atan2(−x, z)/2π, t = ½ − atan2(y, √(x² + z²))/π (d_local = d · M).
@@ -208,9 +206,8 @@ double Environment::pdf(const Vec3<double>& direction) const {
 Mat23<double> widened_direction_footprint(const Mat23<double>& dr_dij, const Vec3<double>& r,
                                           double variance, double pixel_variance) {
   // In a basis (e1, e2) ⊥ r: C = MᵀM + (variance/σ_p²) I with M = dr_dij [e1 e2], and A = C^½.
-  const Vec3<double> u = r.normalized();
-  const Vec3<double> a = std::abs(u(0)) < 0.9 ? Vec3<double>(1, 0, 0) : Vec3<double>(0, 1, 0);
-  const Vec3<double> e1 = u.cross(a).normalized(), e2 = u.cross(e1);
+  Vec3<double> e1, e2;
+  orthonormal_frame<double>(r.normalized(), e1, e2);
   Mat32<double> basis;
   basis << e1.transpose(), e2.transpose();
   const Mat2<double> m = dr_dij * basis;

@@ -1,5 +1,7 @@
 #include "dgtex/shading/glossy_brdf.hpp"
 
+#include "dgtex/shading/luminance.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -10,17 +12,16 @@ namespace {
 
 constexpr double kDielectricF0 = 0.04;  // glTF's dielectric: ior 1.5
 
-double luminance(const Vec3<double>& c) {
-  return 0.2126 * c(0) + 0.7152 * c(1) + 0.0722 * c(2);
-}
+}  // namespace
 
-/// A cosine-distributed direction about +z from two uniform numbers (Malley's method).
 Vec3<double> cosine_direction(double u1, double u2) {
   const double r = std::sqrt(u1), phi = 2 * std::numbers::pi * u2;
   return Vec3<double>(r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0, 1 - u1)));
 }
 
-}  // namespace
+Vec3<double> GlossyBrdf::f0() const {
+  return (1 - metallic) * Vec3<double>::Constant(kDielectricF0) + metallic * base_color;
+}
 
 Vec3<double> GlossyBrdf::eval_cos(const Vec3<double>& wo, const Vec3<double>& wi) const {
   if (!(wo(2) > 0) || !(wi(2) > 0)) return Vec3<double>::Zero();
@@ -68,9 +69,7 @@ GlossyBrdf::Sample GlossyBrdf::sample(const Vec3<double>& wo, const Vec3<double>
 }
 
 Vec3<double> GlossyBrdf::ambient_reflectance() const {
-  const Vec3<double> f0 =
-      (1 - metallic) * Vec3<double>::Constant(kDielectricF0) + metallic * base_color;
-  return (1 - metallic) * (1 - kDielectricF0) * base_color + f0;
+  return (1 - metallic) * (1 - kDielectricF0) * base_color + f0();
 }
 
 }  // namespace dgtex

@@ -64,6 +64,14 @@ Wrap wrap_of(TextureOpt::Wrap w, Wrap file) {
   }
 }
 
+/// The dgtex filter an OIIO-shaped option set asks for.
+FilterOptions filter_options(const TextureOpt& o) {
+  FilterOptions fo;
+  fo.filter = o.filter;
+  fo.max_anisotropy = float(std::clamp(o.anisotropic, 1, 1024));
+  return fo;
+}
+
 void fill_missing(const TextureOpt& o, int nchannels, float* result, float* ds, float* dt,
                   int stride = 1) {
   for (int c = 0; c < nchannels; ++c) {
@@ -160,9 +168,7 @@ bool TextureSystem::texture(TextureHandle* h, Perthread*, TextureOpt& o, float s
     else
       j.duv_dij(a, a) = blur[a];
   }
-  FilterOptions fo;
-  fo.filter = o.filter;
-  fo.max_anisotropy = float(std::clamp(o.anisotropic, 1, 1024));
+  const FilterOptions fo = filter_options(o);
   const auto lookup = [&](float u, float v) { return tex->sample(Vec2<float>(u, v), j, fo).value; };
   const Eigen::Array4f value = lookup(s, 1 - t);
   const int channels = tex->channels();
@@ -241,9 +247,7 @@ bool TextureSystem::environment(TextureHandle* h, Perthread*, TextureOpt& o, con
     fill_missing(o, nchannels, result, nullptr, nullptr);
     return false;
   }
-  FilterOptions fo;
-  fo.filter = o.filter;
-  fo.max_anisotropy = float(std::clamp(o.anisotropic, 1, 1024));
+  const FilterOptions fo = filter_options(o);
   Mat23<double> dr;
   dr << (dRdx * o.swidth).cast<double>(), (dRdy * o.twidth).cast<double>();
   const Vec3<double> v = env->lookup(R.cast<double>(), dr, fo);

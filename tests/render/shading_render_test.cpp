@@ -128,8 +128,8 @@ TEST(Shading, AMirrorBesideAGlossyBallChangesNothingInAConstantEnvironment) {
   const double alone = mean_on_ball(render(scene(false)).color);
   const double beside = mean_on_ball(render(scene(true)).color);
   std::printf("glossy ball alone %.5f, beside a mirror %.5f\n", alone, beside);
-  // Measured: 0.12 % apart (Monte Carlo noise over ~700 pixels × 16 samples); with the
-  // weight wrongly applied, 0.85 % darker.
+  // The bound sits between the Monte Carlo noise over ~700 pixels × 16 samples and the
+  // darkening the wrongly applied weight gave (the commit that fixed it has both figures).
   EXPECT_NEAR(beside / alone, 1, 0.004) << alone << " " << beside;
 }
 
@@ -206,11 +206,11 @@ TEST(Shading, SpecularAntiAliasingIsCloserToTheReferenceAndKeepsTheEnergy) {
       "glossy.json 96x54, PSNR vs 1024 spp: specular AA %.2f dB, none %.2f dB; mean "
       "luminance %.4f / %.4f / reference %.4f\n",
       with_aa, without, mean_luminance(on), mean_luminance(off), mean_luminance(reference));
-  EXPECT_GT(with_aa, without + 1);  // the stated margin (measured +4.9 dB)
+  EXPECT_GT(with_aa, without + 1);  // the stated margin (docs/shading.md has the figures)
   // Highlights are widened, not lost: the mean moves towards the reference's, not away. It
-  // stays 9.5 % high (without AA 10.6 %): a pixel-wide normal-map lookup averages the ribs'
-  // normals (a flatter floor reflects more of the bright courtyard at grazing angles), which
-  // widening the lobe by the normals' covariance only partly undoes. The 2 % is not
+  // stays high with or without AA (docs/shading.md): a pixel-wide normal-map lookup averages
+  // the ribs' normals (a flatter floor reflects more of the bright courtyard at grazing angles),
+  // which widening the lobe by the normals' covariance only partly undoes. The 2 % is not
   // met (docs/shading.md).
   const double ref = mean_luminance(reference);
   EXPECT_LT(std::abs(mean_luminance(on) - ref), std::abs(mean_luminance(off) - ref));

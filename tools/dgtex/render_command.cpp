@@ -118,7 +118,7 @@ int run_render(const RenderOptions& o) {
   if (!o.crop.empty()) {
     const int w = o.width.value_or(scene.camera.width), h = o.height.value_or(scene.camera.height);
     const std::array<int, 4> c{o.crop[0], o.crop[1], o.crop[2], o.crop[3]};
-    if (!(0 <= c[0] && c[0] < c[2] && c[2] <= w && 0 <= c[1] && c[1] < c[3] && c[3] <= h)) {
+    if (!window_inside(c, w, h)) {
       std::cerr << "dgtex render: --crop " << c[0] << "," << c[1] << "," << c[2] << "," << c[3]
                 << ": expected 0 <= x0 < x1 <= " << w << " and 0 <= y0 < y1 <= " << h
                 << " (the image is " << w << "x" << h << ")\n";

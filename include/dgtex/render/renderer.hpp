@@ -60,6 +60,12 @@ Frame render_frame(const World& world, const RenderSettings& settings = {});
 /// empty.
 std::string save_frame(const Frame& frame, const std::string& path);
 
+/// Whether window = {x0, y0, x1, y1} is a non-empty part of a width × height image:
+/// 0 ≤ x0 < x1 ≤ width and 0 ≤ y0 < y1 ≤ height (what --crop and crop_frame() accept).
+constexpr bool window_inside(const std::array<int, 4>& w, int width, int height) {
+  return 0 <= w[0] && w[0] < w[2] && w[2] <= width && 0 <= w[1] && w[1] < w[3] && w[3] <= height;
+}
+
 /// The pixels [x0, x1) × [y0, y1) of `frame` (window = {x0, y0, x1, y1}, inside it) as a frame
 /// of their own that knows where it sits (Image::x_origin, …): what a render-farm node renders
 /// with RenderSettings::window and writes. Pixels do not depend on the window (each pixel's

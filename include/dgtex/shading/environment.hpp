@@ -37,7 +37,7 @@ class Environment {
 
   /// `latlong`: width = 2·height, 1–4 channels (1–2: grey; 3–4: RGB, alpha ignored), every
   /// texel finite and ≥ 0 — except that negatives within kRinging of the image's mean (what
-  /// lossy HDR codecs leave: Blender's HDRIs dip to −0.003) read as 0, counted by
+  /// lossy HDR codecs leave, as Blender's HDRIs have) read as 0, counted by
   /// clamped_texels(); `intensity` ≥ 0 scales it. std::invalid_argument otherwise, saying
   /// which texel or value (load_environment() names the file as well).
   Environment(Image latlong, double rotation_degrees = 0, double intensity = 1);

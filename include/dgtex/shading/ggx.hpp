@@ -57,8 +57,8 @@ S ggx_reflection_pdf(const Vec3<S>& wo, const Vec3<S>& wi, const GgxRoughness<S>
 /// E(μ, α): the single-scattering albedo ∫ D G2 / (4 μ) dω_i of an isotropic GGX layer with
 /// F = 1, seen at cos θ_o = μ — what the white furnace returns (< 1: the energy multiple
 /// scattering would return is lost). Interpolated (bilinearly in μ and √α) from a 17 × 17 table
-/// that the first call tabulates by quadrature over half-vectors (≈ 10 ms); within 0.5 % of
-/// the quadrature (tests/shading).
+/// that the first call tabulates (thread-safely) by quadrature over half-vectors; its accuracy
+/// against a finer quadrature is tested in tests/shading.
 double ggx_albedo(double mu, double alpha);
 
 /// Schlick's Fresnel F = f0 + (1 − f0)(1 − cos θ)⁵ for cos θ = wo·h ∈ [0, 1].

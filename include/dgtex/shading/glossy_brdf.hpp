@@ -4,7 +4,8 @@
 //   metal      = F_m · spec,                        F_m = Schlick(base, wo·h), per channel
 //   f          = (1 − metallic) · dielectric + metallic · metal
 // with spec = D G2 / (4 |n·wo| |n·wi|) (ggx.hpp). Single scattering: the energy the GGX layer
-// loses to multiple bounces (up to ~40 % at α = 1, grazing; see tests/shading) is not restored.
+// loses to multiple bounces (docs/shading.md tabulates it; tests/shading checks it) is not
+// restored.
 //
 // Vectors are in the local shading frame of ggx.hpp (z = the shading normal). Colours are
 // linear RGB.
@@ -13,6 +14,10 @@
 #include "dgtex/shading/ggx.hpp"
 
 namespace dgtex {
+
+/// A cosine-distributed direction about +z from two uniform numbers in [0, 1) (Malley's
+/// method): density cos θ/π. The base layer's sampling, and any Lambertian surface's.
+Vec3<double> cosine_direction(double u1, double u2);
 
 struct GlossyBrdf {
   Vec3<double> base_color = Vec3<double>(0.8, 0.8, 0.8);
@@ -39,6 +44,8 @@ struct GlossyBrdf {
   /// How often sample() takes the specular lobe: its share of the reflectance at normal
   /// incidence (1 for a metal, never below 0.1 where there is a base).
   double specular_probability() const;
+  /// The specular layer's normal-incidence Fresnel: mix(0.04, base, metallic) per channel.
+  Vec3<double> f0() const;
   /// The material's reflectance under uniform light, approximated by its normal-incidence
   /// Fresnel: (1 − metallic)(1 − 0.04) base + mix(0.04, base, metallic) (the renderer's
   /// ambient term).

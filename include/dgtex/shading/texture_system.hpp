@@ -11,10 +11,10 @@
 //
 // Files are read whole through OpenImageIO and filtered from dgtex's own pyramid (built once per
 // file and wrap pair, kept for the system's lifetime); `environment()` reads lat-long maps in
-// the y-up orientation OIIO 2.4 uses (measured: its lookups are y-up for EXR, TIFF and maketx
-// `--envlatl` files, with or without "oiio:updirection"; the comment in its texture code says
-// RenderMan's z-up is the default). Not yet here (#22):
-// tiled MIP levels read as stored, a bounded tile cache, UDIMs, texture3d().
+// the y-up orientation OIIO 2.4's lookups have for EXR, TIFF and maketx `--envlatl` files,
+// with or without "oiio:updirection" (the comment in its texture code says RenderMan's z-up
+// is the default; tests/shading/texture_system_test.cpp holds the two to agree). Not yet here
+// (#22): tiled MIP levels read as stored, a bounded tile cache, UDIMs, texture3d().
 #pragma once
 
 #include <cstdint>
