@@ -94,6 +94,12 @@ dgtex_cli_exit_test(cli_render_unknown_footprint_is_usage_error 2
   "render --footprint beam" "--footprint: beam not in")
 dgtex_cli_exit_test(cli_render_aov_needs_exr_is_usage_error 2
   "render --aov uv -o x.png")
+dgtex_cli_exit_test(cli_render_missing_environment_is_bad_input 1
+  "render ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-environment.json -o bad.png"
+  "bad-environment\\.json: environment: /nonexistent/sky\\.exr: cannot open")
+dgtex_cli_exit_test(cli_render_bad_roughness_is_bad_input 1
+  "render ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-roughness.json -o bad.png"
+  "bad-roughness\\.json:3:23: materials\\.m\\.roughness: expected a number in \\[0, 1\\]")
 dgtex_cli_exit_test(cli_render_crop_outside_is_usage_error 2
   "render --width 16 --height 8 --crop 0,0,17,8 -o x.exr" "--crop 0,0,17,8: expected 0 <= x0 < x1 <= 16")
 dgtex_cli_exit_test(cli_render_empty_crop_is_usage_error 2
