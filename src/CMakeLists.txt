@@ -18,6 +18,7 @@ add_library(dgtex
   mesh/mikktspace.cpp
   mesh/tangents.cpp
   mesh/triangle_hit.cpp
+  texture/cached_levels.cpp
   texture/image.cpp
   texture/procedural.cpp
   texture/solid_texture.cpp
@@ -25,7 +26,10 @@ add_library(dgtex
   texture/pyramid.cpp
   texture/summed_area_table.cpp
   texture/texture.cpp
+  texture/texture_file.cpp
+  texture/tile_cache.cpp
   texture/trilinear_batch.cpp
+  texture/udim.cpp
   shading/environment.cpp
   shading/ggx.cpp
   shading/glossy_brdf.cpp

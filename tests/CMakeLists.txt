@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(TBB REQUIRED)
 include(GoogleTest)
 
 # One executable per module keeps rebuilds small; tests mirror the source tree.
@@ -77,7 +78,11 @@ dgtex_test(texture_test
   texture/texture_test.cpp
   texture/texture_batch_test.cpp
   texture/solid_texture_test.cpp
-  texture/filter_options_test.cpp)
+  texture/filter_options_test.cpp
+  texture/texture_file_test.cpp
+  texture/tile_cache_test.cpp)
+# The texture-file test makes its tiled files with OpenImageIO's make_texture (maketx's call).
+target_link_libraries(texture_test PRIVATE PkgConfig::OIIO TBB::tbb)
 dgtex_test(shading_test
   shading/ggx_test.cpp
   shading/environment_test.cpp

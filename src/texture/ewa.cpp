@@ -111,11 +111,12 @@ struct EwaEllipse {
 };
 
 /// Σ w·texel and Σ w over the ellipse's texels, with C channels; `Inside`: the bounding box lies
-/// within the level, so texels come straight from memory (otherwise through the wrap mode).
+/// within the view, so texels come straight from memory (otherwise the view is a whole level,
+/// read through the wrap modes). The ellipse is in the view's texel coordinates.
 /// Rows are cut to the ellipse analytically; along a row q advances by forward differences.
 template <int C, bool Inside>
-float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc)[4]) {
-  const Image& im = tex.level(l);
+float ewa_accumulate(const LevelView& im, Wrap wrap_u, Wrap wrap_v, const EwaEllipse& e,
+                     float (&acc)[4]) {
   float total = 0;
   const float ddq = float(2 * e.a);
   // Two sums each, for even and odd texels: a texel's additions wait only for the one two
@@ -167,7 +168,7 @@ float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc
       r = {first + k, x0s[k] + cxi, x1s[k] + cxi, float((e.a * dx + e.b * dy) * dx + e.c * dy * dy),
            float(2 * e.a * dx + e.a + e.b * dy)};
       if constexpr (Inside) {
-        const float* t = &im.texels[(std::size_t(r.y) * im.width + std::size_t(r.x0)) * C];
+        const float* t = im.at(r.x0, r.y);
         const std::size_t floats = std::size_t(r.x1 - r.x0 + 1) * C;
         // Its first, middle and last lines, unconditionally (a loop over the lines costs a
         // mispredicted exit a row; the hardware prefetcher follows a longer row).
@@ -184,9 +185,9 @@ float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc
         // fourth lane reads the next texel's first and is never used), where the scalar sums
         // were three loads, multiplies and adds a texel — most of the row's instructions. Not
         // for the level's very last texel, whose fourth float is past the image.
-        const std::size_t at = (std::size_t(r.y) * im.width + std::size_t(r.x0)) * C;
-        if (at + std::size_t(r.x1 - r.x0 + 1) * C + 1 <= im.texels.size()) {
-          const float* t = &im.texels[at];
+        const std::size_t at = (std::size_t(r.y) * im.stride + std::size_t(r.x0)) * C;
+        if (at + std::size_t(r.x1 - r.x0 + 1) * C + 1 <= im.floats) {
+          const float* t = im.texels + at;
           const auto add = [&](float qx, const float* tx, float& sum, Float4& sums) {
             if (!(qx < e.cut2)) return;
             const float w = gaussian_weight(qx);
@@ -208,13 +209,13 @@ float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc
       }
       // Across an edge: the row wrapped once, each column by the inline wrap_index (a black
       // border's texels weigh in with value 0).
-      const int yi = Inside ? r.y : wrap_index(r.y, im.height, tex.wrap_v());
-      const float* row = yi >= 0 ? &im.texels[std::size_t(yi) * im.width * C] : nullptr;
+      const int yi = Inside ? r.y : wrap_index(r.y, im.height, wrap_v);
+      const float* row = yi >= 0 ? im.at(0, yi) : nullptr;
       for (int x = r.x0; x <= r.x1; ++x, q += dq, dq += ddq) {
         if (!(q < e.cut2)) continue;
         const float w = gaussian_weight(q);
         total += w;
-        const int xi = Inside ? x : wrap_index(x, im.width, tex.wrap_u());
+        const int xi = Inside ? x : wrap_index(x, im.width, wrap_u);
         if constexpr (!Inside)
           if (!row || xi < 0) continue;
         const float* t = row + std::size_t(xi) * C;
@@ -232,13 +233,13 @@ float ewa_accumulate(const Texture& tex, int l, const EwaEllipse& e, float (&acc
 }  // namespace
 
 Vec2<double> Texture::level_scale(int l) const {
-  const Image& im = levels_[std::size_t(l)];
-  return Vec2<double>(double(im.width) / levels_[0].width, double(im.height) / levels_[0].height);
+  return Vec2<double>(double(level_width_[std::size_t(l)]) / level_width_[0],
+                      double(level_height_[std::size_t(l)]) / level_height_[0]);
 }
 
 Eigen::Array4f Texture::ewa_level(int l, float u, float v, const Mat2<double>& cov,
                                   float cutoff) const {
-  const Image& im = levels_[std::size_t(l)];
+  const int width = level_width(l), height = level_height(l);
   // The filter asked for is the pixel's Gaussian Σ over the bilinearly reconstructed level 0:
   // Σ plus the tent's variance (1/6 texel²) over level 0's texels. Level l's texels already
   // average level 0's over level_blur_[l], so its Gaussian is what is left of that, in its own
@@ -259,22 +260,29 @@ Eigen::Array4f Texture::ewa_level(int l, float u, float v, const Mat2<double>& c
   }
   const double cut = std::isfinite(cutoff) ? std::clamp(double(cutoff), 1.0, 3.0) : 3.0;
   const double hx = cut * std::sqrt(cl(0, 0)), hy = cut * std::sqrt(cl(1, 1));
-  if (hx > 4.0 * im.width || hy > 4.0 * im.height)  // the whole level, many times over
+  if (hx > 4.0 * width || hy > 4.0 * height)  // the whole level, many times over
     return trilinear(u, v, float(levels() - 1));
   // q(d) = d Σ⁻¹ dᵀ = a dx² + b dx dy + c dy²; the Gaussian is cut at q = cut² (3σ: 9).
   const Mat2<double> inv = cl.inverse();
   EwaEllipse e;
   e.a = inv(0, 0), e.b = inv(0, 1) + inv(1, 0), e.c = inv(1, 1);
   e.cut2 = float(cut * cut);
-  e.cx = double(u) * im.width, e.cy = (1 - double(v)) * im.height;
+  e.cx = double(u) * width, e.cy = (1 - double(v)) * height;
   e.y0 = int(std::ceil(e.cy - hy - 0.5)), e.y1 = int(std::floor(e.cy + hy - 0.5));
   e.xb0 = int(std::ceil(e.cx - hx - 0.5)), e.xb1 = int(std::floor(e.cx + hx - 0.5));
-  const bool inside = e.xb0 >= 0 && e.xb1 < im.width && e.y0 >= 0 && e.y1 < im.height;
-  const int nc = im.channels;
+  // A cached level's patch of the bounding box is at most kMaxPatchTexels (only enormous
+  // anisotropic footprints reach it): beyond, the trilinear lookup at the level.
+  if (cached_ && double(e.xb1 - e.xb0 + 1) * double(e.y1 - e.y0 + 1) > kMaxPatchTexels)
+    return trilinear(u, v, float(l));
+  const Region r = region(l, e.xb0, e.y0, e.xb1, e.y1);
+  // Into the view's coordinates (a tile's or a patch's origin; 0 for a resident level).
+  e.cx -= r.view.x0, e.cy -= r.view.y0;
+  e.xb0 -= r.view.x0, e.xb1 -= r.view.x0, e.y0 -= r.view.y0, e.y1 -= r.view.y0;
+  const int nc = channels_;
   float acc[4] = {0, 0, 0, 0};
   const float total = with_channels(nc, [&](auto C) {
-    return inside ? ewa_accumulate<C, true>(*this, l, e, acc)
-                  : ewa_accumulate<C, false>(*this, l, e, acc);
+    return r.inside ? ewa_accumulate<C, true>(r.view, wrap_u_, wrap_v_, e, acc)
+                    : ewa_accumulate<C, false>(r.view, wrap_u_, wrap_v_, e, acc);
   });
   if (!(total > 0)) return bilinear(l, u, v);
   Eigen::Array4f out = Eigen::Array4f::Zero();

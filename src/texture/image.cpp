@@ -10,6 +10,7 @@
 
 #include "dgtex/io/atomic_file.hpp"
 #include "dgtex/io/extension.hpp"
+#include "texel_decode.hpp"
 
 namespace dgtex {
 
@@ -28,13 +29,57 @@ float srgb_to_linear(float e) {
 }
 
 void decode_srgb(Image& image) {
-  const int colour = colour_channels(image.channels);
-  for (std::size_t p = 0; p < std::size_t(image.width) * image.height; ++p)
+  texture_detail::decode_srgb_texels(image.texels.data(), std::size_t(image.width) * image.height,
+                                     image.channels, false);
+}
+
+namespace texture_detail {
+
+bool decodes_srgb(const OIIO::ImageSpec& spec, Transfer transfer) {
+  if (transfer != Transfer::automatic) return transfer == Transfer::srgb;
+  const std::string space = spec.get_string_attribute("oiio:ColorSpace");
+  const bool integer = spec.format.basetype == OIIO::TypeDesc::UINT8 ||
+                       spec.format.basetype == OIIO::TypeDesc::UINT16;
+  return space == "sRGB" || (integer && space != "Linear" && space != "linear");
+}
+
+namespace {
+
+/// 8-bit data has 256 values: decoded once, from the very floats OpenImageIO makes of them.
+struct Srgb8Table {
+  std::array<float, 256> as_float{}, linear{};
+  Srgb8Table() {
+    std::array<unsigned char, 256> bytes;
+    for (int k = 0; k < 256; ++k)
+      bytes[std::size_t(k)] = static_cast<unsigned char>(k);
+    OIIO::convert_pixel_values(OIIO::TypeDesc::UINT8, bytes.data(), OIIO::TypeDesc::FLOAT,
+                               as_float.data(), 256);
+    for (int k = 0; k < 256; ++k)
+      linear[std::size_t(k)] = srgb_to_linear(as_float[std::size_t(k)]);
+  }
+};
+
+}  // namespace
+
+void decode_srgb_texels(float* texels, std::size_t count, int channels, bool uint8) {
+  const int colour = colour_channels(channels);
+  if (!uint8) {
+    for (std::size_t p = 0; p < count; ++p)
+      for (int c = 0; c < colour; ++c)
+        texels[p * channels + c] = srgb_to_linear(texels[p * channels + c]);
+    return;
+  }
+  static const Srgb8Table table;
+  for (std::size_t p = 0; p < count; ++p)
     for (int c = 0; c < colour; ++c) {
-      float& t = image.texels[p * image.channels + c];
-      t = srgb_to_linear(t);
+      float& t = texels[p * channels + c];
+      const long k = std::lrint(t * 255);
+      t = k >= 0 && k < 256 && table.as_float[std::size_t(k)] == t ? table.linear[std::size_t(k)]
+                                                                   : srgb_to_linear(t);
     }
 }
+
+}  // namespace texture_detail
 
 float linear_to_srgb(float l) {
   return l <= 0.0031308f ? 12.92f * l : 1.055f * std::pow(l, 1 / 2.4f) - 0.055f;
@@ -74,34 +119,9 @@ ImageLoad load_image(const std::string& path, Transfer transfer, ImageUse use) {
     out.error = path + ": cannot read pixels (" + in->geterror() + ")";
     return out;
   }
-  const std::string space = spec.get_string_attribute("oiio:ColorSpace");
-  const bool integer = spec.format.basetype == OIIO::TypeDesc::UINT8 ||
-                       spec.format.basetype == OIIO::TypeDesc::UINT16;
-  bool decode = transfer == Transfer::srgb;
-  if (transfer == Transfer::automatic)
-    decode = space == "sRGB" || (integer && space != "Linear" && space != "linear");
-  if (decode && spec.format.basetype == OIIO::TypeDesc::UINT8) {
-    // 8-bit data has 256 values: decode them once, from the very floats OpenImageIO made of
-    // them, and look the texels up (the same bits as decode_srgb(), without a powf each).
-    std::array<unsigned char, 256> bytes;
-    std::array<float, 256> as_float{}, linear{};
-    for (int k = 0; k < 256; ++k)
-      bytes[std::size_t(k)] = static_cast<unsigned char>(k);
-    OIIO::convert_pixel_values(OIIO::TypeDesc::UINT8, bytes.data(), OIIO::TypeDesc::FLOAT,
-                               as_float.data(), 256);
-    for (int k = 0; k < 256; ++k)
-      linear[std::size_t(k)] = srgb_to_linear(as_float[std::size_t(k)]);
-    const int colour = colour_channels(channels);
-    for (std::size_t p = 0; p < std::size_t(im.width) * im.height; ++p)
-      for (int c = 0; c < colour; ++c) {
-        float& t = im.texels[p * channels + c];
-        const long k = std::lrint(t * 255);
-        t = k >= 0 && k < 256 && as_float[std::size_t(k)] == t ? linear[std::size_t(k)]
-                                                               : srgb_to_linear(t);
-      }
-  } else if (decode) {
-    decode_srgb(im);
-  }
+  if (texture_detail::decodes_srgb(spec, transfer))
+    texture_detail::decode_srgb_texels(im.texels.data(), std::size_t(im.width) * im.height,
+                                       channels, spec.format.basetype == OIIO::TypeDesc::UINT8);
   for (float& t : im.texels)
     if (use == ImageUse::texture && !std::isfinite(t)) {
       out.error = path + ": non-finite texel values";

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "texel_kernels.hpp"
@@ -82,6 +83,7 @@ Mat2<float> jacobian_in_texels(const Mat2<float>& j, int width, int height) {
 Texture::Texture(Image base, Wrap wrap_u, Wrap wrap_v) : wrap_u_(wrap_u), wrap_v_(wrap_v) {
   if (base.empty()) throw std::invalid_argument("Texture: empty image");
   if (base.channels > 4) throw std::invalid_argument("Texture: more than 4 channels");
+  channels_ = base.channels;
   levels_.push_back(std::move(base));
   while (levels_.back().width > 1 || levels_.back().height > 1) {
     const Image& prev = levels_.back();
@@ -89,23 +91,82 @@ Texture::Texture(Image base, Wrap wrap_u, Wrap wrap_v) : wrap_u_(wrap_u), wrap_v
     Image x = prev.width == w ? prev : downsample_axis(prev, 0, w, wrap_u);
     levels_.push_back(x.height == h ? x : downsample_axis(x, 1, h, wrap_v));
   }
+  std::vector<std::pair<int, int>> sizes;
   for (const Image& im : levels_)
-    level_width_.push_back(float(im.width)), level_height_.push_back(float(im.height));
+    sizes.emplace_back(im.width, im.height);
+  set_level_sizes(sizes, false);
+}
+
+Texture Texture::from_levels(std::vector<Image> levels, Wrap wrap_u, Wrap wrap_v) {
+  if (levels.empty() || levels[0].empty()) throw std::invalid_argument("Texture: no levels");
+  std::vector<std::pair<int, int>> sizes;
+  for (std::size_t l = 0; l < levels.size(); ++l) {
+    const Image& im = levels[l];
+    if (im.empty() || im.channels != levels[0].channels ||
+        im.texels.size() != std::size_t(im.width) * im.height * im.channels)
+      throw std::invalid_argument("Texture: level " + std::to_string(l) +
+                                  " is empty or differs from level 0 in channels");
+    if (l > 0 && (im.width > levels[l - 1].width || im.height > levels[l - 1].height))
+      throw std::invalid_argument("Texture: level " + std::to_string(l) +
+                                  " is larger than the level before");
+    sizes.emplace_back(im.width, im.height);
+  }
+  if (levels[0].channels > 4) throw std::invalid_argument("Texture: more than 4 channels");
+  Texture t;
+  t.wrap_u_ = wrap_u, t.wrap_v_ = wrap_v;
+  t.channels_ = levels[0].channels;
+  t.levels_ = std::move(levels);
+  t.set_level_sizes(sizes, true);
+  return t;
+}
+
+void Texture::set_level_sizes(const std::vector<std::pair<int, int>>& sizes, bool box_levels) {
+  level_width_.clear(), level_height_.clear();
+  for (const auto& [w, h] : sizes)
+    level_width_.push_back(float(w)), level_height_.push_back(float(h));
   // Each level's blur: the variance its texels' taps spread over level 0's texel centres, one
-  // level's tent after another (variances add), in base texels² and per axis.
-  level_blur_.assign(levels_.size(), Vec2<double>::Zero());
-  for (std::size_t l = 1; l < levels_.size(); ++l) {
-    const Image &a = levels_[l - 1], &b = levels_[l];
-    const double rx = double(levels_[0].width) / a.width, ry = double(levels_[0].height) / a.height;
+  // level's filter after another (variances add), in base texels² and per axis. Our own
+  // levels: the tent's taps. Stored ones: a box s = n/m source texels wide, whose taps at
+  // texel centres have variance (s² − 1)/12 (¼ for 2:1), maketx's default filter.
+  const auto step_variance = [box_levels](int n, int m) {
+    if (m >= n) return 0.0;
+    if (!box_levels) return tent_variance(n, m);
+    const double s = double(n) / m;
+    return (s * s - 1) / 12;
+  };
+  level_blur_.assign(sizes.size(), Vec2<double>::Zero());
+  for (std::size_t l = 1; l < sizes.size(); ++l) {
+    const auto [aw, ah] = sizes[l - 1];
+    const auto [bw, bh] = sizes[l];
+    const double rx = double(sizes[0].first) / aw, ry = double(sizes[0].second) / ah;
     level_blur_[l] = level_blur_[l - 1];
-    if (b.width < a.width) level_blur_[l](0) += tent_variance(a.width, b.width) * rx * rx;
-    if (b.height < a.height) level_blur_[l](1) += tent_variance(a.height, b.height) * ry * ry;
+    level_blur_[l](0) += step_variance(aw, bw) * rx * rx;
+    level_blur_[l](1) += step_variance(ah, bh) * ry * ry;
   }
 }
 
+Texture::Storage Texture::storage() const {
+  return udim_ ? Storage::udim : cached_ ? Storage::cached : Storage::resident;
+}
+
+const Image& Texture::level(int l) const {
+  if (levels_.empty() && (cached_ || udim_))
+    throw std::logic_error("Texture::level: the texture's levels are not in memory (" +
+                           std::string(udim_ ? "a UDIM set" : "a tile cache") + ")");
+  return levels_.at(std::size_t(l));
+}
+
 Eigen::Array4f Texture::texel(int l, int x, int y) const {
-  const Image& im = levels_[std::size_t(l)];
+  if (udim_) throw std::logic_error("Texture::texel: a UDIM set has no texels of its own");
   Eigen::Array4f v = Eigen::Array4f::Zero();
+  if (cached_) {
+    const Region r = region(l, x, y, x, y);
+    const float* t = r.view.at(x - r.view.x0, y - r.view.y0);
+    for (int c = 0; c < channels_; ++c)
+      v(c) = t[c];
+    return v;
+  }
+  const Image& im = levels_[std::size_t(l)];
   const int xi = wrap_index(x, im.width, wrap_u_), yi = wrap_index(y, im.height, wrap_v_);
   if (xi < 0 || yi < 0) return v;
   for (int c = 0; c < im.channels; ++c)

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "texel_kernels.hpp"
 
@@ -72,6 +74,12 @@ double Texture::integral(const double* sat, double x, double y, int c) const {
 }
 
 Eigen::Array4f Texture::box_average(double x0, double y0, double x1, double y1) const {
+  if (levels_.empty())
+    throw std::logic_error("Texture::box_average: needs the texture in memory (it is " +
+                           std::string(udim_     ? "a UDIM set"
+                                       : cached_ ? "in a tile cache"
+                                                 : "empty") +
+                           ")");
   Eigen::Array4f v = Eigen::Array4f::Zero();
   // Periodicity: move the box's corner into the first tile, so that the table differences
   // below never subtract two huge, nearly equal integrals (enormous footprints).

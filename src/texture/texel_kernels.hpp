@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <type_traits>
 
 #include "dgtex/math/norms.hpp"
@@ -89,9 +90,43 @@ template <class Floor>
   return {fx0, fy0, x - fx0, y - fy0};
 }
 
-inline BilinearCoords bilinear_coords(const Image& im, float u, float v) {
-  return bilinear_coords(u, v, float(im.width), float(im.height),
-                         [](float x) { return std::floor(x); });
+/// A rectangle of one level's texels in memory: view texel (x, y) — level texel
+/// (x0 + x, y0 + y) — is at texels + (y·stride + x)·channels, and `floats` floats are readable
+/// from `texels` (so that a 4-wide load knows where to stop). A resident level is one view of
+/// itself; a cached level's lookups see one tile, or a patch gathered from tiles
+/// (Texture::region).
+struct LevelView {
+  const float* texels = nullptr;
+  int width = 0, height = 0;  ///< the view's extent, texels
+  int stride = 0;             ///< texels from one row to the next
+  int channels = 0;
+  std::size_t floats = 0;
+  int x0 = 0, y0 = 0;  ///< the view's origin in the level, texels
+  const float* at(int x, int y) const {
+    return texels + (std::size_t(y) * std::size_t(stride) + std::size_t(x)) * channels;
+  }
+};
+
+}  // namespace dgtex::texture_detail
+
+namespace dgtex {
+struct Texture::Region {
+  texture_detail::LevelView view;
+  bool inside = false;  ///< the box lies within `view` (else: a resident level, to be wrapped)
+};
+}  // namespace dgtex
+
+namespace dgtex::texture_detail {
+
+/// The largest patch a cached texture gathers for one lookup (texels).
+inline constexpr double kMaxPatchTexels = 1 << 18;
+
+inline LevelView view_of(const Image& im) {
+  return {im.texels.data(), im.width, im.height, im.width, im.channels, im.texels.size(), 0, 0};
+}
+
+inline BilinearCoords bilinear_coords(float width, float height, float u, float v) {
+  return bilinear_coords(u, v, width, height, [](float x) { return std::floor(x); });
 }
 
 /// 1 when all four texels of q lie inside a width × height level, else 0 (NaN: 0); as
@@ -105,17 +140,18 @@ inline BilinearCoords bilinear_coords(const Image& im, float u, float v) {
   return in;
 }
 
-/// The common case of a bilinear lookup: all four texels inside the level, straight from
-/// memory, no wrapping. False (and `out` untouched) near or beyond an edge.
-[[gnu::always_inline]] inline bool bilinear_inside(const Image& im, const BilinearCoords& q,
+/// The common case of a bilinear lookup: all four texels inside the view (q in the view's
+/// coordinates), straight from memory, no wrapping. False (and `out` untouched) near or
+/// beyond an edge.
+[[gnu::always_inline]] inline bool bilinear_inside(const LevelView& im, const BilinearCoords& q,
                                                    Eigen::Array4f& out) {
   if (!(inside_level(q, float(im.width), float(im.height)) > 0)) return false;
-  const int c = im.channels;
-  const float* row0 = im.texels.data() + (std::size_t(q.fy0) * im.width + std::size_t(q.fx0)) * c;
-  const float* row1 = row0 + std::size_t(im.width) * c;
+  const float* row0 = im.at(int(q.fx0), int(q.fy0));
+  const float* row1 = row0 + std::size_t(im.stride) * im.channels;
   out = with_channels(
-      c, [&](auto C)
-             __attribute__((always_inline)) { return bilinear_texels<C>(row0, row1, q.tx, q.ty); });
+      im.channels, [&](auto C) __attribute__((always_inline)) {
+        return bilinear_texels<C>(row0, row1, q.tx, q.ty);
+      });
   return true;
 }
 

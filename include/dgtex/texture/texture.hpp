@@ -8,6 +8,10 @@
 // one below with a separable tent filter two output texels wide, mapped continuously so that
 // non-power-of-two sizes are not shifted (for an exact 2:1 step it is the [1 3 3 1]/8 filter).
 // Memory: ≤ 4/3 of the base image (plus rounding for odd sizes).
+// A texture can instead hold a file's MIP levels as stored (from_levels(): maketx's, rounded
+// down), keep them in a tile cache (load_texture() in texture_file.hpp: tiled files read a tile
+// at a time under a memory budget), or be a UDIM set of such textures; every filter reads them
+// alike (the sat filter needs level 0 in memory and is EWA on a cached texture).
 // Summed-area table: double precision (a float SAT of a 2048² image holds sums ~4·10⁶, where
 // float's 2⁻²⁴ relative step is ~0.25 of a texel value: box averages would be noise); memory
 // exactly 2× the float base image (W×H doubles per channel).
@@ -24,6 +28,13 @@
 #include "dgtex/texture/image.hpp"
 
 namespace dgtex {
+
+namespace texture_detail {
+struct CachedLevels;  // texture_file.cpp: a tiled file's levels, read through a TileCache
+struct UdimTiles;     // udim.cpp
+struct LevelView;     // texel_kernels.hpp
+struct TextureAccess;
+}  // namespace texture_detail
 
 /// A filtered value: up to 4 channels (unused ones 0), the level of detail used, and why the
 /// lookup fell back, if it did (no_derivatives: J unusable, bilinear at level 0 was used;
@@ -49,13 +60,26 @@ class Texture {
   /// columns (y, v) — e.g. a lat-long environment, periodic in u and clamped at the poles.
   Texture(Image base, Wrap wrap_u, Wrap wrap_v);
 
-  int levels() const { return int(levels_.size()); }
-  const Image& level(int l) const { return levels_[std::size_t(l)]; }
+  /// Levels as stored in a MIP-mapped file (level 0 first, each level's size at most the one
+  /// before's; maketx halves and rounds down), not rebuilt. Their blur, which EWA subtracts, is
+  /// taken as that of maketx's default box filter (docs/texture.md). std::invalid_argument if
+  /// the levels are empty, differ in channels or grow.
+  static Texture from_levels(std::vector<Image> levels, Wrap wrap_u, Wrap wrap_v);
+
+  /// Where the texels are: in memory, in a tile cache, or in the tiles of a UDIM set.
+  enum class Storage { resident, cached, udim };
+  Storage storage() const;
+
+  int levels() const { return int(level_width_.size()); }
+  int level_width(int l) const { return int(level_width_[std::size_t(l)]); }
+  int level_height(int l) const { return int(level_height_[std::size_t(l)]); }
+  /// Level l in memory (std::logic_error for a cached texture or a UDIM set).
+  const Image& level(int l) const;
   /// The wrap mode along u (that of both axes unless the texture was made with two).
   Wrap wrap() const { return wrap_u_; }
   Wrap wrap_u() const { return wrap_u_; }
   Wrap wrap_v() const { return wrap_v_; }
-  int channels() const { return levels_.empty() ? 0 : levels_[0].channels; }
+  int channels() const { return channels_; }
 
   /// The texel (x, y) of level l after applying the wrap mode to out-of-range coordinates.
   Eigen::Array4f texel(int l, int x, int y) const;
@@ -63,10 +87,10 @@ class Texture {
   Eigen::Array4f bilinear(int l, float u, float v) const;
   /// The average of the piecewise-constant level-0 image over the texel-space rectangle
   /// [x0, x1] × [y0, y1] (x, y in texels, y down), from the summed-area table, with the wrap mode
-  /// per axis (mirror is integrated as clamp).
+  /// per axis (mirror is integrated as clamp). Resident textures only (std::logic_error).
   Eigen::Array4f box_average(double x0, double y0, double x1, double y1) const;
   /// The summed-area table's size in bytes — W·H·channels doubles, twice level 0's floats —
-  /// building it if no lookup has yet (0 for a default-constructed texture).
+  /// building it if no lookup has yet (0 for a default-constructed, cached or UDIM texture).
   std::size_t sat_bytes() const;
 
   /// The one lookup: (u, v) and J = ∂(u,v)/∂(i,j) (§7, §8) filtered as `options` says.
@@ -83,13 +107,17 @@ class Texture {
   /// lookups). Trilinear lookups run 16 at a time — their levels of detail and texel
   /// addresses SIMD across the lookups (vectorised log2: equal to the one-lookup call to float
   /// rounding of the LOD), then, 8 lookups at a time, every texel row on both levels
-  /// prefetched before any is read, so that their cache misses overlap. Other filters: the
-  /// one-lookup call per lookup.
+  /// prefetched before any is read, so that their cache misses overlap. Other filters, and
+  /// cached and UDIM textures: the one-lookup call per lookup.
   void sample(std::span<const TextureLookup> lookups, std::span<TextureSample> out,
               const FilterOptions& options = {}) const;
 
  private:
-  std::vector<Image> levels_;
+  friend struct texture_detail::TextureAccess;  // makes cached and UDIM textures
+  std::vector<Image> levels_;                   ///< resident: the levels; else empty
+  std::shared_ptr<const texture_detail::CachedLevels> cached_;
+  std::shared_ptr<const texture_detail::UdimTiles> udim_;
+  int channels_ = 0;
   std::vector<float> level_width_, level_height_;  ///< each level's size, for the batch's lanes
   /// Each level's own blur: the variance (x, y), in level-0 texels², over which its texels
   /// average level 0's (0 at level 0; (4^l − 1)/4 for exact 2:1 steps). EWA subtracts it.
@@ -105,6 +133,17 @@ class Texture {
   std::shared_ptr<SummedAreaTable> sat_ = std::make_shared<SummedAreaTable>();
   const double* sat() const;
   Wrap wrap_u_ = Wrap::repeat, wrap_v_ = Wrap::repeat;
+
+  /// The level sizes and blur (once the levels or the cached levels are set).
+  void set_level_sizes(const std::vector<std::pair<int, int>>& sizes, bool box_levels);
+  /// Level l's texels [x0, x1] × [y0, y1] (inclusive, wrapped where outside the level) as a
+  /// view: a resident level is its own view (`inside` says whether the box lies within it,
+  /// else the caller wraps); a cached one gives the tile that holds the box, or a patch
+  /// gathered from tiles with the wrap applied (inside). Valid until the thread's next call.
+  struct Region;
+  Region region(int l, int x0, int y0, int x1, int y1) const;
+  TextureSample udim_sample(Vec2<float> uv, const TextureJacobian<float>& j,
+                            const FilterOptions& o) const;
 
   double sat_at(const double* sat, int x, int y, int c) const;
   double integral(const double* sat, double x, double y,
