@@ -103,7 +103,8 @@ dgtex_test(render_test
   render/scene_json_test.cpp
   render/world_test.cpp
   render/renderer_test.cpp
-  render/shading_render_test.cpp)
+  render/shading_render_test.cpp
+  render/tiled_texture_render_test.cpp)
 target_link_libraries(render_test PRIVATE dgtex::render PkgConfig::OIIO)
 target_compile_definitions(render_test PRIVATE DGTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

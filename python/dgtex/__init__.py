@@ -81,14 +81,17 @@ def default_scene():
 
 def render(scene=None, *, width=None, height=None, spp=None, filter=None, norm=None,
            footprint=None, fast_ewa=False, max_anisotropy=None, lod_bias=None, ewa_cutoff=None,
-           ewa_minor_texels=None, aovs=(), threads=0, base_dir=None, specular_aa=None):
+           ewa_minor_texels=None, aovs=(), threads=0, base_dir=None, specular_aa=None,
+           texture_cache_mb=None):
     """Renders a scene as ``dgtex render`` does, returning ``(image, aovs)``.
 
     scene: None (the built-in scene), a path to a scene file (str or os.PathLike), or a dict
     in the scene format (docs/scene-format.md; its relative paths resolve against base_dir,
     default the working directory). The keyword arguments are the CLI's flags: they override
     the scene's size, samples per pixel, footprint model (FOOTPRINTS) and, for every material,
-    the texture filter; specular_aa=False is ``--no-specular-aa`` (None: the scene's).
+    the texture filter; specular_aa=False is ``--no-specular-aa`` (None: the scene's);
+    texture_cache_mb is ``--texture-cache-mb``, the tile cache's budget for tiled (.tx)
+    textures (None: the scene's render.texture_cache_mb).
 
     image: (height, width, 3) float32, linear RGB. aovs: dict of name → (height, width, k)
     float32 for each requested AOV (uv, jacobian, sigma, lod, normal, depth, curvature), with
@@ -109,7 +112,8 @@ def render(scene=None, *, width=None, height=None, spp=None, filter=None, norm=N
                          width, height, spp, filter, norm, footprint, bool(fast_ewa),
                          max_anisotropy,
                          lod_bias, ewa_cutoff, ewa_minor_texels, list(aovs), int(threads),
-                         None if specular_aa is None else bool(specular_aa))
+                         None if specular_aa is None else bool(specular_aa),
+                         None if texture_cache_mb is None else int(texture_cache_mb))
 
 
 __all__ = [

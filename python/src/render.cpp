@@ -29,7 +29,7 @@ py::tuple render_scene(const std::optional<std::string>& text,
                        const py::object& lod_bias, const py::object& ewa_cutoff,
                        const py::object& ewa_minor_texels,
                        const std::vector<std::string>& aov_names, int threads,
-                       const py::object& specular_aa) {
+                       const py::object& specular_aa, const py::object& texture_cache_mb) {
   using namespace dgtex::render;
   render::SceneOverrides o;
   o.width = optional_of<int>(width), o.height = optional_of<int>(height);
@@ -44,6 +44,9 @@ py::tuple render_scene(const std::optional<std::string>& text,
     o.footprint = parse_choice(kFootprintModelNames, footprint.cast<std::string>(), "footprint");
   o.fast_ewa = fast_ewa;
   o.specular_aa = optional_of<bool>(specular_aa);
+  o.texture_cache_mb = optional_of<int>(texture_cache_mb);
+  if (o.texture_cache_mb)
+    in_range(*o.texture_cache_mb, {1, double(kMaxTextureCacheMb)}, "texture_cache_mb");
   o.max_anisotropy = optional_of<float>(max_anisotropy);
   o.lod_bias = optional_of<float>(lod_bias);
   o.ewa_cutoff = optional_of<float>(ewa_cutoff);
@@ -101,7 +104,7 @@ void bind_render(py::module_& m) {
         py::arg("width"), py::arg("height"), py::arg("spp"), py::arg("filter"), py::arg("norm"),
         py::arg("footprint"), py::arg("fast_ewa"), py::arg("max_anisotropy"), py::arg("lod_bias"),
         py::arg("ewa_cutoff"), py::arg("ewa_minor_texels"), py::arg("aovs"), py::arg("threads"),
-        py::arg("specular_aa"), "dgtex.render()'s native half");
+        py::arg("specular_aa"), py::arg("texture_cache_mb"), "dgtex.render()'s native half");
   m.def(
       "_default_scene_json", [] { return std::string(render::default_scene_json()); },
       "The built-in scene as JSON text");

@@ -215,7 +215,9 @@ Color Integrator::shade_surface(const SurfaceHit& hit, const PathRay& at_path,
     albedo *= 0.15 + 0.85 * v.value;
   } else {
     const Wrap wrap = tex ? tex->wrap() : Wrap::clamp;
-    tc = texture_coords(hit, at, m, object_from_world, tex ? &wrap : nullptr);
+    // A UDIM set's (u, v) pick its tile: not reduced into one period.
+    const bool reduce = tex && tex->storage() != Texture::Storage::udim;
+    tc = texture_coords(hit, at, m, object_from_world, reduce ? &wrap : nullptr);
     if (scene_.render.footprint == FootprintModel::cone)  // a circle of the ellipse's major axis
       tc.j = isotropic_cone_jacobian(tc.j, at.direction, tc.normal);
     if (tex) {

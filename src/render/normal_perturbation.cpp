@@ -18,7 +18,7 @@ Vec3<double> perturbed_normal(const World& world, const SurfaceHit& hit, const T
     // Blinn: p′ = p + h n ⇒ n′ ∝ n + (h_u (n × x_v) + h_v (x_u × n)) / |x_u × x_v|, with the
     // derivatives of the *filtered* height over the footprint (so bumps do not alias).
     const Texture& t = world.texture(m.bump);
-    double step[2] = {0.5 / t.level(0).width, 0.5 / t.level(0).height};
+    double step[2] = {0.5 / t.level_width(0), 0.5 / t.level_height(0)};
     if (tc.j.valid())
       for (int k = 0; k < 2; ++k)
         step[k] = std::max(step[k], tc.j.duv_dij.col(k).norm());

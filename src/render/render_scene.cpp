@@ -13,8 +13,17 @@ SceneRender render_scene(Scene& scene, const SceneOverrides& overrides,
     out.error = loaded.error;
     return out;
   }
-  out.warnings = loaded.world->warnings();
-  out.frame = render_frame(*loaded.world, settings);
+  const World& world = *loaded.world;
+  out.warnings = world.warnings();
+  out.frame = render_frame(world, settings);
+  out.texture_cache = world.tile_cache_stats();
+  for (const std::string& w : world.texture_warnings())
+    out.warnings.push_back(w);
+  if (const std::vector<std::string> e = world.texture_errors(); !e.empty()) {
+    out.error = e[0];
+    if (e.size() > 1) out.error += " (and " + std::to_string(e.size() - 1) + " more tiles)";
+    out.frame = Frame{};
+  }
   return out;
 }
 

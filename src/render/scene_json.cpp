@@ -274,6 +274,7 @@ class SceneReader {
     ambient_given_ = f.has("ambient");
     r.ambient = color(f, "ambient", r.ambient);
     r.specular_aa = f.boolean("specular_aa", r.specular_aa);
+    r.texture_cache_mb = f.integer("texture_cache_mb", r.texture_cache_mb, 1, kMaxTextureCacheMb);
     f.finish();
   }
 
@@ -301,6 +302,7 @@ class SceneReader {
       t.color_b = Fields::vector_of<3>((*c)[1], index(join(path, "colors"), 1));
     }
     t.resolution = f.integer("resolution", t.resolution, 1, kMaxImageSide);
+    t.missing_color = color(f, "missing_color", t.missing_color);
     if (const json* fb = f.get("fallback"))
       t.fallback =
           Fields::choice_of(*fb, join(path, "fallback"),

@@ -11,6 +11,7 @@
 #include "dgtex/mesh/mikktspace.hpp"
 #include "dgtex/shading/specular_aa.hpp"
 #include "dgtex/texture/procedural.hpp"
+#include "dgtex/texture/texture_file.hpp"
 #include "exact_shapes.hpp"
 #include "mesh_scene.hpp"
 #include "patches.hpp"
@@ -55,6 +56,7 @@ struct World::Impl {
   Scene scene;
   std::vector<MaterialDesc> materials;
   std::vector<Texture> textures;
+  std::shared_ptr<TileCache> tile_cache;  ///< tiled files' tiles, under the scene's budget
   std::vector<std::optional<Texture>> normal_moments;  ///< by texture index
   std::optional<Environment> environment;
   std::vector<std::string> warnings;
@@ -141,6 +143,26 @@ const std::vector<MaterialDesc>& World::materials() const {
 const Texture& World::texture(int index) const {
   return impl_->textures[std::size_t(index)];
 }
+std::vector<std::string> World::texture_errors() const {
+  std::vector<std::string> out;
+  for (const Texture& t : impl_->textures)
+    for (std::string& e : dgtex::texture_errors(t))
+      out.push_back(std::move(e));
+  return out;
+}
+
+std::vector<std::string> World::texture_warnings() const {
+  std::vector<std::string> out;
+  for (const Texture& t : impl_->textures)
+    for (std::string& w : dgtex::texture_warnings(t))
+      out.push_back(std::move(w));
+  return out;
+}
+
+TileCacheStats World::tile_cache_stats() const {
+  return impl_->tile_cache->stats();
+}
+
 const Texture* World::normal_moments(int index) const {
   const auto& m = impl_->normal_moments;
   return index >= 0 && std::size_t(index) < m.size() && m[std::size_t(index)]
@@ -217,6 +239,7 @@ WorldLoad World::load(const Scene& scene) {
   auto impl = std::make_unique<Impl>();
   impl->scene = scene;
   impl->materials = scene.materials;
+  impl->tile_cache = std::make_shared<TileCache>(std::size_t(scene.render.texture_cache_mb) << 20);
   // Textures are independent: decoded and their pyramids built in parallel, then taken in
   // the scene's order (so errors and warnings come out as from a sequential load).
   struct Loaded {
@@ -231,9 +254,14 @@ WorldLoad World::load(const Scene& scene) {
       l.texture = Texture(rasterize(t), t.wrap);
       return;
     }
-    ImageLoad img = load_image(t.path, t.transfer);
+    TextureFileOptions options;
+    options.transfer = t.transfer;
+    options.wrap_u = options.wrap_v = t.wrap;
+    options.cache = impl->tile_cache;
+    options.missing_color.head<3>() = t.missing_color.cast<float>();
+    TextureLoad img = load_texture(t.path, options);
     if (img.ok()) {
-      l.texture = Texture(std::move(img.image), t.wrap);
+      l.texture = std::move(img.texture);
       return;
     }
     if (!t.fallback) {
@@ -261,6 +289,13 @@ WorldLoad World::load(const Scene& scene) {
   for (const MaterialDesc& m : impl->materials)
     if (m.normal_map >= 0 && !impl->normal_moments[std::size_t(m.normal_map)]) {
       const Texture& t = impl->textures[std::size_t(m.normal_map)];
+      if (t.storage() != Texture::Storage::resident) {
+        impl->warnings.push_back("material " + m.name +
+                                 ": a tiled or UDIM normal map has no second-moment texture; "
+                                 "its specular anti-aliasing uses the footprint's curvature "
+                                 "only");
+        continue;
+      }
       impl->normal_moments[std::size_t(m.normal_map)].emplace(normal_map_moments(t.level(0)),
                                                               t.wrap_u(), t.wrap_v());
     }
@@ -362,12 +397,12 @@ WorldLoad World::load(const Scene& scene) {
     std::vector<int> file_material(mesh.materials.size(), obj.material);
     if (obj.file_materials) {
       // Loaded and their pyramids built in parallel, as the scene's textures are.
-      std::vector<ImageLoad> images(mesh.materials.size());
-      std::vector<Texture> textures(mesh.materials.size());
+      std::vector<TextureLoad> images(mesh.materials.size());
+      TextureFileOptions options;
+      options.cache = impl->tile_cache;
       tbb::parallel_for(std::size_t(0), mesh.materials.size(), [&](std::size_t f) {
         if (mesh.materials[f].diffuse_texture.empty()) return;
-        images[f] = load_image(mesh.materials[f].diffuse_texture);
-        if (images[f].ok()) textures[f] = Texture(std::move(images[f].image), Wrap::repeat);
+        images[f] = load_texture(mesh.materials[f].diffuse_texture, options);
       });
       for (std::size_t f = 0; f < mesh.materials.size(); ++f) {
         const auto& mm = mesh.materials[f];
@@ -376,7 +411,7 @@ WorldLoad World::load(const Scene& scene) {
           out.error = where(scene, k) + "material " + mm.name + ": " + images[f].error;
           return out;
         }
-        impl->textures.push_back(std::move(textures[f]));
+        impl->textures.push_back(std::move(images[f].texture));
         MaterialDesc md = scene.materials[std::size_t(obj.material)];
         md.name = (obj.name.empty() ? "mesh" : obj.name) + "/" + mm.name;
         md.texture = int(impl->textures.size()) - 1;

@@ -12,13 +12,13 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 #include <tbb/parallel_for.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <random>
 
+#include "support/texture_files.hpp"
 #include "texture/jacobians.hpp"
 
 namespace dgtex {
@@ -30,14 +30,8 @@ constexpr Filter kAll[] = {Filter::nearest,     Filter::bilinear, Filter::trilin
                            Filter::anisotropic, Filter::sat,      Filter::ewa};
 constexpr Wrap kWraps[] = {Wrap::repeat, Wrap::clamp, Wrap::mirror, Wrap::black};
 
-/// A directory of this test's own (ctest runs tests in parallel).
 fs::path scratch() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::temp_directory_path() / ("dgtex-texfile-" + std::string(info->name()) +
-                                                    "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return test::scratch_dir("dgtex-texfile");
 }
 
 /// A smooth pattern with texel noise, so that every level and tile differs.
@@ -53,19 +47,7 @@ Image pattern(int w, int h, int c, unsigned seed) {
   return im;
 }
 
-/// `im` as a tiled, MIP-mapped texture file (maketx's call; .tx: TIFF, .exr: OpenEXR).
-void write_texture(const Image& im, const fs::path& path, int tile = 64,
-                   OIIO::TypeDesc format = OIIO::TypeDesc::FLOAT) {
-  OIIO::ImageSpec spec(im.width, im.height, im.channels, OIIO::TypeDesc::FLOAT);
-  OIIO::ImageBuf buf(spec, const_cast<float*>(im.texels.data()));
-  OIIO::ImageSpec config;
-  config.tile_width = config.tile_height = tile;
-  config.format = format;
-  if (format == OIIO::TypeDesc::FLOAT) config.attribute("oiio:ColorSpace", "Linear");
-  ASSERT_TRUE(OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, buf,
-                                               path.string(), config))
-      << OIIO::geterror();
-}
+using test::write_texture;
 
 struct Lookup {
   Vec2<float> uv;

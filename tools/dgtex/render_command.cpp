@@ -61,6 +61,10 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
       ->check(in(kEwaMinorTexelsRange));
   cmd->add_flag("--no-specular-aa", o.no_specular_aa,
                 "Glossy highlights without specular anti-aliasing (docs/shading.md)");
+  cmd->add_option("--texture-cache-mb", o.texture_cache_mb,
+                  "Memory for tiled textures' tiles (.tx; read as lookups need them, least "
+                  "recently used evicted; default: the scene's render.texture_cache_mb, 1024)")
+      ->check(CLI::Range(1, render::kMaxTextureCacheMb));
   cmd->add_flag("--fast-ewa", o.fast_ewa,
                 "EWA's speed settings (FilterOptions::fast_ewa(): cutoff 2, minor texels 0.5, "
                 "max anisotropy 8; texture.md)");
@@ -110,6 +114,7 @@ int run_render(const RenderOptions& o) {
   if (o.footprint) over.footprint = parse_name(render::kFootprintModelNames, *o.footprint);
   over.fast_ewa = o.fast_ewa;
   if (o.no_specular_aa) over.specular_aa = false;
+  over.texture_cache_mb = o.texture_cache_mb;
   over.max_anisotropy = o.max_aniso, over.lod_bias = o.lod_bias;
   over.ewa_cutoff = o.ewa_cutoff, over.ewa_minor_texels = o.ewa_minor_texels;
   RenderSettings settings;
@@ -137,6 +142,10 @@ int run_render(const RenderOptions& o) {
   }
   for (const std::string& w : rendered.warnings)
     std::cerr << "dgtex render: warning: " << w << '\n';
+  if (const TileCacheStats& c = rendered.texture_cache; c.misses > 0 && !o.quiet)
+    std::cerr << "dgtex render: texture cache: " << c.misses << " tiles read, peak "
+              << (c.peak_bytes >> 20) << " of " << (c.budget_bytes >> 20) << " MiB, " << c.evictions
+              << " evicted\n";
   Frame frame = crop ? crop_frame(rendered.frame, *crop) : rendered.frame;
   if (crop && !has_extension(o.output, ".exr")) {  // a plain cropped picture
     frame.color.x_origin = frame.color.y_origin = 0;

@@ -14,7 +14,8 @@ struct RenderOptions {
   std::string output = "dgtex-render.png";
   std::optional<std::string> filter, norm, footprint;
   std::optional<float> max_aniso, lod_bias, ewa_cutoff, ewa_minor_texels;
-  bool no_specular_aa = false;  ///< glossy highlights without the footprint's widening
+  bool no_specular_aa = false;          ///< glossy highlights without the footprint's widening
+  std::optional<int> texture_cache_mb;  ///< the tile cache's budget for tiled textures
   bool fast_ewa = false;  ///< FilterOptions::fast_ewa()'s knobs (the flags above override them)
   std::optional<int> spp, width, height;
   int threads = 0;

@@ -15,6 +15,7 @@ struct SceneOverrides {
   std::optional<int> width, height, spp;
   std::optional<FootprintModel> footprint;
   std::optional<bool> specular_aa;
+  std::optional<int> texture_cache_mb;
   std::optional<Filter> filter;
   std::optional<Norm> norm;
   bool fast_ewa = false;  ///< FilterOptions::fast_ewa()'s knobs; the ones below override them

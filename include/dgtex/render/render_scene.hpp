@@ -13,12 +13,19 @@ namespace dgtex::render {
 
 struct SceneRender {
   Frame frame;
-  std::vector<std::string> warnings;  ///< the world's non-fatal notes (World::warnings())
-  std::string error;                  ///< loading failed ("file: what"); empty on success
+  /// The world's non-fatal notes (World::warnings()), then what the lookups warned of
+  /// (World::texture_warnings(): a UDIM tile without a file).
+  std::vector<std::string> warnings;
+  /// Loading failed ("file: what"), or a tiled texture's tile could not be read during the
+  /// render (World::texture_errors(): the frame would show zeros there, so it is not
+  /// returned); empty on success.
+  std::string error;
+  TileCacheStats texture_cache;  ///< the scene's tile cache after the render
   bool ok() const { return error.empty(); }
 };
 
-/// apply_overrides(scene, overrides), World::load, render_frame(world, settings).
+/// apply_overrides(scene, overrides), World::load, render_frame(world, settings), and the
+/// texture lookups' errors and warnings.
 SceneRender render_scene(Scene& scene, const SceneOverrides& overrides,
                          const RenderSettings& settings);
 

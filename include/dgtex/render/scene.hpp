@@ -54,6 +54,8 @@ struct TextureDesc {
   /// image: when the file is missing, use this procedural texture instead (with a warning);
   /// set only by the built-in scene, so that it renders without assimp-testmodels.
   std::optional<Kind> fallback;
+  /// image, a UDIM set (a path with <UDIM>): a lookup in a tile that has no file.
+  Color missing_color = Color::Zero();
 };
 
 /// How a diffuse material finds its texture coordinates.
@@ -154,7 +156,13 @@ struct RenderDesc {
   /// Glossy highlights widened by the normal's spread over the pixel footprint
   /// (shading/specular_aa.hpp); false: plain roughness, for comparison.
   bool specular_aa = true;
+  /// The tile cache's budget for tiled texture files (.tx; texture_file.hpp), MiB: tiles are
+  /// read as lookups touch them and evicted least recently used.
+  int texture_cache_mb = 1024;
 };
+
+/// texture_cache_mb's range (1 MiB to 1 TiB).
+inline constexpr int kMaxTextureCacheMb = 1 << 20;
 
 struct Scene {
   std::string source;  ///< the file it came from ("<built-in>" for the default scene)

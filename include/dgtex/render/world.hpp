@@ -18,6 +18,7 @@
 #include "dgtex/render/scene.hpp"
 #include "dgtex/shading/environment.hpp"
 #include "dgtex/texture/texture.hpp"
+#include "dgtex/texture/tile_cache.hpp"
 
 namespace dgtex::render {
 
@@ -52,6 +53,13 @@ class World {
   const Mat3<double>& object_from_world(int index) const;
   /// Non-fatal notes from loading (e.g. a built-in texture replaced by a procedural one).
   const std::vector<std::string>& warnings() const;
+  /// What the texture lookups of the renders so far met, each once: tiles of tiled files that
+  /// could not be read (errors: file, level, tile, reason; those lookups read zeros) and UDIM
+  /// tiles without a file (warnings).
+  std::vector<std::string> texture_errors() const;
+  std::vector<std::string> texture_warnings() const;
+  /// The tile cache of the scene's tiled textures (render.texture_cache_mb).
+  TileCacheStats tile_cache_stats() const;
 
  private:
   struct Impl;
