@@ -1,6 +1,9 @@
 // Lookups per second per core, dgtex filters against OpenImageIO's TextureSystem in the same
 // binary and run: a 2048² float RGB texture (the checker-plane scene's texture), fed the
-// scene's (u, v) and Jacobians in scanline order ("coherent") and shuffled ("random").
+// scene's (u, v) and Jacobians in scanline order ("coherent") and shuffled ("random"). The
+// "cached" rows read the very .tx file OIIO reads, through dgtex's tile cache with OIIO's
+// budget (1 GiB: the frame's working set fits), as a Texture and through dgtex::TextureSystem's
+// OIIO-shaped call.
 #include <benchmark/benchmark.h>
 
 #include <OpenImageIO/imagebufalgo.h>
@@ -10,7 +13,9 @@
 #include <filesystem>
 #include <random>
 
+#include "dgtex/shading/texture_system.hpp"
 #include "dgtex/texture/texture.hpp"
+#include "dgtex/texture/texture_file.hpp"
 #include "texture_scenes.hpp"
 
 namespace {
@@ -30,6 +35,9 @@ struct Fixture {
   std::vector<TextureLookup> coherent_batch, random_batch;  ///< the same lookups, for sample(span)
   OIIO::TextureSystem* ts = nullptr;
   OIIO::TextureSystem::TextureHandle* handle = nullptr;
+  Texture cached;  ///< the .tx through dgtex's tile cache
+  dgtex::TextureSystem* dts = nullptr;
+  dgtex::TextureSystem::TextureHandle* dhandle = nullptr;
 
   Fixture() {
     random = coherent;
@@ -55,6 +63,14 @@ struct Fixture {
     ts = OIIO::TextureSystem::create(false);
     ts->attribute("max_memory_MB", 1024.0f);
     handle = ts->get_texture_handle(OIIO::ustring(tx));
+    TextureFileOptions o;
+    o.cache = std::make_shared<TileCache>(std::size_t(1024) << 20);
+    TextureLoad l = load_texture(tx, o);
+    if (!l.ok()) throw std::runtime_error(l.error);
+    cached = std::move(l.texture);
+    dts = dgtex::TextureSystem::create();
+    dts->attribute("max_memory_MB", 1024);
+    dhandle = dts->get_texture_handle(tx);
   }
 };
 
@@ -119,6 +135,60 @@ void dgtex_batched_lookups(benchmark::State& state, Filter filter, bool shuffled
     first += chunk;
   }
   state.SetItemsProcessed(std::int64_t(state.iterations() * chunk));
+}
+
+/// The .tx through dgtex's tile cache, one lookup a call or `sample(span)` (per lookup).
+void cached_lookups(benchmark::State& state, FilterOptions o, Order order) {
+  Fixture& f = fixture();
+  const auto& ls = lookups(f, order);
+  for (const auto& l : ls)  // warm the tile cache, as OIIO's below
+    benchmark::DoNotOptimize(f.cached.sample(l.uv, l.j, o));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const bench::Lookup& l = ls[i++ % ls.size()];
+    benchmark::DoNotOptimize(f.cached.sample(l.uv, l.j, o));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+/// dgtex::TextureSystem's OIIO-shaped calls on the .tx: one lookup a call, or its 16-wide
+/// batch (`batched`), with TextureOpt's filter `filter`.
+void system_lookups(benchmark::State& state, Filter filter, bool batched, Order order) {
+  Fixture& f = fixture();
+  const auto& ls = lookups(f, order);
+  dgtex::TextureSystem::Perthread* thread = f.dts->get_perthread_info();
+  TextureOpt opt;
+  opt.filter = filter;
+  opt.anisotropic = 16;
+  opt.swrap = opt.twrap = TextureOpt::Wrap::periodic;
+  float rgb[3 * kTextureBatchWidth];
+  for (const auto& l : ls)
+    f.dts->texture(f.dhandle, thread, opt, l.uv(0), 1 - l.uv(1), l.j.duv_dij(0, 0),
+                   -l.j.duv_dij(0, 1), l.j.duv_dij(1, 0), -l.j.duv_dij(1, 1), 3, rgb);
+  constexpr int w = kTextureBatchWidth;
+  float s[w], t[w], dsdx[w], dtdx[w], dsdy[w], dtdy[w];
+  std::size_t i = 0;
+  for (auto _ : state) {
+    if (!batched) {
+      const bench::Lookup& l = ls[i++ % ls.size()];
+      const Mat2<float>& j = l.j.duv_dij;
+      f.dts->texture(f.dhandle, thread, opt, l.uv(0), 1 - l.uv(1), j(0, 0), -j(0, 1), j(1, 0),
+                     -j(1, 1), 3, rgb);
+      benchmark::DoNotOptimize(rgb);
+      continue;
+    }
+    if (i + w > ls.size()) i = 0;
+    for (int k = 0; k < w; ++k) {
+      const bench::Lookup& l = ls[i + std::size_t(k)];
+      const Mat2<float>& j = l.j.duv_dij;
+      s[k] = l.uv(0), t[k] = 1 - l.uv(1);
+      dsdx[k] = j(0, 0), dtdx[k] = -j(0, 1), dsdy[k] = j(1, 0), dtdy[k] = -j(1, 1);
+    }
+    f.dts->texture(f.dhandle, thread, opt, kRunMaskOn, s, t, dsdx, dtdx, dsdy, dtdy, 3, rgb);
+    benchmark::DoNotOptimize(rgb);
+    i += w;
+  }
+  state.SetItemsProcessed(std::int64_t(state.iterations() * (batched ? w : 1)));
 }
 
 void oiio_lookups(benchmark::State& state, OIIO::TextureOpt::MipMode mip, Order order) {
@@ -208,6 +278,25 @@ BENCHMARK_CAPTURE(dgtex_lookups, ewa_half_texel_random_minified, options(Filter:
                   Order::random_minified);
 BENCHMARK_CAPTURE(dgtex_lookups, ewa_random_magnified, options(Filter::ewa),
                   Order::random_magnified);
+BENCHMARK_CAPTURE(cached_lookups, trilinear_coherent, options(Filter::trilinear), Order::coherent);
+BENCHMARK_CAPTURE(cached_lookups, trilinear_random, options(Filter::trilinear), Order::random);
+BENCHMARK_CAPTURE(cached_lookups, ewa_coherent, options(Filter::ewa), Order::coherent);
+BENCHMARK_CAPTURE(cached_lookups, ewa_random, options(Filter::ewa), Order::random);
+BENCHMARK_CAPTURE(cached_lookups, fast_ewa_coherent, FilterOptions::fast_ewa(), Order::coherent);
+BENCHMARK_CAPTURE(cached_lookups, fast_ewa_random, FilterOptions::fast_ewa(), Order::random);
+BENCHMARK_CAPTURE(cached_lookups, anisotropic_coherent, options(Filter::anisotropic),
+                  Order::coherent);
+BENCHMARK_CAPTURE(cached_lookups, anisotropic_random, options(Filter::anisotropic), Order::random);
+BENCHMARK_CAPTURE(system_lookups, trilinear_coherent, Filter::trilinear, false, Order::coherent);
+BENCHMARK_CAPTURE(system_lookups, trilinear_random, Filter::trilinear, false, Order::random);
+BENCHMARK_CAPTURE(system_lookups, trilinear_batched_coherent, Filter::trilinear, true,
+                  Order::coherent);
+BENCHMARK_CAPTURE(system_lookups, trilinear_batched_random, Filter::trilinear, true, Order::random);
+BENCHMARK_CAPTURE(system_lookups, anisotropic_coherent, Filter::anisotropic, false,
+                  Order::coherent);
+BENCHMARK_CAPTURE(system_lookups, anisotropic_random, Filter::anisotropic, false, Order::random);
+BENCHMARK_CAPTURE(system_lookups, ewa_coherent, Filter::ewa, false, Order::coherent);
+BENCHMARK_CAPTURE(system_lookups, ewa_random, Filter::ewa, false, Order::random);
 BENCHMARK_CAPTURE(oiio_lookups, trilinear_coherent, OIIO::TextureOpt::MipModeTrilinear,
                   Order::coherent);
 BENCHMARK_CAPTURE(oiio_lookups, trilinear_random, OIIO::TextureOpt::MipModeTrilinear,

@@ -3,6 +3,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -10,6 +11,7 @@
 
 #include "dgtex/shading/environment.hpp"
 #include "dgtex/texture/texture.hpp"
+#include "dgtex/texture/texture_file.hpp"
 
 namespace dgtex {
 
@@ -19,17 +21,21 @@ struct TextureSystem::TextureHandle {
   std::string filename;
   std::once_flag loaded;
   bool ok = false;
-  Image image;
+  Texture base;  ///< as opened: cached (tiled files), stored levels, or an image's pyramid
   std::string error;
   Wrap file_s = Wrap::black, file_t = Wrap::black;  ///< the file's "wrapmodes" (OIIO: black)
-  std::mutex mutex;                                 ///< guards the two below
+  std::mutex mutex;                                 ///< guards the three below
   std::map<std::pair<Wrap, Wrap>, std::unique_ptr<Texture>> textures;
   std::unique_ptr<Environment> environment;
   std::string environment_error;
+  std::atomic<bool> failure_reported{false};  ///< a tile read failed and geterror() says so
 };
 
 struct TextureSystem::Impl {
   std::mutex mutex;
+  /// Tiled files' tiles, shared by every file ("max_memory_MB"; OIIO's default, 1 GiB).
+  int max_memory_mb = 1024;
+  std::shared_ptr<TileCache> cache = std::make_shared<TileCache>(std::size_t(1024) << 20);
   std::unordered_map<std::string, std::unique_ptr<TextureHandle>> files;
   std::string errors;
   Perthread shared;
@@ -116,8 +122,16 @@ TextureSystem::TextureHandle* TextureSystem::get_texture_handle(const std::strin
     h = slot.get();
   }
   std::call_once(h->loaded, [&] {
-    // OIIO's TextureSystem returns the stored values: no colour decoding here.
-    ImageLoad l = load_image(filename, Transfer::linear, ImageUse::texture);
+    // OIIO's TextureSystem returns the stored values: no colour decoding here. Tiled files go
+    // through the tile cache, their MIP levels as stored.
+    TextureFileOptions options;
+    options.transfer = Transfer::linear;
+    options.wrap_u = options.wrap_v = Wrap::black;
+    {
+      std::lock_guard<std::mutex> lock(impl_->mutex);
+      options.cache = impl_->cache;
+    }
+    TextureLoad l = load_texture(filename, options);
     if (!l.ok()) {
       h->error = l.error;
       impl_->error(l.error);
@@ -130,7 +144,7 @@ TextureSystem::TextureHandle* TextureSystem::get_texture_handle(const std::strin
       h->file_s = wrap_of(modes.substr(0, comma), Wrap::black);
       h->file_t = wrap_of(comma == std::string::npos ? modes : modes.substr(comma + 1), h->file_s);
     }
-    h->image = std::move(l.image);
+    h->base = std::move(l.texture);
     h->ok = true;
   });
   return h;
@@ -152,7 +166,7 @@ bool TextureSystem::texture(TextureHandle* h, Perthread*, TextureOpt& o, float s
   {
     std::lock_guard<std::mutex> lock(h->mutex);
     std::unique_ptr<Texture>& slot = h->textures[{ws, wt}];
-    if (!slot) slot = std::make_unique<Texture>(h->image, ws, wt);
+    if (!slot) slot = std::make_unique<Texture>(h->base.rewrapped(ws, wt));
     tex = slot.get();
   }
   // OIIO's (s, t, ∂/∂x, ∂/∂y) → dgtex's (u, v) and J (v = 1 − t; rows ∂/∂x, ∂/∂y).
@@ -171,6 +185,12 @@ bool TextureSystem::texture(TextureHandle* h, Perthread*, TextureOpt& o, float s
   const FilterOptions fo = filter_options(o);
   const auto lookup = [&](float u, float v) { return tex->sample(Vec2<float>(u, v), j, fo).value; };
   const Eigen::Array4f value = lookup(s, 1 - t);
+  // A tile that could not be read: its texels are zeros; the lookup says false, and
+  // geterror() names the file and the tile (once).
+  const bool failed = texture_failed(*tex);
+  if (failed && !h->failure_reported.exchange(true))
+    for (const std::string& e : texture_errors(*tex))
+      impl_->error(e);
   const int channels = tex->channels();
   const auto channel = [&](const Eigen::Array4f& v, int c) {
     const int ch = o.firstchannel + c;
@@ -181,9 +201,8 @@ bool TextureSystem::texture(TextureHandle* h, Perthread*, TextureOpt& o, float s
   if (dresultds || dresultdt) {
     // ∂result/∂s and ∂t by central differences of the filtered lookup, half a footprint (at
     // least half a texel) apart: the derivative of what is returned, not of the raw texels.
-    const Image& base = tex->level(0);
-    const float hs = std::max(0.5f / base.width, 0.5f * j.duv_dij.col(0).norm());
-    const float ht = std::max(0.5f / base.height, 0.5f * j.duv_dij.col(1).norm());
+    const float hs = std::max(0.5f / tex->level_width(0), 0.5f * j.duv_dij.col(0).norm());
+    const float ht = std::max(0.5f / tex->level_height(0), 0.5f * j.duv_dij.col(1).norm());
     const Eigen::Array4f sp = lookup(s + hs, 1 - t), sm = lookup(s - hs, 1 - t);
     const Eigen::Array4f tp = lookup(s, 1 - (t + ht)), tm = lookup(s, 1 - (t - ht));
     for (int c = 0; c < nchannels; ++c) {
@@ -191,7 +210,7 @@ bool TextureSystem::texture(TextureHandle* h, Perthread*, TextureOpt& o, float s
       if (dresultdt) dresultdt[c] = (channel(tp, c) - channel(tm, c)) / (2 * ht);
     }
   }
-  return true;
+  return !failed;
 }
 
 bool TextureSystem::texture(const std::string& filename, TextureOpt& o, float s, float t,
@@ -234,10 +253,13 @@ bool TextureSystem::environment(TextureHandle* h, Perthread*, TextureOpt& o, con
   {
     std::lock_guard<std::mutex> lock(h->mutex);
     if (!h->environment && h->environment_error.empty()) {
+      // A lat-long map is read whole (its importance-sampling tables need every texel).
+      ImageLoad l = load_image(h->filename, Transfer::linear, ImageUse::texture);
       try {
-        h->environment = std::make_unique<Environment>(h->image);
+        if (!l.ok()) throw std::invalid_argument(l.error);
+        h->environment = std::make_unique<Environment>(std::move(l.image));
       } catch (const std::invalid_argument& e) {
-        h->environment_error = h->filename + ": " + e.what();
+        h->environment_error = l.ok() ? h->filename + ": " + e.what() : l.error;
         impl_->error(h->environment_error);
       }
     }
@@ -251,7 +273,7 @@ bool TextureSystem::environment(TextureHandle* h, Perthread*, TextureOpt& o, con
   Mat23<double> dr;
   dr << (dRdx * o.swidth).cast<double>(), (dRdy * o.twidth).cast<double>();
   const Vec3<double> v = env->lookup(R.cast<double>(), dr, fo);
-  const int channels = h->image.channels <= 2 ? 1 : 3;
+  const int channels = h->base.channels() <= 2 ? 1 : 3;
   for (int c = 0; c < nchannels; ++c) {
     const int ch = o.firstchannel + c;
     result[c] = ch >= 0 && ch < channels ? float(v(ch)) : o.fill;
@@ -263,6 +285,26 @@ bool TextureSystem::environment(const std::string& filename, TextureOpt& o, cons
                                 const Vec3<float>& dRdx, const Vec3<float>& dRdy, int nchannels,
                                 float* result) {
   return environment(get_texture_handle(filename), nullptr, o, R, dRdx, dRdy, nchannels, result);
+}
+
+bool TextureSystem::attribute(const std::string& name, int value) {
+  if (name != "max_memory_MB" || value < 1) return false;
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->max_memory_mb = value;
+  impl_->cache = std::make_shared<TileCache>(std::size_t(value) << 20);
+  return true;
+}
+
+bool TextureSystem::getattribute(const std::string& name, int& value) const {
+  if (name != "max_memory_MB") return false;
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  value = impl_->max_memory_mb;
+  return true;
+}
+
+TileCacheStats TextureSystem::cache_stats() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->cache->stats();
 }
 
 std::string TextureSystem::geterror() {

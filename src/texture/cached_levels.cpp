@@ -25,6 +25,7 @@ std::vector<std::string> CachedLevels::errors() const {
 }
 
 void CachedLevels::fail(const std::string& message) const {
+  failed_.store(true, std::memory_order_relaxed);
   cache->report_error(message);
   std::lock_guard<std::mutex> lock(errors_mutex_);
   if (errors_.size() < 100 && std::find(errors_.begin(), errors_.end(), message) == errors_.end())
@@ -81,6 +82,7 @@ Texture TextureAccess::cached(std::shared_ptr<const CachedLevels> levels, Wrap w
   for (const CachedLevels::Level& l : levels->levels)
     sizes.emplace_back(l.width, l.height);
   t.cached_ = std::move(levels);
+  t.stored_levels_ = true;
   t.set_level_sizes(sizes, true);
   return t;
 }
@@ -91,10 +93,9 @@ using namespace texture_detail;
 
 namespace {
 
-/// The tile the current lookup of this thread reads, and its gathered patch: a Region's view
-/// points into one of them until the thread's next region() call.
+/// A lookup's gathered patch: a Region's view points into it, or into a tile that the
+/// thread's tile memo keeps alive, until the thread's next region() call.
 struct RegionScratch {
-  std::shared_ptr<const Tile> tile;
   std::vector<float> patch;
 };
 RegionScratch& scratch() {
@@ -113,23 +114,47 @@ Texture::Region Texture::region(int l, int x0, int y0, int x1, int y1) const {
   const int tw = lv.tile_width, th = lv.tile_height, channels = channels_;
   RegionScratch& s = scratch();
   if (inside && x0 / tw == x1 / tw && y0 / th == y1 / th) {  // one tile holds the box
-    s.tile = c.tile(l, x0 / tw, y0 / th);
-    const Tile& t = *s.tile;
+    const Tile& t = c.tile_ref(l, x0 / tw, y0 / th);
     return {{t.texels.data(), t.width, t.height, t.stride, channels, t.texels.size(), x0 / tw * tw,
              y0 / th * th},
             true};
   }
-  // A patch of exactly the box, every texel through the wrap modes (black: zeros), copied in
-  // runs that stay within one tile and step by one texel.
+  // A patch of exactly the box. Every texel of it is written below (no fill per lookup); the
+  // spare float after it, for 4-wide loads, is zero.
   const int pw = x1 - x0 + 1, ph = y1 - y0 + 1;
-  s.patch.assign(std::size_t(pw) * ph * channels + 1, 0.0f);
+  const std::size_t floats = std::size_t(pw) * ph * channels;
+  if (s.patch.size() < floats + 1) s.patch.resize(floats + 1);
+  float* patch = s.patch.data();
+  patch[floats] = 0;
+  const std::size_t texel_bytes = std::size_t(channels) * sizeof(float);
+  if (inside) {
+    // Within the level (the common case: a box across a tile edge): each tile it overlaps
+    // once, its rows of the box copied whole.
+    for (int ty = y0 / th; ty <= y1 / th; ++ty)
+      for (int tx = x0 / tw; tx <= x1 / tw; ++tx) {
+        const Tile& t = c.tile_ref(l, tx, ty);
+        const int ax = std::max(x0, tx * tw), bx = std::min(x1, tx * tw + tw - 1);
+        const int ay = std::max(y0, ty * th), by = std::min(y1, ty * th + th - 1);
+        for (int y = ay; y <= by; ++y)
+          std::memcpy(patch + (std::size_t(y - y0) * pw + std::size_t(ax - x0)) * channels,
+                      t.at(ax - tx * tw, y - ty * th), std::size_t(bx - ax + 1) * texel_bytes);
+      }
+    return {{patch, pw, ph, pw, channels, floats + 1, x0, y0}, true};
+  }
+  // Across the level's edge: every texel through the wrap modes (black: zeros), copied in runs
+  // that stay within one tile and step by one texel.
   for (int y = y0; y <= y1; ++y) {
+    float* dst = patch + std::size_t(y - y0) * pw * channels;
     const int yi = wrap_index(y, h, wrap_v_);
-    if (yi < 0) continue;
-    float* dst = s.patch.data() + std::size_t(y - y0) * pw * channels;
+    if (yi < 0) {
+      std::fill(dst, dst + std::size_t(pw) * channels, 0.0f);
+      continue;
+    }
     for (int x = x0; x <= x1;) {
       const int xi = wrap_index(x, w, wrap_u_);
       if (xi < 0) {
+        std::fill(dst + std::size_t(x - x0) * channels, dst + std::size_t(x - x0 + 1) * channels,
+                  0.0f);
         ++x;
         continue;
       }
@@ -137,13 +162,13 @@ Texture::Region Texture::region(int l, int x0, int y0, int x1, int y1) const {
       int run = 1;
       while (x + run <= x1 && (xi + run) / tw == tx && wrap_index(x + run, w, wrap_u_) == xi + run)
         ++run;
-      const std::shared_ptr<const Tile> t = c.tile(l, tx, ty);
-      std::memcpy(dst + std::size_t(x - x0) * channels, t->at(xi - tx * tw, yi - ty * th),
-                  std::size_t(run) * channels * sizeof(float));
+      const Tile& t = c.tile_ref(l, tx, ty);
+      std::memcpy(dst + std::size_t(x - x0) * channels, t.at(xi - tx * tw, yi - ty * th),
+                  std::size_t(run) * texel_bytes);
       x += run;
     }
   }
-  return {{s.patch.data(), pw, ph, pw, channels, s.patch.size(), x0, y0}, true};
+  return {{patch, pw, ph, pw, channels, floats + 1, x0, y0}, true};
 }
 
 }  // namespace dgtex

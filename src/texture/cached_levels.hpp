@@ -4,6 +4,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -39,11 +40,18 @@ struct CachedLevels {
   /// The tile (tx, ty) of level l, from the cache or the file; a tile that cannot be read is
   /// zeros, and its error (file, level, tile, reason) goes to errors() and the cache's.
   std::shared_ptr<const Tile> tile(int l, int tx, int ty) const;
+  /// The same, alive until this thread's next tile() or tile_ref() (TileCache::get_ref).
+  const Tile& tile_ref(int l, int tx, int ty) const {
+    return cache->get_ref(TileCache::key(file_id, l, tx, ty), [&] { return read(l, tx, ty); });
+  }
   std::vector<std::string> errors() const;
+  /// Whether any tile read failed (one atomic load: for callers that check every lookup).
+  bool failed() const { return failed_.load(std::memory_order_relaxed); }
 
  private:
   std::shared_ptr<const Tile> read(int l, int tx, int ty) const;
   void fail(const std::string& message) const;
+  mutable std::atomic<bool> failed_{false};
   mutable std::mutex errors_mutex_;
   mutable std::vector<std::string> errors_;
 };

@@ -116,7 +116,16 @@ Texture Texture::from_levels(std::vector<Image> levels, Wrap wrap_u, Wrap wrap_v
   t.wrap_u_ = wrap_u, t.wrap_v_ = wrap_v;
   t.channels_ = levels[0].channels;
   t.levels_ = std::move(levels);
+  t.stored_levels_ = true;
   t.set_level_sizes(sizes, true);
+  return t;
+}
+
+Texture Texture::rewrapped(Wrap wrap_u, Wrap wrap_v) const {
+  if (udim_ || (wrap_u == wrap_u_ && wrap_v == wrap_v_)) return *this;
+  if (!stored_levels_) return levels_.empty() ? Texture() : Texture(levels_[0], wrap_u, wrap_v);
+  Texture t = *this;  // the SAT (of level 0, wrapped as it is integrated) is shared
+  t.wrap_u_ = wrap_u, t.wrap_v_ = wrap_v;
   return t;
 }
 

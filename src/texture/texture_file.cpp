@@ -167,6 +167,14 @@ std::vector<std::string> texture_errors(const Texture& t) {
   return out;
 }
 
+bool texture_failed(const Texture& t) {
+  if (const CachedLevels* c = TextureAccess::cached_levels(t)) return c->failed();
+  if (const UdimTiles* u = TextureAccess::udim_tiles(t))
+    for (const auto& [number, tile] : u->tiles)
+      if (texture_failed(tile)) return true;
+  return false;
+}
+
 std::vector<std::string> texture_warnings(const Texture& t) {
   if (const UdimTiles* u = TextureAccess::udim_tiles(t)) return u->warnings();
   return {};

@@ -17,6 +17,7 @@
 
 #include "dgtex/texture/texture.hpp"
 #include "support/finite_differences.hpp"
+#include "support/texture_files.hpp"
 
 namespace dgtex {
 namespace {
@@ -92,6 +93,82 @@ TEST(TextureSystem, NearestAndBilinearAtLevelZeroAreOpenImageIOsWithTheSameWrapA
   ASSERT_TRUE(ours->texture(path, o, 12.5f / 13, 6.5f / 7, 0, 0, 0, 0, 3, v));
   EXPECT_EQ(v[2], im.image.at(12, 6, 2));
   TextureSystem::destroy(ours);
+}
+
+TEST(TextureSystem, TxFilesThroughTheTileCacheReadOpenImageIOsTexelsAndMipLevels) {
+  // A maketx-style .tx (64² tiles, MIP levels as stored): the two systems read the same file.
+  auto g = test::rng(5111);
+  Image im = make_image(128, 128, 3);
+  for (float& v : im.texels)
+    v = float(test::uniform(g, 0, 1));
+  const fs::path dir = test::scratch_dir("dgtex-texsys");
+  test::write_texture(im, dir / "r.tx", 64);
+  const std::string path = (dir / "r.tx").string();
+  Oiio oiio;
+  for (const int budget_mb : {1024, 1}) {  // 1 MiB: less than level 0's 192 KiB tiles × 6
+    TextureSystem* ours = TextureSystem::create();
+    ASSERT_TRUE(ours->attribute("max_memory_MB", budget_mb));
+    int mb = 0;
+    ASSERT_TRUE(ours->getattribute("max_memory_MB", mb));
+    EXPECT_EQ(mb, budget_mb);
+    for (const auto& [mine, theirs] :
+         {std::pair{TextureOpt::Wrap::black, OIIO::TextureOpt::WrapBlack},
+          std::pair{TextureOpt::Wrap::periodic, OIIO::TextureOpt::WrapPeriodic},
+          std::pair{TextureOpt::Wrap::mirror, OIIO::TextureOpt::WrapMirror}}) {
+      // Level 0, nearest: the same texel; level l at a whole-number LOD (2^l texels a pixel
+      // along both axes), bilinear: the same stored level, to float rounding.
+      for (int level = 0; level < 4; ++level)
+        for (int k = 0; k < 100; ++k) {
+          const float s = float(test::uniform(g, -0.5, 1.5)),
+                      t = float(test::uniform(g, -0.5, 1.5));
+          const float d = level == 0 ? 0.0f : float(1 << level) / 128;
+          TextureOpt o;
+          o.swrap = o.twrap = mine;
+          o.filter = level == 0 ? Filter::nearest : Filter::trilinear;
+          OIIO::TextureOpt p;
+          p.swrap = p.twrap = theirs;
+          p.mipmode =
+              level == 0 ? OIIO::TextureOpt::MipModeNoMIP : OIIO::TextureOpt::MipModeTrilinear;
+          p.interpmode =
+              level == 0 ? OIIO::TextureOpt::InterpClosest : OIIO::TextureOpt::InterpBilinear;
+          float a[3], b[3];
+          ASSERT_TRUE(ours->texture(path, o, s, t, d, 0, 0, d, 3, a));
+          ASSERT_TRUE(oiio.ts->texture(OIIO::ustring(path), p, s, t, d, 0, 0, d, 3, b));
+          for (int c = 0; c < 3; ++c)
+            ASSERT_NEAR(a[c], b[c], level == 0 ? 0 : 2e-6)
+                << "level " << level << " wrap " << int(mine) << " s " << s << " t " << t;
+        }
+    }
+    const TileCacheStats st = ours->cache_stats();
+    EXPECT_GT(st.misses, 0u);
+    EXPECT_LE(st.peak_bytes, std::size_t(budget_mb) << 20);
+    EXPECT_EQ(ours->geterror(), "");
+    TextureSystem::destroy(ours);
+  }
+}
+
+TEST(TextureSystem, AnUnreadableTileMakesTheLookupFalseAndGeterrorNamesIt) {
+  const fs::path dir = test::scratch_dir("dgtex-texsys");
+  Image im = make_image(256, 256, 3);
+  for (std::size_t k = 0; k < im.texels.size(); ++k)
+    im.texels[k] = float(k % 97) / 97;
+  test::write_texture(im, dir / "cut.exr", 32);
+  fs::resize_file(dir / "cut.exr", fs::file_size(dir / "cut.exr") / 2);
+  TextureSystem* ts = TextureSystem::create();
+  TextureOpt o;
+  o.filter = Filter::nearest;
+  bool any_false = false;
+  for (int y = 0; y < 256; y += 16)
+    for (int x = 0; x < 256; x += 16) {
+      float v[3];
+      any_false |= !ts->texture((dir / "cut.exr").string(), o, (x + 0.5f) / 256, (y + 0.5f) / 256,
+                                0, 0, 0, 0, 3, v);
+      ASSERT_TRUE(std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]));
+    }
+  EXPECT_TRUE(any_false);
+  const std::string e = ts->geterror();
+  EXPECT_NE(e.find("cut.exr"), std::string::npos) << e;
+  TextureSystem::destroy(ts);
 }
 
 TEST(TextureSystem, LatLongEnvironmentsReadOpenImageIOsTexelForTheSameDirection) {

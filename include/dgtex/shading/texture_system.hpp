@@ -9,12 +9,14 @@
 // orientation): J = [[dsdx·swidth, −dtdx·twidth], [dsdy·swidth, −dtdy·twidth]] (rows ∂(u,v)/∂x
 // and ∂(u,v)/∂y), with the blur added to each axis's extent.
 //
-// Files are read whole through OpenImageIO and filtered from dgtex's own pyramid (built once per
-// file and wrap pair, kept for the system's lifetime); `environment()` reads lat-long maps in
+// Files open through load_texture() (texture_file.hpp): tiled, MIP-mapped files (maketx's .tx)
+// are read a tile at a time through one tile cache under "max_memory_MB", their levels as
+// stored; untiled images are read whole and get dgtex's own pyramid (built once per file and
+// wrap pair); UDIM patterns (<UDIM>) work as in scenes. `environment()` reads lat-long maps in
 // the y-up orientation OIIO 2.4's lookups have for EXR, TIFF and maketx `--envlatl` files,
 // with or without "oiio:updirection" (the comment in its texture code says RenderMan's z-up
-// is the default; tests/shading/texture_system_test.cpp holds the two to agree). Not yet here
-// (#22): tiled MIP levels read as stored, a bounded tile cache, UDIMs, texture3d().
+// is the default; tests/shading/texture_system_test.cpp holds the two to agree), whole. Not
+// here: texture3d() (dgtex has no volume textures).
 #pragma once
 
 #include <cstdint>
@@ -23,6 +25,7 @@
 
 #include "dgtex/math/conventions.hpp"
 #include "dgtex/texture/filter_options.hpp"
+#include "dgtex/texture/tile_cache.hpp"
 
 namespace dgtex {
 
@@ -85,6 +88,13 @@ class TextureSystem {
                    int nchannels, float* result);
   bool environment(const std::string& filename, TextureOpt& options, const Vec3<float>& R,
                    const Vec3<float>& dRdx, const Vec3<float>& dRdy, int nchannels, float* result);
+
+  /// OIIO's attributes that dgtex honours: "max_memory_MB", the tile cache's budget (default
+  /// 1024; a change applies to files opened after it). False for any other name.
+  bool attribute(const std::string& name, int value);
+  bool getattribute(const std::string& name, int& value) const;
+  /// The tile cache's counts (OIIO's getstats(), as numbers).
+  TileCacheStats cache_stats() const;
 
   /// The errors since the last call (file names and reasons), then cleared.
   std::string geterror();

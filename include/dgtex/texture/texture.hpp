@@ -66,6 +66,11 @@ class Texture {
   /// the levels are empty, differ in channels or grow.
   static Texture from_levels(std::vector<Image> levels, Wrap wrap_u, Wrap wrap_v);
 
+  /// The same texels under other wrap modes: levels from a file or a cache are shared (copied,
+  /// for resident stored levels), a pyramid this texture built is rebuilt from level 0 (its
+  /// levels depend on the wrap). A UDIM set keeps its tiles' clamp.
+  Texture rewrapped(Wrap wrap_u, Wrap wrap_v) const;
+
   /// Where the texels are: in memory, in a tile cache, or in the tiles of a UDIM set.
   enum class Storage { resident, cached, udim };
   Storage storage() const;
@@ -118,6 +123,7 @@ class Texture {
   std::shared_ptr<const texture_detail::CachedLevels> cached_;
   std::shared_ptr<const texture_detail::UdimTiles> udim_;
   int channels_ = 0;
+  bool stored_levels_ = false;  ///< levels from a file (from_levels, cached), not built here
   std::vector<float> level_width_, level_height_;  ///< each level's size, for the batch's lanes
   /// Each level's own blur: the variance (x, y), in level-0 texels², over which its texels
   /// average level 0's (0 at level 0; (4^l − 1)/4 for exact 2:1 steps). EWA subtracts it.

@@ -51,5 +51,7 @@ TextureLoad load_texture(const std::string& path, const TextureFileOptions& opti
 /// missing tiles, once each). Empty for resident textures.
 std::vector<std::string> texture_errors(const Texture& texture);
 std::vector<std::string> texture_warnings(const Texture& texture);
+/// Whether texture_errors() would say anything (cheap enough to ask after every lookup).
+bool texture_failed(const Texture& texture);
 
 }  // namespace dgtex

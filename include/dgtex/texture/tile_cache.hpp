@@ -18,6 +18,7 @@
 #include <mutex>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace dgtex {
@@ -75,17 +76,24 @@ class TileCache {
   /// that other threads' lookups go on while a tile is read).
   template <class Load>
   std::shared_ptr<const Tile> get(Key key, Load&& load) {
-    Memo& m = memo();
-    MemoEntry& slot = m.entries[std::size_t(key * 0x9E3779B97F4A7C15u >> 60)];
+    get_ref(key, std::forward<Load>(load));
+    return memo().entries[slot_of(key)].tile;
+  }
+  /// The same, without a reference count: the tile stays alive (in the thread's memo) until
+  /// the thread's next get() or get_ref() — the lookups' hot path, which reads one tile at a
+  /// time.
+  template <class Load>
+  const Tile& get_ref(Key key, Load&& load) {
+    MemoEntry& slot = memo().entries[slot_of(key)];
     if (slot.cache == id_ && slot.key == key && slot.tile) {
       if (!slot.tile->referenced.load(std::memory_order_relaxed))
         slot.tile->referenced.store(true, std::memory_order_relaxed);
-      return slot.tile;
+      return *slot.tile;
     }
     std::shared_ptr<const Tile> t = find(key);
     if (!t) t = insert(key, load());
-    slot = {id_, key, t};
-    return t;
+    slot = {id_, key, std::move(t)};
+    return *slot.tile;
   }
 
   /// Whether the cache holds `key` (its recency untouched): for tests and tools.
@@ -105,6 +113,7 @@ class TileCache {
   struct Memo {
     MemoEntry entries[kMemoTiles];
   };
+  static std::size_t slot_of(Key key) { return std::size_t(key * 0x9E3779B97F4A7C15u >> 60); }
   static Memo& memo() {
     thread_local Memo m;
     return m;
