@@ -23,3 +23,7 @@ target_link_libraries(dgtex_footprint_study PRIVATE dgtex::render dgtex_build_op
 # The shading study's table and crops (docs/shading.md).
 add_executable(dgtex_shading_study shading_study.cpp)
 target_link_libraries(dgtex_shading_study PRIVATE dgtex::render dgtex_build_options)
+
+# The out-of-core benchmark's UDIM set and scenes (bench/out_of_core.sh).
+add_executable(dgtex_out_of_core out_of_core.cpp)
+target_link_libraries(dgtex_out_of_core PRIVATE PkgConfig::OIIO dgtex_build_options)

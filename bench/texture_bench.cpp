@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imagecache.h>
 #include <OpenImageIO/texture.h>
 
 #include <algorithm>
@@ -38,6 +39,9 @@ struct Fixture {
   Texture cached;  ///< the .tx through dgtex's tile cache
   dgtex::TextureSystem* dts = nullptr;
   dgtex::TextureSystem::TextureHandle* dhandle = nullptr;
+  /// OIIO's ImageCache on the same file, float tiles: what a cache built on it would read.
+  OIIO::ImageCache* ic = nullptr;
+  OIIO::ImageCache::ImageHandle* ic_handle = nullptr;
 
   Fixture() {
     random = coherent;
@@ -71,6 +75,10 @@ struct Fixture {
     dts = dgtex::TextureSystem::create();
     dts->attribute("max_memory_MB", 1024);
     dhandle = dts->get_texture_handle(tx);
+    ic = OIIO::ImageCache::create(false);
+    ic->attribute("max_memory_MB", 1024.0f);
+    ic->attribute("forcefloat", 1);
+    ic_handle = ic->get_image_handle(OIIO::ustring(tx));
   }
 };
 
@@ -147,6 +155,44 @@ void cached_lookups(benchmark::State& state, FilterOptions o, Order order) {
   for (auto _ : state) {
     const bench::Lookup& l = ls[i++ % ls.size()];
     benchmark::DoNotOptimize(f.cached.sample(l.uv, l.j, o));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+/// The texels of each lookup's bilinear 2×2 box at level 0 from OIIO's ImageCache: by
+/// get_pixels (a copy into the caller's buffer, as a filter on it would read them), or the
+/// tile holding them by get_tile/tile_pixels/release_tile. Against cached_lookups/bilinear: the
+/// same texels fetched plus the bilinear arithmetic, through dgtex's cache.
+void imagecache_texels(benchmark::State& state, bool whole_tile, Order order) {
+  Fixture& f = fixture();
+  const auto& ls = lookups(f, order);
+  OIIO::ImageCache::Perthread* thread = f.ic->get_perthread_info();
+  const int w = f.scene.texture.width, h = f.scene.texture.height;
+  const auto box = [&](const bench::Lookup& l) {
+    const float u = l.uv(0) - std::floor(l.uv(0)), v = l.uv(1) - std::floor(l.uv(1));
+    const int x = std::clamp(int(u * w - 0.5f), 0, w - 2),
+              y = std::clamp(int((1 - v) * h - 0.5f), 0, h - 2);
+    return std::pair{x, y};
+  };
+  float px[12];
+  for (const auto& l : ls) {  // warm
+    const auto [x, y] = box(l);
+    f.ic->get_pixels(f.ic_handle, thread, 0, 0, x, x + 2, y, y + 2, 0, 1, 0, 3,
+                     OIIO::TypeDesc::FLOAT, px);
+  }
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto [x, y] = box(ls[i++ % ls.size()]);
+    if (whole_tile) {
+      OIIO::ImageCache::Tile* t = f.ic->get_tile(f.ic_handle, thread, 0, 0, x, y, 0);
+      OIIO::TypeDesc format;
+      benchmark::DoNotOptimize(f.ic->tile_pixels(t, format));
+      f.ic->release_tile(t);
+    } else {
+      f.ic->get_pixels(f.ic_handle, thread, 0, 0, x, x + 2, y, y + 2, 0, 1, 0, 3,
+                       OIIO::TypeDesc::FLOAT, px);
+      benchmark::DoNotOptimize(px);
+    }
   }
   state.SetItemsProcessed(state.iterations());
 }
@@ -278,6 +324,12 @@ BENCHMARK_CAPTURE(dgtex_lookups, ewa_half_texel_random_minified, options(Filter:
                   Order::random_minified);
 BENCHMARK_CAPTURE(dgtex_lookups, ewa_random_magnified, options(Filter::ewa),
                   Order::random_magnified);
+BENCHMARK_CAPTURE(cached_lookups, bilinear_coherent, options(Filter::bilinear), Order::coherent);
+BENCHMARK_CAPTURE(cached_lookups, bilinear_random, options(Filter::bilinear), Order::random);
+BENCHMARK_CAPTURE(imagecache_texels, get_pixels_coherent, false, Order::coherent);
+BENCHMARK_CAPTURE(imagecache_texels, get_pixels_random, false, Order::random);
+BENCHMARK_CAPTURE(imagecache_texels, get_tile_coherent, true, Order::coherent);
+BENCHMARK_CAPTURE(imagecache_texels, get_tile_random, true, Order::random);
 BENCHMARK_CAPTURE(cached_lookups, trilinear_coherent, options(Filter::trilinear), Order::coherent);
 BENCHMARK_CAPTURE(cached_lookups, trilinear_random, options(Filter::trilinear), Order::random);
 BENCHMARK_CAPTURE(cached_lookups, ewa_coherent, options(Filter::ewa), Order::coherent);

@@ -11,6 +11,7 @@
 #include "dgtex/texture/filter_options.hpp"
 #include "dgtex/texture/image.hpp"
 #include "dgtex/texture/texture.hpp"
+#include "dgtex/texture/texture_file.hpp"
 #include "footprint.hpp"
 
 namespace dgtex::python {
@@ -165,15 +166,24 @@ void bind_texture(py::module_& m) {
                         "A filtered texture: an image's MIP pyramid and summed-area table, "
                         "sampled over each lookup's footprint. (u, v) has v up: v = 1 is the "
                         "image's top row.")
-      .def(py::init([](py::object source, const std::string& wrap, py::object srgb) {
+      .def(py::init([](py::object source, const std::string& wrap, py::object srgb,
+                       py::object cache_mb) {
              const Wrap w = parse_choice(kWrapNames, wrap, "wrap");
              PyTexture t;
              if (py::isinstance<py::str>(source) ||
                  py::isinstance(source, py::module_::import("os").attr("PathLike"))) {
                t.source = py::str(py::module_::import("os").attr("fspath")(source));
-               ImageLoad l = load_image(t.source, transfer_of(srgb));
+               TextureFileOptions o;
+               o.transfer = transfer_of(srgb);
+               o.wrap_u = o.wrap_v = w;
+               if (!cache_mb.is_none()) {
+                 const int mb = cache_mb.cast<int>();
+                 in_range(mb, {1, double(1 << 20)}, "cache_mb");
+                 o.cache = std::make_shared<TileCache>(std::size_t(mb) << 20);
+               }
+               TextureLoad l = load_texture(t.source, o);
                if (!l.ok()) throw py::value_error(l.error);
-               t.texture = std::make_shared<const Texture>(std::move(l.image), w);
+               t.texture = std::make_shared<const Texture>(std::move(l.texture));
              } else {
                Image im = image_from_array(source, "image");
                if (transfer_of(srgb) == Transfer::srgb) decode_srgb(im);
@@ -183,12 +193,35 @@ void bind_texture(py::module_& m) {
              return t;
            }),
            py::arg("image"), py::arg("wrap") = "repeat", py::arg("srgb") = py::none(),
-           "image: a path (PNG, JPEG, EXR, TIFF, HDR through OpenImageIO) or an (H, W) / (H, W, "
+           py::arg("cache_mb") = py::none(),
+           "image: a path (PNG, JPEG, EXR, TIFF, HDR through OpenImageIO; a MIP-mapped .tx "
+           "keeps its levels as stored; a path with <UDIM> is a UDIM set) or an (H, W) / (H, W, "
            "C) array (row 0 at the top, C ≤ 4). srgb: None decodes 8/16-bit and sRGB-tagged "
-           "files (arrays are linear); True decodes from sRGB; False takes values as linear.")
-      .def_property_readonly("width", [](const PyTexture& t) { return t.texture->level(0).width; })
+           "files (arrays are linear); True decodes from sRGB; False takes values as linear. "
+           "cache_mb: tiled files are read a tile at a time through a tile cache of this many "
+           "MiB (None: read whole).")
+      .def_property_readonly("width", [](const PyTexture& t) { return t.texture->level_width(0); })
       .def_property_readonly("height",
-                             [](const PyTexture& t) { return t.texture->level(0).height; })
+                             [](const PyTexture& t) { return t.texture->level_height(0); })
+      .def_property_readonly(
+          "storage",
+          [](const PyTexture& t) {
+            switch (t.texture->storage()) {
+              case Texture::Storage::cached:
+                return "cached";
+              case Texture::Storage::udim:
+                return "udim";
+              default:
+                return "resident";
+            }
+          },
+          "'resident' (in memory), 'cached' (tiles read through the tile cache) or 'udim'")
+      .def(
+          "errors", [](const PyTexture& t) { return texture_errors(*t.texture); },
+          "Tiles the lookups could not read (file, level, tile, reason), each once")
+      .def(
+          "warnings", [](const PyTexture& t) { return texture_warnings(*t.texture); },
+          "UDIM tiles without a file that lookups met, each once")
       .def_property_readonly("channels", [](const PyTexture& t) { return t.texture->channels(); })
       .def_property_readonly(
           "levels", [](const PyTexture& t) { return t.texture->levels(); },
@@ -202,6 +235,12 @@ void bind_texture(py::module_& m) {
             if (l < 0 || l >= t.texture->levels())
               throw py::value_error("level: expected 0 … " +
                                     std::to_string(t.texture->levels() - 1));
+            if (t.texture->storage() != Texture::Storage::resident)
+              throw py::value_error("level: the texture's levels are not in memory (" +
+                                    std::string(t.texture->storage() == Texture::Storage::udim
+                                                    ? "a UDIM set"
+                                                    : "a tile cache") +
+                                    ")");
             // The texture is immutable and shared: the view keeps it alive.
             std::shared_ptr<const Image> im(t.texture, &t.texture->level(l));
             return image_view(im, 0, im->channels);
@@ -240,8 +279,8 @@ void bind_texture(py::module_& m) {
           },
           py::arg("uv"), py::arg("J"), py::arg("filter"), py::arg("repeats"))
       .def("__repr__", [](const PyTexture& t) {
-        return "<dgtex.Texture " + t.source + " " + std::to_string(t.texture->level(0).width) +
-               "x" + std::to_string(t.texture->level(0).height) + "x" +
+        return "<dgtex.Texture " + t.source + " " + std::to_string(t.texture->level_width(0)) +
+               "x" + std::to_string(t.texture->level_height(0)) + "x" +
                std::to_string(t.texture->channels()) + ">";
       });
 

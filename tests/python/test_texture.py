@@ -1,5 +1,6 @@
 """Texture lookups: bit for bit the C++ library's, and right on textures with known answers."""
 import os
+import subprocess
 
 import numpy as np
 import pytest
@@ -110,3 +111,51 @@ def test_bad_textures_and_knobs_say_what(tmp_path):
         dgtex.save_image(str(tmp_path / "missing-dir" / "x.png"), np.zeros((2, 2)))
     dgtex.save_image(out, np.zeros((2, 2, 3)))
     assert os.path.exists(out) and [p.name for p in tmp_path.iterdir()] == ["x.png"]
+
+
+def _maketx(src, dst, tile=32):
+    """A tiled, MIP-mapped .tx as renderers keep textures (maketx: openimageio-tools)."""
+    subprocess.run(["maketx", str(src), "-o", str(dst), "--tile", str(tile), str(tile)],
+                   check=True, capture_output=True)
+
+
+def test_tiled_files_read_through_a_small_cache_equal_their_levels_in_memory(tmp_path, rng):
+    image = rng.uniform(0, 1, (96, 128, 3)).astype(np.float32)
+    dgtex.save_image(tmp_path / "r.exr", image)
+    _maketx(tmp_path / "r.exr", tmp_path / "r.tx")
+    whole = dgtex.Texture(tmp_path / "r.tx", wrap="mirror")
+    cached = dgtex.Texture(tmp_path / "r.tx", wrap="mirror", cache_mb=1)
+    assert (whole.storage, cached.storage) == ("resident", "cached")
+    assert (cached.width, cached.height, cached.levels) == (128, 96, whole.levels)
+    uv = rng.uniform(-0.5, 1.5, (500, 2))
+    J = rng.uniform(-1, 1, (500, 2, 2)) * np.exp2(rng.uniform(-10, -2, (500, 1, 1)))
+    for filt in ("nearest", "bilinear", "aniso"):
+        np.testing.assert_array_equal(cached.sample(uv, J, filt), whole.sample(uv, J, filt))
+    # Trilinear: the resident texture's batch takes the SIMD LOD (equal to float rounding),
+    # the cached one the one-lookup call's; EWA: its sums across a level's edge round apart
+    # (docs/texture.md).
+    for filt, tol in (("trilinear", 1e-6), ("ewa", 1e-5)):
+        np.testing.assert_allclose(cached.sample(uv, J, filt), whole.sample(uv, J, filt), atol=tol)
+    # Level 0 is the image itself.
+    centres = np.stack([(np.arange(128) + 0.5) / 128, np.full(128, 1 - 0.5 / 96)], axis=1)
+    np.testing.assert_array_equal(cached.sample(centres, np.zeros((128, 2, 2)), "nearest"),
+                                  image[0])
+    assert cached.errors() == []
+    with pytest.raises(ValueError, match="tile cache"):
+        cached.level(0)
+
+
+def test_a_udim_set_picks_tiles_by_uv_and_warns_once_of_a_missing_one(tmp_path):
+    for number, value in ((1001, 0.25), (1002, 0.75)):
+        dgtex.save_image(tmp_path / f"u.{number}.exr", np.full((32, 32, 3), value, np.float32))
+        _maketx(tmp_path / f"u.{number}.exr", tmp_path / f"u.{number}.tx", 16)
+    t = dgtex.Texture(str(tmp_path / "u.<UDIM>.tx"), cache_mb=4)
+    assert t.storage == "udim"
+    uv = np.array([[0.5, 0.5], [1.5, 0.5], [2.5, 0.5], [2.7, 0.2]])
+    got = t.sample(uv, np.full((4, 2, 2), 1e-3), "ewa")
+    np.testing.assert_allclose(got[:2, 0], [0.25, 0.75], atol=1e-6)
+    np.testing.assert_array_equal(got[2:], 0)  # the missing colour (black)
+    warnings = t.warnings()
+    assert len(warnings) == 1 and "UDIM tile 1003" in warnings[0] and "u.1003.tx" in warnings[0]
+    with pytest.raises(ValueError, match="no UDIM tiles"):
+        dgtex.Texture(str(tmp_path / "none.<UDIM>.tx"))
