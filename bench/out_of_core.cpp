@@ -6,9 +6,9 @@
 //   dgtex_out_of_core DIR [TILES]   (default 32 tiles: 8 columns × 4 rows of UDIMs)
 //
 // Writes DIR/ground.<UDIM>.tx (skipping files already there), DIR/udim.json (a ground plane
-// over the whole set, seen from a low camera: the near tiles magnified, so that their level 0
-// is read, the far ones minified) and DIR/baseline.json (the same frame with a procedural
-// checker: the renderer's own memory without textures).
+// over the whole set, seen from 4 cm above it: the nearest texels about a pixel, so that
+// level 0 is read there, the far tiles minified to the horizon) and DIR/baseline.json (the same
+// frame with a procedural checker: the renderer's own memory without textures).
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
@@ -61,7 +61,7 @@ std::string scene(const std::string& texture, int columns, int rows) {
   const double cx = columns / 2.0, cy = rows / 2.0;
   return R"({
   "camera": {"eye": [0, )" +
-         std::to_string(-cy - 0.6) + R"(, 0.45], "target": [0, )" + std::to_string(cy) +
+         std::to_string(-cy + 0.3) + R"(, 0.04], "target": [0, )" + std::to_string(cy) +
          R"(, 0], "up": [0, 0, 1], "fov_y": 55,
              "width": 1280, "height": 720},
   "render": {"background": [0.6, 0.7, 0.9], "ambient": [1, 1, 1], "filter": "ewa"},

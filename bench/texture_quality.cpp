@@ -3,6 +3,8 @@
 // derivatives from the same Jacobians — are compared with the exact pixel integral: the box
 // pixel filter over the bilinearly reconstructed full-resolution texture, by stratified
 // supersampling of the exact ray–surface mapping (N×N per pixel, cached as EXR).
+// The "dgtex TextureSystem" rows read the very .tx file OIIO reads (maketx's box-filtered levels,
+// as stored) through dgtex's tile cache and its OIIO-shaped call, default filter and EWA.
 // Output: a markdown table (PSNR over all surface pixels, and over the strongly minified
 // pixels, σ₁ > 4 texels, where aliasing lives) and error images.
 //
@@ -16,6 +18,7 @@
 #include <thread>
 
 #include "dgtex/footprint/footprint.hpp"
+#include "dgtex/shading/texture_system.hpp"
 #include "dgtex/texture/texture.hpp"
 #include "texture_scenes.hpp"
 
@@ -113,6 +116,7 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(dir);
   OIIO::TextureSystem* ts = OIIO::TextureSystem::create(false);
   ts->attribute("autotile", 0);
+  dgtex::TextureSystem* dts = dgtex::TextureSystem::create();
 
   std::printf(
       "| scene | filter | box truth: PSNR (dB) | box, σ₁ > 4 texels | Gaussian truth: PSNR | "
@@ -226,7 +230,28 @@ int main(int argc, char** argv) {
           oc.interp == OIIO::TextureOpt::InterpSmartBicubic)
         save_error(img, truth, scene, dir + "/" + name + "-error-oiio-aniso.png");
     }
+    // dgtex's TextureSystem on the same .tx, through its tile cache.
+    for (const auto& [label, filter] :
+         {std::pair{"dgtex TextureSystem, .tx, default (anisotropic)", Filter::anisotropic},
+          std::pair{"dgtex TextureSystem, .tx, trilinear", Filter::trilinear},
+          std::pair{"dgtex TextureSystem, .tx, EWA", Filter::ewa}}) {
+      TextureOpt opt;
+      opt.filter = filter;
+      opt.anisotropic = 16;
+      opt.swrap = opt.twrap = TextureOpt::Wrap::periodic;
+      Pixels img(truth.size(), Eigen::Array3f::Zero());
+      for (const auto& l : lookups) {
+        float rgb[3];
+        const Mat2<float>& j = l.j.duv_dij;
+        dts->texture(tx, opt, l.uv(0), 1 - l.uv(1), j(0, 0), -j(0, 1), j(1, 0), -j(1, 1), 3, rgb);
+        img[std::size_t(l.pixel)] = Eigen::Array3f(rgb[0], rgb[1], rgb[2]);
+      }
+      const Score s = score(img, truth, lookups, far), sg = score(img, gauss, lookups, far);
+      std::printf("| %s | %s | %.2f | %.2f | %.2f | %.2f |\n", name.c_str(), label, s.psnr_all,
+                  s.psnr_far, sg.psnr_all, sg.psnr_far);
+    }
   }
   OIIO::TextureSystem::destroy(ts);
+  dgtex::TextureSystem::destroy(dts);
   return 0;
 }

@@ -3,10 +3,12 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <span>
 #include <unordered_map>
 
 #include "dgtex/shading/environment.hpp"
@@ -24,8 +26,11 @@ struct TextureSystem::TextureHandle {
   Texture base;  ///< as opened: cached (tiled files), stored levels, or an image's pyramid
   std::string error;
   Wrap file_s = Wrap::black, file_t = Wrap::black;  ///< the file's "wrapmodes" (OIIO: black)
-  std::mutex mutex;                                 ///< guards the three below
-  std::map<std::pair<Wrap, Wrap>, std::unique_ptr<Texture>> textures;
+  std::mutex mutex;  ///< guards making the textures below and the environment
+  /// The texture under each (s, t) wrap pair, made on first use: read without a lock (the
+  /// lookups' path), owned by `owned`.
+  std::array<std::atomic<const Texture*>, 16> by_wrap{};
+  std::array<std::unique_ptr<Texture>, 16> owned;
   std::unique_ptr<Environment> environment;
   std::string environment_error;
   std::atomic<bool> failure_reported{false};  ///< a tile read failed and geterror() says so
@@ -76,6 +81,38 @@ FilterOptions filter_options(const TextureOpt& o) {
   fo.filter = o.filter;
   fo.max_anisotropy = float(std::clamp(o.anisotropic, 1, 1024));
   return fo;
+}
+
+/// OIIO's (∂s/∂x, ∂t/∂x, ∂s/∂y, ∂t/∂y) → dgtex's J (v = 1 − t; rows ∂/∂x, ∂/∂y), with the
+/// options' widths and blurs.
+TextureJacobian<float> footprint_of(const TextureOpt& o, float dsdx, float dtdx, float dsdy,
+                                    float dtdy) {
+  TextureJacobian<float> j;
+  j.duv_dij << dsdx * o.swidth, -dtdx * o.twidth, dsdy * o.swidth, -dtdy * o.twidth;
+  j.status = Status::ok;
+  const float blur[2] = {o.sblur, o.tblur};
+  for (int a = 0; a < 2; ++a) {
+    if (!(blur[a] > 0)) continue;
+    const float extent = j.duv_dij.col(a).norm();
+    if (extent > 0)
+      j.duv_dij.col(a) *= (extent + blur[a]) / extent;
+    else
+      j.duv_dij(a, a) = blur[a];
+  }
+  return j;
+}
+
+/// The handle's texture under the options' wrap modes.
+const Texture& texture_for(TextureSystem::TextureHandle& h, const TextureOpt& o) {
+  const Wrap ws = wrap_of(o.swrap, h.file_s), wt = wrap_of(o.twrap, h.file_t);
+  const std::size_t k = std::size_t(ws) * 4 + std::size_t(wt);
+  if (const Texture* t = h.by_wrap[k].load(std::memory_order_acquire)) return *t;
+  std::lock_guard<std::mutex> lock(h.mutex);
+  if (!h.owned[k]) {
+    h.owned[k] = std::make_unique<Texture>(h.base.rewrapped(ws, wt));
+    h.by_wrap[k].store(h.owned[k].get(), std::memory_order_release);
+  }
+  return *h.owned[k];
 }
 
 void fill_missing(const TextureOpt& o, int nchannels, float* result, float* ds, float* dt,
@@ -161,27 +198,8 @@ bool TextureSystem::texture(TextureHandle* h, Perthread*, TextureOpt& o, float s
     fill_missing(o, nchannels, result, dresultds, dresultdt);
     return false;
   }
-  const Wrap ws = wrap_of(o.swrap, h->file_s), wt = wrap_of(o.twrap, h->file_t);
-  const Texture* tex;
-  {
-    std::lock_guard<std::mutex> lock(h->mutex);
-    std::unique_ptr<Texture>& slot = h->textures[{ws, wt}];
-    if (!slot) slot = std::make_unique<Texture>(h->base.rewrapped(ws, wt));
-    tex = slot.get();
-  }
-  // OIIO's (s, t, ∂/∂x, ∂/∂y) → dgtex's (u, v) and J (v = 1 − t; rows ∂/∂x, ∂/∂y).
-  TextureJacobian<float> j;
-  j.duv_dij << dsdx * o.swidth, -dtdx * o.twidth, dsdy * o.swidth, -dtdy * o.twidth;
-  j.status = Status::ok;
-  const float blur[2] = {o.sblur, o.tblur};
-  for (int a = 0; a < 2; ++a) {
-    if (!(blur[a] > 0)) continue;
-    const float extent = j.duv_dij.col(a).norm();
-    if (extent > 0)
-      j.duv_dij.col(a) *= (extent + blur[a]) / extent;
-    else
-      j.duv_dij(a, a) = blur[a];
-  }
+  const Texture* tex = &texture_for(*h, o);
+  const TextureJacobian<float> j = footprint_of(o, dsdx, dtdx, dsdy, dtdy);
   const FilterOptions fo = filter_options(o);
   const auto lookup = [&](float u, float v) { return tex->sample(Vec2<float>(u, v), j, fo).value; };
   const Eigen::Array4f value = lookup(s, 1 - t);
@@ -225,6 +243,33 @@ bool TextureSystem::texture(TextureHandle* h, Perthread* thread_info, TextureOpt
                             const float* dsdy, const float* dtdy, int nchannels, float* result,
                             float* dresultds, float* dresultdt) {
   constexpr int W = kTextureBatchWidth;
+  if (h && h->ok && !dresultds && !dresultdt) {
+    // The running lanes as one Texture::sample(span) call: for trilinear lookups of a texture
+    // in memory, the batched path (texture.hpp); the rest, the one-lookup call per lane.
+    const Texture& tex = texture_for(*h, o);
+    TextureLookup lookups[W];
+    TextureSample samples[W];
+    int lane[W], n = 0;
+    for (int k = 0; k < W; ++k)
+      if (mask >> k & 1) {
+        lookups[n] = {Vec2<float>(s[k], 1 - t[k]),
+                      footprint_of(o, dsdx[k], dtdx[k], dsdy[k], dtdy[k])};
+        lane[n++] = k;
+      }
+    tex.sample(std::span<const TextureLookup>(lookups, std::size_t(n)),
+               std::span<TextureSample>(samples, std::size_t(n)), filter_options(o));
+    const bool failed = texture_failed(tex);
+    if (failed && !h->failure_reported.exchange(true))
+      for (const std::string& e : texture_errors(tex))
+        impl_->error(e);
+    const int channels = tex.channels();
+    for (int i = 0; i < n; ++i)
+      for (int c = 0; c < nchannels; ++c) {
+        const int ch = o.firstchannel + c;
+        result[c * W + lane[i]] = ch >= 0 && ch < channels ? samples[i].value(ch) : o.fill;
+      }
+    return !failed;
+  }
   bool ok = true;
   float one[4 * 3];  // up to 4 channels per lane, then scattered to SOA
   for (int k = 0; k < W; ++k) {

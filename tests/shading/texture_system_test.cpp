@@ -270,6 +270,20 @@ TEST(TextureSystem, ItsFootprintIsDgtexsJAndItsChannelsMissingFilesAndBatchKeepT
       }
     }
   }
+  // Without derivatives asked for, the running lanes are one Texture::sample(span): trilinear
+  // lookups take its SIMD LOD, equal to the one-lookup call's to float rounding.
+  std::fill(std::begin(out), std::end(out), -1.0f);
+  o.filter = Filter::trilinear;
+  ASSERT_TRUE(ts->texture(h, thread, o, mask, s, t, dsdx, dtdx, dsdy, dtdy, 3, out));
+  for (int k = 0; k < W; ++k) {
+    float one[3];
+    ts->texture(h, thread, o, s[k], t[k], dsdx[k], dtdx[k], dsdy[k], dtdy[k], 3, one);
+    for (int c = 0; c < 3; ++c)
+      if (mask >> k & 1)
+        EXPECT_NEAR(out[c * W + k], one[c], 1e-5) << k;
+      else
+        EXPECT_EQ(out[c * W + k], -1.0f) << k;
+  }
   TextureSystem::destroy(ts);
 }
 

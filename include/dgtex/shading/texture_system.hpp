@@ -76,7 +76,10 @@ class TextureSystem {
                float dtdx, float dsdy, float dtdy, int nchannels, float* result,
                float* dresultds = nullptr, float* dresultdt = nullptr);
   /// 16 lookups in OIIO's SOA layout: s[16], t[16], …; result[nchannels][16] (and the
-  /// derivatives alike); lanes whose mask bit is clear are left untouched.
+  /// derivatives alike); lanes whose mask bit is clear are left untouched. Without derivatives
+  /// asked for, the running lanes are one Texture::sample(span) call (trilinear lookups of a
+  /// texture in memory: its batched path, whose LOD equals the one-lookup call's to float
+  /// rounding); else each lane is the one-lookup call.
   bool texture(TextureHandle* handle, Perthread* thread_info, TextureOpt& options, RunMask mask,
                const float* s, const float* t, const float* dsdx, const float* dtdx,
                const float* dsdy, const float* dtdy, int nchannels, float* result,
