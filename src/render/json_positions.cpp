@@ -1,5 +1,6 @@
 #include "json_positions.hpp"
 
+#include <algorithm>
 #include <vector>
 
 namespace dgtex::render::detail {
@@ -52,6 +53,10 @@ nlohmann::json parse_with_positions(std::string_view text, JsonPositions& positi
           path = child_path();
           if (stack.back().array) positions.record(path, consumed - 1);  // at the bracket
         }
+        if (stack.size() >= kMaxJsonDepth)
+          throw ParseFailure{
+              consumed > 0 ? consumed - 1 : 0,
+              "objects and arrays nested deeper than " + std::to_string(kMaxJsonDepth) + " levels"};
         stack.push_back(Frame{event == Event::array_start, 0, {}, path, {}});
         break;
       }
@@ -83,7 +88,20 @@ nlohmann::json parse_with_positions(std::string_view text, JsonPositions& positi
   };
   const CountingIterator first(text.data(), text.data(), &consumed);
   const CountingIterator last(text.data() + text.size(), text.data(), &consumed);
-  return nlohmann::json::parse(first, last, callback);
+  try {
+    return nlohmann::json::parse(first, last, callback);
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number that overflows double: the parser has just read it and the character after
+    // it (its lookahead); back up over that, then to the number's start.
+    const std::string_view digits = "0123456789+-.eE";
+    std::size_t at = std::min(consumed, text.size());
+    if (at > 0 && digits.find(text[at - 1]) == std::string::npos) --at;
+    while (at > 0 && digits.find(text[at - 1]) != std::string::npos)
+      --at;
+    const std::string what = e.what();
+    const std::size_t tag = what.find("] ");
+    throw ParseFailure{at, tag == std::string::npos ? what : what.substr(tag + 2)};
+  }
 }
 
 }  // namespace dgtex::render::detail

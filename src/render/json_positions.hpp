@@ -72,7 +72,19 @@ struct DuplicateKey {
   std::size_t first;   ///< where its first did
 };
 
-/// Parses `text` (throws nlohmann::json::parse_error, or DuplicateKey) and fills `positions`.
+/// Anything else that stops the parse where the text is at fault, with where: a number out of
+/// double's range (nlohmann says only "number overflow", no position), or nesting deeper than
+/// kMaxDepth (the position paths would cost memory quadratic in the depth).
+struct ParseFailure {
+  std::size_t offset;
+  std::string what;
+};
+
+/// Objects and arrays nested deeper than this are refused (a scene needs about 6).
+inline constexpr std::size_t kMaxJsonDepth = 128;
+
+/// Parses `text` (throws nlohmann::json::parse_error, DuplicateKey or ParseFailure) and fills
+/// `positions`.
 nlohmann::json parse_with_positions(std::string_view text, JsonPositions& positions);
 
 }  // namespace dgtex::render::detail

@@ -515,6 +515,9 @@ SceneParse parse_scene(std::string_view text, const std::string& source,
                 ": duplicate key (first at line " + std::to_string(first.line) + ", column " +
                 std::to_string(first.column) + ")";
     return out;
+  } catch (const detail::ParseFailure& f) {
+    out.error = position_prefix(source, detail::JsonPositions::at(text, f.offset)) + f.what;
+    return out;
   } catch (const std::exception& e) {  // e.g. invalid UTF-8 reported by the DOM builder
     out.error = source + ": " + e.what();
     return out;
@@ -533,6 +536,12 @@ SceneParse parse_scene(std::string_view text, const std::string& source,
 }
 
 SceneParse load_scene(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    SceneParse out;
+    out.error = path + ": is a directory, not a scene file";
+    return out;
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     SceneParse out;

@@ -2,6 +2,7 @@
 // through a mirror and through glass), EWA against a supersampled reference, determinism,
 // AOV files, and a golden image of the built-in scene.
 #include "dgtex/render/renderer.hpp"
+#include "dgtex/render/render_scene.hpp"
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
@@ -674,6 +675,31 @@ TEST(Renderer, BuiltInSceneMatchesTheGoldenImage) {
   const double rmse = std::sqrt(se / double(f.color.texels.size()));
   EXPECT_LE(rmse, 2.0);
   EXPECT_LE(far, 128 * 72 / 100);
+}
+
+TEST(Renderer, RadianceThatOverflowsFloatIsRefusedNotWritten) {
+  // Within the format's ranges (colours ≤ 10⁹, 64 bounces), two facing mirrors multiply a
+  // bright sphere's radiance past float: render_scene (the CLI's and Python's path) says so.
+  SceneParse p = parse_scene(R"({"camera": {"eye": [0, 0, 0.5], "target": [0, 0.3, -1],
+      "width": 32, "height": 18}, "render": {"max_depth": 64, "ambient": [1e9, 1e9, 1e9]},
+      "materials": {"m": {"type": "mirror", "color": [1e9, 1e9, 1e9]},
+                    "d": {"color": [1e9, 1e9, 1e9]}},
+      "objects": [{"type": "plane", "material": "m", "transform": {"translate": [0, 0, -1]}},
+                  {"type": "plane", "material": "m", "transform": {"translate": [0, 0, 1]}},
+                  {"type": "sphere", "material": "d", "radius": 0.2,
+                   "transform": {"translate": [0, 0.5, 0]}}]})",
+                             "m.json");
+  ASSERT_TRUE(p.ok()) << p.error;
+  const SceneRender r = render_scene(p.scene, {}, {});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error.rfind("m.json: the radiance of ", 0), 0u) << r.error;
+  EXPECT_NE(r.error.find("overflowed float"), std::string::npos) << r.error;
+  EXPECT_TRUE(r.frame.color.texels.empty());
+  // At ordinary colours the same scene renders.
+  p.scene.materials[0].color = Color(0.9, 0.9, 0.9);
+  p.scene.materials[1].color = Color(0.8, 0.8, 0.8);
+  p.scene.render.ambient = Color(1, 1, 1);
+  EXPECT_TRUE(render_scene(p.scene, {}, {}).ok());
 }
 
 }  // namespace

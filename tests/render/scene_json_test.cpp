@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <string>
 
 namespace dgtex::render {
@@ -145,6 +147,26 @@ TEST(SceneJson, ADuplicateKeyIsAnErrorAtItsSecondOccurrence) {
   const SceneParse top =
       parse_scene(R"({"materials": {"m": {}}, "objects": [], "objects": []})", "t.json");
   EXPECT_NE(top.error.find("objects: duplicate key"), std::string::npos) << top.error;
+}
+
+TEST(SceneJson, ANumberBeyondDoubleAndDeepNestingAreErrorsWithTheirPosition) {
+  // nlohmann says "number overflow" with no position; the scene says where.
+  const SceneParse big = parse_scene("{\"camera\": {\n  \"width\": 1e400}}", "t.json");
+  ASSERT_FALSE(big.ok());
+  EXPECT_EQ(big.error.rfind("t.json:2:12: ", 0), 0u) << big.error;
+  EXPECT_NE(big.error.find("number overflow"), std::string::npos) << big.error;
+  // Nesting: refused at the first bracket past the limit, before the position paths (one per
+  // level, each as long as the depth) cost memory quadratic in it.
+  const std::string deep =
+      "{\"extras\": " + std::string(100000, '[') + std::string(100000, ']') + "}";
+  const SceneParse d = parse_scene(deep, "t.json");
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.error, "t.json:1:" + std::to_string(11 + 128) +
+                         ": objects and arrays nested deeper than 128 levels");
+  // A directory is not a scene.
+  const SceneParse dir = load_scene(std::filesystem::temp_directory_path().string());
+  EXPECT_EQ(dir.error,
+            std::filesystem::temp_directory_path().string() + ": is a directory, not a scene file");
 }
 
 TEST(SceneJson, CameraLookingAlongUpIsAnError) {

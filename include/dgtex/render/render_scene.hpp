@@ -8,6 +8,7 @@
 
 #include "dgtex/render/overrides.hpp"
 #include "dgtex/render/renderer.hpp"
+#include "dgtex/texture/tile_cache.hpp"
 
 namespace dgtex::render {
 
@@ -16,9 +17,9 @@ struct SceneRender {
   /// The world's non-fatal notes (World::warnings()), then what the lookups warned of
   /// (World::texture_warnings(): a UDIM tile without a file).
   std::vector<std::string> warnings;
-  /// Loading failed ("file: what"), or a tiled texture's tile could not be read during the
-  /// render (World::texture_errors(): the frame would show zeros there, so it is not
-  /// returned); empty on success.
+  /// Loading failed ("file: what"), a pixel's radiance overflowed float, or a tiled texture's
+  /// tile could not be read during the render (World::texture_errors(): the frame would show
+  /// zeros there) — the frame is then not returned; empty on success.
   std::string error;
   TileCacheStats texture_cache;  ///< the scene's tile cache after the render
   bool ok() const { return error.empty(); }
