@@ -387,7 +387,7 @@ int add_accessor(tinygltf::Model& model, const std::vector<T>& values, int compo
 
 std::string save_gltf(const Mesh& m, const std::vector<Vec4<double>>& tangents,
                       const std::string& path) {
-  if (const std::string e = validate(m); !e.empty()) return path + ": " + e;
+  if (const std::string e = validate_for_float(m); !e.empty()) return path + ": " + e;
   if (!tangents.empty() && tangents.size() != m.positions.size())
     return path + ": " + std::to_string(tangents.size()) + " tangents for " +
            std::to_string(m.positions.size()) + " vertices";

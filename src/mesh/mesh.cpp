@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -68,6 +69,28 @@ std::string validate(const Mesh& m) {
              std::to_string(t[1]) + "/" + std::to_string(t[2]);
   }
   return {};
+}
+
+std::string validate_for_float(const Mesh& m) {
+  if (std::string e = validate(m); !e.empty()) return e;
+  const auto check = [](const auto& values, const char* what) -> std::string {
+    for (std::size_t v = 0; v < values.size(); ++v)
+      for (int c = 0; c < int(values[v].size()); ++c) {
+        const double x = values[v](c);
+        const float f = float(x);
+        if (!std::isfinite(f) || (x != 0 && f == 0)) {
+          char text[32];
+          std::snprintf(text, sizeof text, "%.6g", x);
+          return "vertex " + std::to_string(v) + ": " + what + " component " + text +
+                 " is outside float's range, which the output stores (it would be " +
+                 (std::isfinite(f) ? "0" : "infinite") + ")";
+        }
+      }
+    return {};
+  };
+  if (std::string e = check(m.positions, "position"); !e.empty()) return e;
+  if (std::string e = check(m.normals, "normal"); !e.empty()) return e;
+  return check(m.uvs, "uv");
 }
 
 std::vector<Vec3<double>> face_weighted_normals(const Mesh& m) {

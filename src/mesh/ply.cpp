@@ -337,6 +337,7 @@ std::string save_ply(const std::string& path, const Mesh& mesh,
                      const std::vector<std::array<std::uint8_t, 3>>& colours,
                      const std::string& comment) {
   const std::size_t n = mesh.vertex_count();
+  if (const std::string e = validate_for_float(mesh); !e.empty()) return path + ": " + e;
   for (const PlyColumn& c : columns)
     if (c.values.size() != n)
       return path + ": column " + c.name + " has " + std::to_string(c.values.size()) +

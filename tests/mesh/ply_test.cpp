@@ -159,3 +159,29 @@ TEST(Ply, MalformedFilesNameTheFileAndPlace) {
 
 }  // namespace
 }  // namespace dgtex
+
+namespace dgtex {
+namespace {
+
+TEST(Ply, CoordinatesOutsideFloatAreRefusedByTheFloatWriters) {
+  // The mesh holds doubles; PLY and glTF outputs store floats, where 1e-200 is 0 and 1e200 ∞:
+  // an error naming the vertex and the value, never a mesh of zeros written with success.
+  for (const double x : {1e-200, 1e200}) {
+    Mesh m;
+    m.positions = {{0, 0, 0}, {x, 0, 0}, {0, 1, 0}};
+    m.triangles = {{0, 1, 2}};
+    const std::string ply = ::testing::TempDir() + "/float-range.ply";
+    const std::string e = save_ply(ply, m, {}, {}, "");
+    EXPECT_NE(e.find("vertex 1: position component"), std::string::npos) << e;
+    EXPECT_NE(e.find("outside float's range"), std::string::npos) << e;
+    const std::string g = save_gltf(m, {}, ::testing::TempDir() + "/float-range.gltf");
+    EXPECT_NE(g.find("vertex 1: position component"), std::string::npos) << g;
+  }
+  Mesh ok;
+  ok.positions = {{0, 0, 0}, {1e-30, 0, 0}, {0, 1e30, 0}};  // within float
+  ok.triangles = {{0, 1, 2}};
+  EXPECT_EQ(save_ply(::testing::TempDir() + "/float-ok.ply", ok, {}, {}, ""), "");
+}
+
+}  // namespace
+}  // namespace dgtex

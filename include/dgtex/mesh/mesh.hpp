@@ -91,6 +91,9 @@ MeshLoad load_mesh(const std::string& path);
 /// Validates a mesh: every index in range, every coordinate finite, no triangle with a
 /// repeated vertex index. Returns an error naming the element, or an empty string.
 std::string validate(const Mesh& mesh);
+/// validate(), and that every position, normal and uv survives float — the precision the glTF
+/// and PLY writers store — neither overflowing nor flushed to 0 (1e-200 would be written as 0).
+std::string validate_for_float(const Mesh& mesh);
 
 /// Area-weighted vertex normals from the faces (for meshes that have none).
 std::vector<Vec3<double>> face_weighted_normals(const Mesh& mesh);
