@@ -702,5 +702,35 @@ TEST(Renderer, RadianceThatOverflowsFloatIsRefusedNotWritten) {
   EXPECT_TRUE(render_scene(p.scene, {}, {}).ok());
 }
 
+TEST(Renderer, ARenderOverTheMemoryBudgetIsRefusedBeforeItStarts) {
+  SceneParse p = parse_scene(R"({"camera": {"width": 16384, "height": 16384},
+      "textures": {"t": {"type": "checker", "resolution": 16384}},
+      "materials": {"m": {"texture": "t"}}, "objects": [{"type": "sphere", "material": "m"}]})",
+                             "big.json");
+  ASSERT_TRUE(p.ok()) << p.error;
+  RenderSettings all;
+  for (const auto& a : kAovNames)
+    all.aovs.push_back(a.value);
+  const MemoryEstimate m = estimate_memory(p.scene, all);
+  // Colour and every AOV channel, twice (the frame and save_frame's interleaved copy).
+  std::size_t channels = 3;
+  for (const Aov a : all.aovs)
+    channels += aov_channels(a).size();
+  EXPECT_EQ(m.frame_bytes, 2 * std::size_t(16384) * 16384 * channels * 4);
+  EXPECT_EQ(m.procedural_bytes, std::size_t(16384) * 16384 * 3 * 4 * 4 / 3);
+  // ~50 GiB, against a budget of 4 GiB whatever this machine has.
+  ::setenv("DGTEX_MEMORY_BUDGET_MB", "4096", 1);
+  EXPECT_EQ(memory_budget_bytes(), std::size_t(4096) << 20);
+  const SceneRender r = render_scene(p.scene, {}, all);
+  ::unsetenv("DGTEX_MEMORY_BUDGET_MB");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error.rfind("big.json: the render would need ", 0), 0u) << r.error;
+  EXPECT_NE(r.error.find("over the budget of"), std::string::npos) << r.error;
+  // An ordinary frame is far below it.
+  p.scene.camera.width = 640, p.scene.camera.height = 360;
+  p.scene.textures[0].resolution = 1024;
+  EXPECT_LT(estimate_memory(p.scene, all).total(), std::size_t(64) << 20);
+}
+
 }  // namespace
 }  // namespace dgtex::render

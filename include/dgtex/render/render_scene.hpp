@@ -25,8 +25,23 @@ struct SceneRender {
   bool ok() const { return error.empty(); }
 };
 
-/// apply_overrides(scene, overrides), World::load, render_frame(world, settings), and the
-/// texture lookups' errors and warnings.
+/// The memory a render of `scene` will take before its textures' files are read: the frame
+/// (colour, AOVs, and the interleaved copy save_frame writes from) and the procedural textures
+/// (each raster with its pyramid, 4/3 of it).
+struct MemoryEstimate {
+  std::size_t frame_bytes = 0, procedural_bytes = 0;
+  std::size_t total() const { return frame_bytes + procedural_bytes; }
+};
+MemoryEstimate estimate_memory(const Scene& scene, const RenderSettings& settings);
+
+/// What render_scene() lets a render take: half the machine's physical memory (at least 1 GiB),
+/// so that an image asked for at 16384² with every AOV is refused up front, not an allocation
+/// that fails — or swaps — minutes in. The environment variable DGTEX_MEMORY_BUDGET_MB (a
+/// positive whole number) sets it instead.
+std::size_t memory_budget_bytes();
+
+/// apply_overrides(scene, overrides), the memory estimate against the budget, World::load,
+/// render_frame(world, settings), and the texture lookups' errors and warnings.
 SceneRender render_scene(Scene& scene, const SceneOverrides& overrides,
                          const RenderSettings& settings);
 
