@@ -132,6 +132,9 @@ bool obj_index(std::string_view token) {
          i >= -std::numeric_limits<int>::max() && i <= std::numeric_limits<int>::max();
 }
 
+/// The largest material library read (real ones are a few KiB).
+constexpr std::uintmax_t kMaxMtlBytes = std::uintmax_t(64) << 20;
+
 std::string check_obj_numbers(const std::string& path) {
   std::ifstream in(path);
   std::string line;
@@ -154,6 +157,22 @@ std::string check_obj_numbers(const std::string& path) {
         if (!obj_number(tokens[k])) return here() + "not a finite number in '" + line + "'";
       if (tokens.size() - 1 < (key == "vt" ? 2u : 3u))
         return here() + "too few coordinates in '" + line + "'";
+    } else if (key == "mtllib") {
+      // tinyobjloader reads a material library whole, whatever it is: one that is a device
+      // (a link to /dev/zero), a pipe or huge would hang or exhaust memory inside it.
+      for (std::size_t k = 1; k < tokens.size(); ++k) {
+        const std::filesystem::path lib =
+            std::filesystem::path(path).parent_path() / std::string(tokens[k]);
+        std::error_code ec;
+        const auto status = std::filesystem::status(lib, ec);
+        if (ec || !std::filesystem::exists(status)) continue;  // missing: tinyobjloader warns
+        if (!std::filesystem::is_regular_file(status))
+          return here() + "mtllib " + std::string(tokens[k]) +
+                 ": not a regular file (a directory, device or pipe)";
+        if (std::filesystem::file_size(lib, ec) > kMaxMtlBytes)
+          return here() + "mtllib " + std::string(tokens[k]) + ": larger than " +
+                 std::to_string(kMaxMtlBytes >> 20) + " MiB";
+      }
     } else if (key == "f") {
       for (std::size_t k = 1; k < tokens.size(); ++k) {
         std::string_view t = tokens[k];

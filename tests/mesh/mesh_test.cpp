@@ -9,6 +9,7 @@
 #include <functional>
 #include <iterator>
 
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 
@@ -312,6 +313,24 @@ TEST(MeshLoading, RealMeshesLoadWithFiniteTangentsAndCurvatures) {
     ASSERT_TRUE(std::isfinite(c.kappa1));
   std::printf("spider.obj: %zu vertices, %zu triangles, %d fallback tangents\n",
               l.mesh.vertex_count(), l.mesh.triangles.size(), fallbacks);
+}
+
+TEST(MeshLoading, AMaterialLibraryThatIsNotAFileIsRefusedBeforeItIsRead) {
+  // A link to /dev/zero as the mtllib kept tinyobjloader reading for 39 s, then bad_alloc.
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "mtl-dev";
+  std::filesystem::create_directories(dir);
+  std::filesystem::remove(dir / "zero.mtl");
+  std::filesystem::create_symlink("/dev/zero", dir / "zero.mtl");
+  std::ofstream(dir / "z.obj") << "mtllib zero.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  const MeshLoad z = load_obj((dir / "z.obj").string());
+  EXPECT_NE(z.error.find("z.obj:1: mtllib zero.mtl: not a regular file"), std::string::npos)
+      << z.error;
+  std::filesystem::create_directories(dir / "lib.mtl");
+  std::ofstream(dir / "d.obj") << "mtllib lib.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  EXPECT_NE(load_obj((dir / "d.obj").string()).error.find("not a regular file"), std::string::npos);
+  // A missing library is tinyobjloader's warning, not an error: the mesh loads.
+  std::ofstream(dir / "m.obj") << "mtllib absent.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  EXPECT_TRUE(load_obj((dir / "m.obj").string()).ok());
 }
 
 TEST(MeshLoading, MalformedFilesNameTheFile) {
