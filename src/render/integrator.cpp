@@ -215,8 +215,11 @@ Color Integrator::shade_surface(const SurfaceHit& hit, const PathRay& at_path,
     albedo *= 0.15 + 0.85 * v.value;
   } else {
     const Wrap wrap = tex ? tex->wrap() : Wrap::clamp;
-    // A UDIM set's (u, v) pick its tile: not reduced into one period.
-    const bool reduce = tex && tex->storage() != Texture::Storage::udim;
+    // A UDIM set's (u, v) pick its tile: not reduced into one period when any of the
+    // material's textures is one.
+    bool reduce = tex != nullptr;
+    for (const int t : {m.texture, m.bump, m.normal_map, m.roughness_texture, m.metallic_texture})
+      if (t >= 0 && world_.texture(t).storage() == Texture::Storage::udim) reduce = false;
     tc = texture_coords(hit, at, m, object_from_world, reduce ? &wrap : nullptr);
     if (scene_.render.footprint == FootprintModel::cone)  // a circle of the ellipse's major axis
       tc.j = isotropic_cone_jacobian(tc.j, at.direction, tc.normal);

@@ -61,6 +61,7 @@ struct CachedLevels {
 struct UdimTiles {
   std::string pattern;  ///< the path with <UDIM>
   std::map<int, Texture> tiles;
+  std::shared_ptr<TileCache> cache;  ///< the tiles' cache (null: every tile is resident)
   Eigen::Array4f missing_color = Eigen::Array4f::Zero();
   /// Lookups that met a missing tile: one warning per tile number.
   void warn_missing(int number) const;

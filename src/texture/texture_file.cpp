@@ -169,7 +169,8 @@ std::vector<std::string> texture_errors(const Texture& t) {
 
 bool texture_failed(const Texture& t) {
   if (const CachedLevels* c = TextureAccess::cached_levels(t)) return c->failed();
-  if (const UdimTiles* u = TextureAccess::udim_tiles(t))
+  // A UDIM set: its tiles share one cache, which says in one load whether any read failed.
+  if (const UdimTiles* u = TextureAccess::udim_tiles(t); u && u->cache && u->cache->has_errors())
     for (const auto& [number, tile] : u->tiles)
       if (texture_failed(tile)) return true;
   return false;

@@ -54,10 +54,13 @@ std::shared_ptr<const Tile> TileCache::insert(Key key, std::shared_ptr<const Til
   const std::size_t bytes = tile->bytes();
   // A tile larger than the whole budget is used and not kept: the budget holds whatever else.
   if (bytes > budget_) return tile;
-  // Least recently used first; a tile a memo used since (referenced) goes to the front once.
+  // Least recently used first; a tile a memo used since (referenced) goes to the front once —
+  // at most one round of second chances, however busy the other threads' memos are.
+  std::size_t chances = map_.size();
   while (stats_.bytes + bytes > budget_ && !lru_.empty()) {
     const auto victim = map_.find(lru_.back());
-    if (victim->second.tile->referenced.exchange(false, std::memory_order_relaxed)) {
+    if (chances > 0 && victim->second.tile->referenced.exchange(false, std::memory_order_relaxed)) {
+      --chances;
       lru_.splice(lru_.begin(), lru_, victim->second.lru);
       continue;
     }
@@ -86,6 +89,7 @@ std::vector<std::string> TileCache::errors() const {
 }
 
 void TileCache::report_error(const std::string& message) {
+  has_errors_.store(true, std::memory_order_relaxed);
   std::lock_guard<std::mutex> lock(mutex_);
   if (std::find(errors_.begin(), errors_.end(), message) == errors_.end() &&
       errors_.size() < 100)  // a broken file's every tile would say the same

@@ -112,6 +112,7 @@ TextureLoad load_udim(const std::string& pattern, const TextureFileOptions& o) {
   auto tiles = std::make_shared<UdimTiles>();
   tiles->pattern = pattern;
   tiles->missing_color = o.missing_color;
+  tiles->cache = o.cache;
   TextureFileOptions tile_options = o;
   tile_options.wrap_u = tile_options.wrap_v = Wrap::clamp;  // the footprint stays in its tile
   std::string first_path;

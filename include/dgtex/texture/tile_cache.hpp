@@ -103,6 +103,8 @@ class TileCache {
   /// the lookups that met them read zeros.
   std::vector<std::string> errors() const;
   void report_error(const std::string& message);
+  /// Whether errors() says anything (one atomic load).
+  bool has_errors() const { return has_errors_.load(std::memory_order_relaxed); }
 
  private:
   struct MemoEntry {
@@ -132,6 +134,7 @@ class TileCache {
   std::unordered_map<Key, Entry> map_;
   TileCacheStats stats_;
   std::atomic<std::uint32_t> next_file_{0};
+  std::atomic<bool> has_errors_{false};
   std::vector<std::string> errors_;
 };
 
