@@ -127,8 +127,10 @@ void dgtex_lookups(benchmark::State& state, FilterOptions o, Order order) {
 }
 
 /// The batched API, `chunk` lookups per call (a renderer's tile row, say), counted per lookup.
-void dgtex_batched_lookups(benchmark::State& state, Filter filter, bool shuffled) {
+void dgtex_batched_lookups(benchmark::State& state, Filter filter, bool shuffled,
+                           bool cached = false) {
   Fixture& f = fixture();
+  const Texture& texture = cached ? f.cached : f.texture;
   const auto& ls = shuffled ? f.random_batch : f.coherent_batch;
   FilterOptions o;
   o.filter = filter;
@@ -137,7 +139,7 @@ void dgtex_batched_lookups(benchmark::State& state, Filter filter, bool shuffled
   std::size_t first = 0;
   for (auto _ : state) {
     if (first + chunk > ls.size()) first = 0;
-    f.texture.sample(std::span(ls).subspan(first, chunk), std::span(out), o);
+    texture.sample(std::span(ls).subspan(first, chunk), std::span(out), o);
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
     first += chunk;
@@ -331,6 +333,8 @@ BENCHMARK_CAPTURE(imagecache_texels, get_pixels_random, false, Order::random);
 BENCHMARK_CAPTURE(imagecache_texels, get_tile_coherent, true, Order::coherent);
 BENCHMARK_CAPTURE(imagecache_texels, get_tile_random, true, Order::random);
 BENCHMARK_CAPTURE(cached_lookups, trilinear_coherent, options(Filter::trilinear), Order::coherent);
+BENCHMARK_CAPTURE(dgtex_batched_lookups, cached_trilinear_coherent, Filter::trilinear, false, true);
+BENCHMARK_CAPTURE(dgtex_batched_lookups, cached_trilinear_random, Filter::trilinear, true, true);
 BENCHMARK_CAPTURE(cached_lookups, trilinear_random, options(Filter::trilinear), Order::random);
 BENCHMARK_CAPTURE(cached_lookups, ewa_coherent, options(Filter::ewa), Order::coherent);
 BENCHMARK_CAPTURE(cached_lookups, ewa_random, options(Filter::ewa), Order::random);

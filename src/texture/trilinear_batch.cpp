@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cached_levels.hpp"
 #include "dgtex/math/finite.hpp"
 #include "texel_kernels.hpp"
 
@@ -38,6 +39,7 @@ struct LookupLanes {
   static constexpr int N = kLookupBlock;
   float u[N], v[N], lod[N], fast[N], frac[N];
   int level[2][N], offset[2][N];
+  int x0[2][N], y0[2][N];  ///< the up-left texel, clamped into the level (cached textures)
   float inside[2][N], tx[2][N], ty[2][N];  ///< inside: 1 or 0
 };
 
@@ -61,7 +63,7 @@ void lookup_lanes(const TextureLookup* in, int count, const LevelSizes& sizes, W
   constexpr float kBigUV = 4194304.0f, kBigJ = 1e18f;
   const float width = sizes.width[0], height = sizes.height[0];
   float a[N], b[N], c[N], d[N];
-  auto& [u, v, lod, fast, frac, level, offset, inside, tx, ty] = r;
+  auto& [u, v, lod, fast, frac, level, offset, x0, y0, inside, tx, ty] = r;
   for (int k = 0; k < N; ++k) {
     const TextureLookup& q = in[k < count ? k : 0];
     const Mat2<float>& j = q.j.duv_dij;
@@ -128,6 +130,7 @@ void lookup_lanes(const TextureLookup* in, int count, const LevelSizes& sizes, W
       inside[s][k] = inside_level(q, w, h);
       const float cx = std::clamp(q.fx0, 0.0f, w - 1), cy = std::clamp(q.fy0, 0.0f, h - 1);
       offset[s][k] = (int(cy) * int(w) + int(cx)) * sizes.channels;
+      x0[s][k] = int(cx), y0[s][k] = int(cy);
     }
 }
 
@@ -154,7 +157,7 @@ void Texture::trilinear_block(const TextureLookup* in, int count, const FilterOp
   with_norm(o.norm, [&](auto n) {
     lookup_lanes<decltype(n)::value>(in, count, sizes, wrap_u_, wrap_v_, o.lod_bias, r);
   });
-  const auto& [u, v, lod, fast, frac, level, offset, inside, tx, ty] = r;
+  const auto& [u, v, lod, fast, frac, level, offset, x0, y0, inside, tx, ty] = r;
 
   // In runs of kPrefetchRun lookups, every row of the run prefetched before any is read. A
   // whole-number LOD (0: a magnified lookup, the common case up close) reads one level.
@@ -218,11 +221,65 @@ void Texture::trilinear_block(const TextureLookup* in, int count, const FilterOp
   }
 }
 
+template <int C>
+void Texture::cached_trilinear_block(const TextureLookup* in, int count, const FilterOptions& o,
+                                     TextureSample* out) const {
+  LookupLanes r;
+  const bool lanes_fit = level_width_[0] <= float(1 << 20) && level_height_[0] <= float(1 << 20) &&
+                         double(level_width_[0]) * level_height_[0] * C < double(1u << 31);
+  if (!lanes_fit) {
+    for (int k = 0; k < count; ++k)
+      out[k] = sample(in[k].uv, in[k].j, o);
+    return;
+  }
+  const LevelSizes sizes{level_width_.data(), level_height_.data(), levels() - 1, C};
+  with_norm(o.norm, [&](auto n) {
+    lookup_lanes<decltype(n)::value>(in, count, sizes, wrap_u_, wrap_v_, o.lod_bias, r);
+  });
+  const auto& [u, v, lod, fast, frac, level, offset, x0, y0, inside, tx, ty] = r;
+  const texture_detail::CachedLevels& c = *cached_;
+  for (int k = 0; k < count; ++k) {
+    if (!(fast[k] > 0)) {
+      out[k] = sample(in[k].uv, in[k].j, o);
+      continue;
+    }
+    const bool two = frac[k] > 0;
+    Eigen::Array4f t[2];
+    for (int s = 0; s < (two ? 2 : 1); ++s) {
+      const int l = level[s][k];
+      if (inside[s][k] > 0) {
+        const texture_detail::CachedLevels::Level& lv = c.levels[std::size_t(l)];
+        const int ax = x0[s][k], ay = y0[s][k];
+        if (ax / lv.tile_width == (ax + 1) / lv.tile_width &&
+            ay / lv.tile_height == (ay + 1) / lv.tile_height) {
+          const int cx = ax / lv.tile_width, cy = ay / lv.tile_height;
+          const Tile& tile = c.tile_ref(l, cx, cy);
+          const float* row0 = tile.at(ax - cx * lv.tile_width, ay - cy * lv.tile_height);
+          t[s] = bilinear_texels<C>(row0, row0 + std::size_t(tile.stride) * C, tx[s][k], ty[s][k]);
+          continue;
+        }
+      }
+      t[s] = bilinear(l, u[k], v[k]);  // across a tile's or the level's edge
+    }
+    out[k].value = two ? lerp(t[0], t[1], frac[k]) : t[0];
+    out[k].lod = lod[k], out[k].status = Status::ok;
+  }
+}
+
 void Texture::sample(std::span<const TextureLookup> lookups, std::span<TextureSample> out,
                      const FilterOptions& o) const {
   if (out.size() < lookups.size())
     throw std::length_error("Texture::sample: " + std::to_string(lookups.size()) +
                             " lookups but room for " + std::to_string(out.size()) + " results");
+  if (o.filter == Filter::trilinear && cached_) {
+    with_channels(channels(), [&](auto C) {
+      for (std::size_t first = 0; first < lookups.size(); first += kLookupBlock) {
+        const int count = int(std::min<std::size_t>(kLookupBlock, lookups.size() - first));
+        cached_trilinear_block<C>(lookups.data() + first, count, o, out.data() + first);
+      }
+    });
+    return;
+  }
   if (o.filter != Filter::trilinear || levels_.empty()) {
     for (std::size_t k = 0; k < lookups.size(); ++k)
       out[k] = sample(lookups[k].uv, lookups[k].j, o);

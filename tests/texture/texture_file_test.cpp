@@ -130,6 +130,35 @@ TEST(TextureFile, CachedTilesGiveTheLookupsOfTheStoredLevelsInMemory) {
   }
 }
 
+TEST(TextureFile, BatchedTrilinearLookupsOfACachedTextureAreTheResidentBatchs) {
+  // sample(span) on a cached texture takes the batch's lanes (its SIMD LOD) and reads each
+  // lookup's texels from its tiles: the resident stored levels' batch, bit for bit, under a
+  // budget of a few tiles too.
+  const fs::path dir = scratch();
+  write_texture(pattern(300, 200, 3, 21), dir / "b.tx", 32);
+  for (const Wrap w : kWraps) {
+    const TextureLoad resident = load(dir / "b.tx", w);
+    const TextureLoad cached =
+        load(dir / "b.tx", w, std::make_shared<TileCache>(5 * tile_bytes(32, 3)));
+    ASSERT_TRUE(resident.ok() && cached.ok());
+    std::vector<TextureLookup> batch;
+    for (const Lookup& l : lookups(500, 22))
+      batch.push_back({l.uv, l.j});
+    batch.push_back({{std::nanf(""), 0.5f}, batch[0].j});  // the one-lookup path's cases too
+    batch.push_back({{0.5f, 0.5f}, TextureJacobian<float>{}});
+    std::vector<TextureSample> a(batch.size()), b(batch.size());
+    FilterOptions o;
+    o.filter = Filter::trilinear;
+    cached.texture.sample(batch, a, o);
+    resident.texture.sample(batch, b, o);
+    for (std::size_t k = 0; k < batch.size(); ++k) {
+      ASSERT_TRUE((a[k].value == b[k].value).all()) << k << " " << batch[k].uv.transpose();
+      ASSERT_EQ(a[k].lod, b[k].lod) << k;
+      ASSERT_EQ(a[k].status, b[k].status) << k;
+    }
+  }
+}
+
 TEST(TextureFile, LevelZeroIsTheUntiledImage) {
   const fs::path dir = scratch();
   const Image im = pattern(200, 130, 4, 3);

@@ -112,8 +112,9 @@ class Texture {
   /// lookups). Trilinear lookups run 16 at a time — their levels of detail and texel
   /// addresses SIMD across the lookups (vectorised log2: equal to the one-lookup call to float
   /// rounding of the LOD), then, 8 lookups at a time, every texel row on both levels
-  /// prefetched before any is read, so that their cache misses overlap. Other filters, and
-  /// cached and UDIM textures: the one-lookup call per lookup.
+  /// prefetched before any is read, so that their cache misses overlap. A cached texture's
+  /// trilinear lookups take the same lanes, then read each lookup's texels from its tiles.
+  /// Other filters, and UDIM sets: the one-lookup call per lookup.
   void sample(std::span<const TextureLookup> lookups, std::span<TextureSample> out,
               const FilterOptions& options = {}) const;
 
@@ -158,6 +159,11 @@ class Texture {
   template <int C>
   void trilinear_block(const TextureLookup* in, int count, const FilterOptions& o,
                        TextureSample* out) const;
+  /// The same lanes for a cached texture: each lookup's 2×2 texels from the tile that holds
+  /// them (one memo lookup a level), or through region() across a tile's edge.
+  template <int C>
+  void cached_trilinear_block(const TextureLookup* in, int count, const FilterOptions& o,
+                              TextureSample* out) const;
   Eigen::Array4f ewa(float u, float v, const Mat2<float>& jt, const FilterOptions& o,
                      float& lod) const;
   Eigen::Array4f ewa_level(int l, float u, float v, const Mat2<double>& cov, float cutoff) const;
