@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 
@@ -53,14 +54,18 @@ M matrix(FuzzedDataProvider& f) {
   return m;
 }
 
-void require(bool finite_if_valid) {
-  if (!finite_if_valid) std::abort();
+/// Aborts, naming the result, where one marked valid is not finite.
+void require(bool finite_if_valid, const char* what) {
+  if (finite_if_valid) return;
+  std::fprintf(stderr, "api_fuzzer: %s is valid but not finite\n", what);
+  std::abort();
 }
 
 template <class S>
-void check_ray(const RayDifferentials<S>& r) {
+void check_ray(const RayDifferentials<S>& r, const char* what) {
   require(!r.valid() || (r.origin.allFinite() && r.direction.allFinite() &&
-                         r.dorigin_dij.allFinite() && r.ddirection_dij.allFinite()));
+                         r.dorigin_dij.allFinite() && r.ddirection_dij.allFinite()),
+          what);
 }
 
 template <class S>
@@ -72,15 +77,16 @@ void run(FuzzedDataProvider& f) {
   const int w = f.ConsumeIntegralInRange(-2, 4096), h = f.ConsumeIntegralInRange(-2, 4096);
   if (const auto cam = look_at_perspective<S>(eye, target, up, fov, w, h, near, far)) {
     const ScreenPoint<S> p = project(*cam, matrix<V3, S>(f));
-    require(!p.valid() || (p.ij.allFinite() && std::isfinite(p.k) && std::isfinite(p.w)));
+    require(!p.valid() || (p.ij.allFinite() && std::isfinite(p.k) && std::isfinite(p.w)),
+            "project");
     const RayDifferentials<S> r = camera_ray_differentials(*cam, matrix<Vec2<S>, S>(f));
-    check_ray(r);
-    check_ray(advance(r, number<S>(f)));
+    check_ray(r, "camera_ray_differentials");
+    check_ray(advance(r, number<S>(f)), "advance");
   }
   // The functional maps.
   const V3 x = matrix<V3, S>(f);
   for (const MapSample<S>& m : {planar_map(x), cylindrical_map(x), spherical_map(x), cube_map(x)})
-    require(!m.valid() || (m.uv.allFinite() && m.duv_dxyz.allFinite()));
+    require(!m.valid() || (m.uv.allFinite() && m.duv_dxyz.allFinite()), "a functional map");
   // A ray meeting an interface: reflected, refracted, and J at the hit.
   RayDifferentials<S> ray;
   ray.origin = matrix<V3, S>(f);
@@ -92,13 +98,14 @@ void run(FuzzedDataProvider& f) {
   if (f.ConsumeBool() && n.norm() > 0) n.normalize();
   const Interface<S> s =
       facing_interface(matrix<V3, S>(f), n, matrix<Mat3<S>, S>(f), ray.direction);
-  require(!s.valid() || (s.position.allFinite() && s.normal.allFinite() && s.dndx.allFinite()));
+  require(!s.valid() || (s.position.allFinite() && s.normal.allFinite() && s.dndx.allFinite()),
+          "facing_interface");
   if (s.valid()) {
-    check_ray(reflect(ray, s));
-    check_ray(refract(ray, s, number<S>(f), number<S>(f)));
+    check_ray(reflect(ray, s), "reflect");
+    check_ray(refract(ray, s, number<S>(f), number<S>(f)), "refract");
   }
   const TextureJacobian<S> j = jacobian_at_hit(ray, matrix<V3, S>(f), n, matrix<Mat23<S>, S>(f));
-  require(!j.valid() || j.duv_dij.allFinite());
+  require(!j.valid() || j.duv_dij.allFinite(), "jacobian_at_hit");
   // Footprints of that J and of an arbitrary one.
   TextureJacobian<S> any;
   any.duv_dij = matrix<Mat2<S>, S>(f);
@@ -108,9 +115,10 @@ void run(FuzzedDataProvider& f) {
     if (!fp.valid()) continue;
     const Ellipse<S> e = fp.ellipse();
     require(fp.duv_dij.allFinite() && fp.parallelogram().allFinite() &&
-            fp.rectangle().allFinite() && std::isfinite(e.major_diameter) &&
-            std::isfinite(e.minor_diameter) && e.major_axis.allFinite() &&
-            e.minor_axis.allFinite());
+                fp.rectangle().allFinite() && std::isfinite(e.major_diameter) &&
+                std::isfinite(e.minor_diameter) && e.major_axis.allFinite() &&
+                e.minor_axis.allFinite(),
+            "make_footprint");
   }
 }
 
