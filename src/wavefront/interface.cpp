@@ -21,6 +21,10 @@ Interface<S> facing_interface(const Vec3<S>& position, const Vec3<S>& normal, co
   s.position = position;
   s.normal = normal;
   s.dndx = dndx;
+  if (!position.allFinite() || !normal.allFinite() || !dndx.allFinite()) {
+    s.status = Status::non_finite_input;  // valid means finite
+    return s;
+  }
   const S dn = d.dot(normal);
   if (dn > S(0)) s.normal = -s.normal, s.dndx = -s.dndx;
   s.status = dn == S(0) || !std::isfinite(dn) ? Status::edge_on : Status::ok;
