@@ -48,9 +48,10 @@ Footprint<S> make_footprint(const TextureJacobian<S>& j) {
   if (!j.valid()) return f;
   // Valid means every size derived from it is finite. Entries up to max/4 keep every sum and
   // σ₁ (≤ 2 max|J|) in range; beyond that (rare), the derived sizes are checked themselves.
+  // (A NaN entry first: maxCoeff() can skip it, as every comparison with NaN is false.)
+  if (!all_finite<S>(j.duv_dij)) return failed<Footprint<S>>(Status::non_finite_input);
   const S largest = j.duv_dij.cwiseAbs().maxCoeff();
   if (!(largest <= std::numeric_limits<S>::max() / 4)) {
-    if (!all_finite<S>(j.duv_dij)) return failed<Footprint<S>>(Status::non_finite_input);
     Footprint<S> probe;
     probe.duv_dij = j.duv_dij;
     const Ellipse<S> e = probe.ellipse();

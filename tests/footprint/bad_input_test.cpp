@@ -131,6 +131,13 @@ TEST(FootprintBadInput, AValidFootprintHasFiniteSizesEverywhere) {
   j.status = Status::ok;
   j.duv_dij << nan, 0, 0, 1;
   EXPECT_EQ(make_footprint(j).status, Status::non_finite_input);
+  // Wherever the NaN is (maxCoeff() passes over a NaN after the first entry; the API fuzzer
+  // found a valid footprint holding one).
+  for (int k = 1; k < 4; ++k) {
+    j.duv_dij << 1, 2, 3, 4;
+    j.duv_dij(k / 2, k % 2) = nan;
+    EXPECT_EQ(make_footprint(j).status, Status::non_finite_input) << k;
+  }
   j.duv_dij << 1.7e308, 1.7e308, 0, 0;  // the L1 row sum overflows
   EXPECT_EQ(make_footprint(j).status, Status::non_finite_result);
   auto g = test::rng(31);

@@ -177,6 +177,18 @@ TEST(SpecularEvents, TotalInternalReflectionAndGrazingAreReported) {
   // Exactly grazing.
   const Vec3<double> graze(1, 0, 0);
   EXPECT_EQ(facing_interface(nb, graze).status, Status::edge_on);
+  // A non-finite position, normal or W is not a valid interface (valid means finite; found by
+  // the API fuzzer).
+  const double inf = std::numeric_limits<double>::infinity();
+  const Vec3<double> p(0, 0, 0), n(0, 0, 1), d(0, 0.1, -1);
+  const Mat3<double> zero = Mat3<double>::Zero();
+  EXPECT_EQ(facing_interface<double>(Vec3<double>(inf, 0, 0), n, zero, d).status,
+            Status::non_finite_input);
+  EXPECT_EQ(facing_interface<double>(p, Vec3<double>(0, std::nan(""), 1), zero, d).status,
+            Status::non_finite_input);
+  EXPECT_EQ(facing_interface<double>(p, n, Mat3<double>::Constant(inf), d).status,
+            Status::non_finite_input);
+  EXPECT_TRUE(facing_interface<double>(p, n, zero, d).valid());
   const Interface<double> forced{nb.position, nb.normal, Mat3<double>::Zero(), Status::ok};
   RayDifferentials<double> g = rd;
   g.direction = graze;
