@@ -13,6 +13,27 @@ function(dgtex_cli_exit_test name expected args)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
 endfunction()
 
+# Standard output on a full disk (/dev/full): every command that prints (neighborhood's JSON,
+# the summaries) exits 1 saying so, never 0 with its output lost (issue #26).
+function(dgtex_cli_full_stdout_test name args)
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli> "-DARGS=${args}" -DEXPECTED=1
+            "-DMESSAGE=cannot write to standard output" -DSTDOUT=/dev/full
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_code.cmake)
+endfunction()
+dgtex_cli_full_stdout_test(cli_neighborhood_full_stdout "neighborhood")
+dgtex_cli_full_stdout_test(cli_tangents_full_stdout
+  "tangents /usr/share/assimp/models/OBJ/box.obj -o ${CMAKE_CURRENT_BINARY_DIR}/full-stdout.gltf")
+dgtex_cli_full_stdout_test(cli_curvature_full_stdout
+  "curvature /usr/share/assimp/models/OBJ/box.obj -o ${CMAKE_CURRENT_BINARY_DIR}/full-stdout.ply")
+dgtex_cli_full_stdout_test(cli_render_full_stdout
+  "render --width 8 --height 6 -q -o ${CMAKE_CURRENT_BINARY_DIR}/full-stdout.png")
+dgtex_cli_full_stdout_test(cli_footprint_full_stdout
+  "footprint -o ${CMAKE_CURRENT_BINARY_DIR}/full-stdout --table --samples 1000")
+dgtex_cli_exit_test(cli_tangents_unwritable_is_bad_input 1
+  "tangents /usr/share/assimp/models/OBJ/box.obj -o /nonexistent-dir/x.gltf"
+  "nonexistent-dir")
+
 add_test(NAME cli_default_job COMMAND dgtex_cli)
 set_tests_properties(cli_default_job PROPERTIES
   PASS_REGULAR_EXPRESSION "dgtex render: wrote /.*/dgtex-render\\.png \\(1280x720")

@@ -65,5 +65,12 @@ int main(int argc, char** argv) {
     std::cerr << "dgtex " << running() << ": " << e.what() << '\n';
     return 1;
   }
+  // Standard output is an output too (neighborhood's JSON, the summaries): a full disk or a
+  // closed pipe there is a failed run, not exit 0 with the output lost.
+  std::cout.flush();
+  if (!std::cout) {
+    std::cerr << "dgtex " << running() << ": cannot write to standard output\n";
+    return 1;
+  }
   return code;
 }
