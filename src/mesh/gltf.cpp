@@ -161,6 +161,54 @@ bool supported_required_extension(const std::string& name) {
   return name == "KHR_draco_mesh_compression" || name.rfind("KHR_materials_", 0) == 0;
 }
 
+/// A glTF material as a Mesh material: its base-colour texture's file (resolved against the
+/// file's directory; images embedded in a buffer or a data URI are not read) and its
+/// KHR_texture_transform. The extension is defined on glTF's (s, t), t down:
+/// (s′, t′) = offset + R·(scale ⊙ (s, t)), R·(x, y) = (x cos r + y sin r, −x sin r + y cos r)
+/// (the specification's shader, `translation * rotation * scale`). With u = s, v = 1 − t on both
+/// sides that is uv′ = uv·L + c, L = [[σx cos, σx sin], [−σy sin, σy cos]],
+/// c = (o_x + σy sin, 1 − o_y − σy cos). An error for non-finite values.
+std::string read_material(const tinygltf::Model& model, int index, const std::string& dir,
+                          Mesh::Material& out) {
+  const tinygltf::Material& mat = model.materials[std::size_t(index)];
+  out.name = mat.name.empty() ? "material " + std::to_string(index) : mat.name;
+  const tinygltf::TextureInfo& info = mat.pbrMetallicRoughness.baseColorTexture;
+  if (info.index < 0 || std::size_t(info.index) >= model.textures.size()) return {};
+  const int source = model.textures[std::size_t(info.index)].source;
+  if (source >= 0 && std::size_t(source) < model.images.size()) {
+    const std::string& uri = model.images[std::size_t(source)].uri;
+    if (!uri.empty() && uri.rfind("data:", 0) != 0)
+      out.diffuse_texture = (std::filesystem::path(dir) / uri).lexically_normal().string();
+  }
+  const auto ext = info.extensions.find("KHR_texture_transform");
+  if (ext == info.extensions.end() || !ext->second.IsObject()) return {};
+  const tinygltf::Value& t = ext->second;
+  const auto pair = [&](const char* key, double fallback, double(&v)[2]) {
+    v[0] = v[1] = fallback;
+    if (!t.Has(key)) return true;
+    const tinygltf::Value& a = t.Get(key);
+    if (!a.IsArray() || a.ArrayLen() != 2 || !a.Get(0).IsNumber() || !a.Get(1).IsNumber())
+      return false;
+    v[0] = a.Get(0).GetNumberAsDouble(), v[1] = a.Get(1).GetNumberAsDouble();
+    return true;
+  };
+  double offset[2], scale[2];
+  double r = 0;
+  if (t.Has("rotation")) {
+    if (!t.Get("rotation").IsNumber()) return "KHR_texture_transform.rotation: not a number";
+    r = t.Get("rotation").GetNumberAsDouble();
+  }
+  if (!pair("offset", 0, offset) || !pair("scale", 1, scale))
+    return "KHR_texture_transform: offset and scale must be two numbers";
+  if (!std::isfinite(r) || !std::isfinite(offset[0]) || !std::isfinite(offset[1]) ||
+      !std::isfinite(scale[0]) || !std::isfinite(scale[1]))
+    return "KHR_texture_transform: a non-finite value";
+  const double c = std::cos(r), s = std::sin(r);
+  out.uv_linear << scale[0] * c, scale[0] * s, -scale[1] * s, scale[1] * c;
+  out.uv_offset = Vec2<double>(offset[0] + scale[1] * s, 1 - offset[1] - scale[1] * c);
+  return {};
+}
+
 constexpr std::size_t kMaxGltfBytes = std::size_t(1) << 31;  // tinygltf takes 32-bit lengths
 constexpr int kMaxJsonDepth = 128;
 
@@ -257,6 +305,7 @@ static MeshLoad load_gltf_unchecked(const std::string& path) {
   std::error_code ec;
   const std::string base =
       std::filesystem::absolute(std::filesystem::path(path).parent_path(), ec).string();
+  const std::string& base_dir = base;
   const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
                                                        unsigned(bytes.size()), base)
                          : loader.LoadASCIIFromString(&model, &err, &warn, text.data(),
@@ -274,6 +323,7 @@ static MeshLoad load_gltf_unchecked(const std::string& path) {
     }
   Mesh& m = out.mesh;
   bool normals = true, uvs = true, tangents = true;
+  std::vector<int> material_of(model.materials.size(), -1);  // glTF material → m.materials
   for (std::size_t mi = 0; mi < model.meshes.size(); ++mi)
     for (std::size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
       const tinygltf::Primitive& p = model.meshes[mi].primitives[pi];
@@ -319,6 +369,7 @@ static MeshLoad load_gltf_unchecked(const std::string& path) {
       uvs = uvs && tex.size() == pos.size();
       tangents = tangents && tan.size() == pos.size();
       const int base = int(m.positions.size());
+      const std::size_t first_triangle = m.triangles.size();
       for (std::size_t k = 0; k < pos.size(); ++k) {
         m.positions.push_back(pos[k]);
         m.normals.push_back(k < nor.size() ? nor[k] : Vec3<double>::Zero());
@@ -345,6 +396,24 @@ static MeshLoad load_gltf_unchecked(const std::string& path) {
         for (std::size_t k = 0; k + 2 < idx.size(); k += 3)
           m.triangles.push_back({base + idx[k], base + idx[k + 1], base + idx[k + 2]});
       }
+      // The primitive's material, for every triangle it added.
+      int material = -1;
+      if (p.material >= 0 && std::size_t(p.material) < model.materials.size()) {
+        int& slot = material_of[std::size_t(p.material)];
+        if (slot < 0) {
+          Mesh::Material mm;
+          if (const std::string me = read_material(model, p.material, base_dir, mm); !me.empty()) {
+            out.error = path + ": material " + std::to_string(p.material) + ": " + me;
+            return out;
+          }
+          m.materials.push_back(std::move(mm));
+          slot = int(m.materials.size()) - 1;
+        }
+        material = slot;
+      }
+      m.face_materials.resize(m.triangles.size(), -1);
+      std::fill(m.face_materials.begin() + std::ptrdiff_t(first_triangle), m.face_materials.end(),
+                material);
     }
   if (m.triangles.empty()) {
     out.error = path + ": no triangles (points and lines are not read)";
@@ -353,6 +422,7 @@ static MeshLoad load_gltf_unchecked(const std::string& path) {
   if (!normals) m.normals.clear();
   if (!uvs) m.uvs.clear();
   if (!tangents) m.file_tangents.clear();
+  if (m.materials.empty()) m.face_materials.clear();  // no materials named: both empty
   detail::finish_loaded_mesh(out, path);
   return out;
 }

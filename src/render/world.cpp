@@ -417,7 +417,8 @@ WorldLoad World::load(const Scene& scene) {
         md.texture = int(impl->textures.size()) - 1;
         md.mapping = Mapping::uv;
         md.uv_scale = Vec2<double>(1, 1);
-        md.uv_offset = Vec2<double>(0, 0);
+        md.uv_offset = mm.uv_offset;  // the file's texture transform (identity for OBJ)
+        md.uv_linear = mm.uv_linear;
         file_material[f] = int(impl->materials.size());
         impl->materials.push_back(md);
       }

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -730,6 +731,92 @@ TEST(Renderer, ARenderOverTheMemoryBudgetIsRefusedBeforeItStarts) {
   p.scene.camera.width = 640, p.scene.camera.height = 360;
   p.scene.textures[0].resolution = 1024;
   EXPECT_LT(estimate_memory(p.scene, all).total(), std::size_t(64) << 20);
+}
+
+/// A glTF quad z = 0 over [−1, 1]², (s, t) = ((x + 1)/2, (1 − y)/2), its material's base colour
+/// a checker PNG, with `transform` as its KHR_texture_transform (empty: none).
+std::string write_gltf_quad(const std::string& name, const std::string& transform) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "dgtex-gltf-quad";
+  std::filesystem::create_directories(dir);
+  Image checker = make_image(16, 16, 3);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x)
+      for (int c = 0; c < 3; ++c)
+        checker.at(x, y, c) = ((x / 4 + y / 4) % 2) ? 0.9f : 0.1f;
+  EXPECT_EQ(save_image(checker, (dir / "checker.png").string()), "");
+  const float pos[] = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0};
+  const float nor[] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+  const float st[] = {0, 1, 1, 1, 1, 0, 0, 0};
+  const std::uint16_t idx[] = {0, 1, 2, 0, 2, 3};
+  std::ofstream bin(dir / (name + ".bin"), std::ios::binary);
+  bin.write(reinterpret_cast<const char*>(pos), sizeof pos);
+  bin.write(reinterpret_cast<const char*>(nor), sizeof nor);
+  bin.write(reinterpret_cast<const char*>(st), sizeof st);
+  bin.write(reinterpret_cast<const char*>(idx), sizeof idx);
+  bin.close();
+  const std::string ext =
+      transform.empty() ? "" : R"(, "extensions": {"KHR_texture_transform": )" + transform + "}";
+  std::ofstream(dir / (name + ".gltf")) << R"({"asset": {"version": "2.0"},
+    "extensionsUsed": ["KHR_texture_transform"],
+    "buffers": [{"uri": ")" + name + R"(.bin", "byteLength": 140}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48},
+                    {"buffer": 0, "byteOffset": 48, "byteLength": 48},
+                    {"buffer": 0, "byteOffset": 96, "byteLength": 32},
+                    {"buffer": 0, "byteOffset": 128, "byteLength": 12}],
+    "accessors": [
+      {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
+       "min": [-1, -1, 0], "max": [1, 1, 0]},
+      {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3"},
+      {"bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC2"},
+      {"bufferView": 3, "componentType": 5123, "count": 6, "type": "SCALAR"}],
+    "images": [{"uri": "checker.png"}], "textures": [{"source": 0}],
+    "materials": [{"name": "quad", "pbrMetallicRoughness":
+                   {"baseColorTexture": {"index": 0)" +
+                                               ext + R"(}}}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2},
+                                "indices": 3, "material": 0}]}],
+    "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})";
+  return (dir / (name + ".gltf")).string();
+}
+
+TEST(Renderer, GltfTextureTransformMovesUvAndTheJacobianAsTheSpecificationSays) {
+  // KHR_texture_transform on glTF's (s, t), t down: (s′, t′) = offset + R·(scale ⊙ (s, t)), with
+  // the specification's shader R = mat3(cos, −sin, 0, sin, cos, 0, …) (columns), i.e.
+  // R·(x, y) = (x cos + y sin, −x sin + y cos). Checked per pixel on the uv AOV of the same quad
+  // without the transform, converted to dgtex's v = 1 − t here, independently of the loader;
+  // and the transformed J against finite differences of the transformed uv.
+  const double r = 0.3, o[2] = {-0.2, -0.1}, sc[2] = {1.5, 0.75};
+  const std::string plain = write_gltf_quad("plain", "");
+  const std::string moved = write_gltf_quad(
+      "moved", R"({"offset": [-0.2, -0.1], "rotation": 0.3, "scale": [1.5, 0.75]})");
+  const auto scene = [](const std::string& path) {
+    return R"({"camera": {"eye": [0.3, -0.2, 3], "target": [0, 0, 0], "fov_y": 40,
+        "width": 64, "height": 64}, "materials": {"m": {"color": [1, 1, 1]}},
+        "objects": [{"type": "mesh", "path": ")" +
+           path + R"(", "material": "m", "file_materials": true}]})";
+  };
+  const Rendered a = render_json(scene(plain), {Aov::uv, Aov::jacobian});
+  const Rendered b = render_json(scene(moved), {Aov::uv, Aov::jacobian});
+  int compared = 0;
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const double u = a.frame.aovs.at(x, y, 0), v = a.frame.aovs.at(x, y, 1);
+      if (!std::isfinite(u)) continue;
+      const double s = u, t = 1 - v;
+      const double sx = sc[0] * s, ty = sc[1] * t;
+      const double s2 = o[0] + sx * std::cos(r) + ty * std::sin(r);
+      const double t2 = o[1] - sx * std::sin(r) + ty * std::cos(r);
+      // The AOV holds (u, v) reduced into one period (the texture repeats): up to whole units.
+      const double du = b.frame.aovs.at(x, y, 0) - s2, dv = b.frame.aovs.at(x, y, 1) - (1 - t2);
+      EXPECT_NEAR(du, std::round(du), 2e-6) << x << "," << y;
+      EXPECT_NEAR(dv, std::round(dv), 2e-6) << x << "," << y;
+      ++compared;
+    }
+  EXPECT_GT(compared, 1000);
+  const FdStats fd = jacobian_vs_finite_differences(b.frame);
+  EXPECT_GT(fd.pixels, 1000);
+  EXPECT_LT(fd.median, 1e-3);
+  EXPECT_LT(fd.p95, 5e-3);
 }
 
 }  // namespace

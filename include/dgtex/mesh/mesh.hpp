@@ -36,6 +36,10 @@ struct Mesh {
   struct Material {
     std::string name;
     std::string diffuse_texture;
+    /// The texture's own transform of (u,v) (glTF's KHR_texture_transform, converted to
+    /// dgtex's v-up (u,v), conventions.hpp): uv′ = uv·uv_linear + uv_offset. Identity for OBJ.
+    Mat2<double> uv_linear = Mat2<double>::Identity();
+    Vec2<double> uv_offset = Vec2<double>::Zero();
   };
   std::vector<Material> materials;
   std::vector<int> face_materials;

@@ -77,8 +77,11 @@ struct MaterialDesc {
   Color color = Color(0.8, 0.8, 0.8);  ///< diffuse albedo (× texture), mirror/glass tint
   int texture = -1;                    ///< index into Scene::textures, −1 for none
   Mapping mapping = Mapping::uv;
-  Vec2<double> uv_scale = Vec2<double>(1, 1);  ///< (u,v) ← (u,v)·scale + offset
+  Vec2<double> uv_scale = Vec2<double>(1, 1);  ///< (u,v) ← (u,v)·uv_linear·scale + offset
   Vec2<double> uv_offset = Vec2<double>(0, 0);
+  /// A general linear part, from a mesh file's material (glTF KHR_texture_transform; not a
+  /// scene key): identity for scene materials.
+  Mat2<double> uv_linear = Mat2<double>::Identity();
   double solid_scale = 4;    ///< solid: checker cells per object-space unit
   double ior = 1.5;          ///< glass: index of refraction (outside is 1)
   int bump = -1;             ///< height texture (its luminance), −1 for none
