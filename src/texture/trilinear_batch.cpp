@@ -136,27 +136,40 @@ void lookup_lanes(const TextureLookup* in, int count, const LevelSizes& sizes, W
 
 }  // namespace
 
+namespace {
+
+/// The block's lanes for the options' norm, on levels of `widths` × `heights` texels — or false
+/// for a texture too large for them: their int texel indices and floor_small need one no wider
+/// or taller than 2²⁰ texels and with fewer than 2³¹ floats, and its lookups then take the
+/// one-lookup path throughout.
+template <int C>
+bool block_lanes(const TextureLookup* in, int count, const FilterOptions& o,
+                 const std::vector<float>& widths, const std::vector<float>& heights, Wrap wrap_u,
+                 Wrap wrap_v, LookupLanes& r) {
+  if (!(widths[0] <= float(1 << 20) && heights[0] <= float(1 << 20) &&
+        double(widths[0]) * heights[0] * C < double(1u << 31)))
+    return false;
+  const LevelSizes sizes{widths.data(), heights.data(), int(widths.size()) - 1, C};
+  // Baseline only: an AVX2 instance (dispatch.hpp) is slower here (the level sizes' lookups
+  // by lane do not become gathers, and their emulation costs more at 256 bits).
+  with_norm(o.norm, [&](auto n) {
+    lookup_lanes<decltype(n)::value>(in, count, sizes, wrap_u, wrap_v, o.lod_bias, r);
+  });
+  return true;
+}
+
+}  // namespace
+
 template <int C>
 void Texture::trilinear_block(const TextureLookup* in, int count, const FilterOptions& o,
                               TextureSample* out) const {
   constexpr int N = kLookupBlock;
-  const Image& base = levels_[0];
   LookupLanes r;
-  // The lanes' int texel indices and floor_small need a texture no wider or taller than 2²⁰
-  // and with fewer than 2³¹ floats; a larger one takes the one-lookup path throughout.
-  const bool lanes_fit = base.width <= (1 << 20) && base.height <= (1 << 20) &&
-                         std::size_t(base.width) * std::size_t(base.height) * C < (1u << 31);
-  if (!lanes_fit) {
+  if (!block_lanes<C>(in, count, o, level_width_, level_height_, wrap_u_, wrap_v_, r)) {
     for (int k = 0; k < count; ++k)
       out[k] = sample(in[k].uv, in[k].j, o);
     return;
   }
-  const LevelSizes sizes{level_width_.data(), level_height_.data(), levels() - 1, C};
-  // Baseline only: an AVX2 instance (dispatch.hpp) is slower here (the level sizes' lookups
-  // by lane do not become gathers, and their emulation costs more at 256 bits).
-  with_norm(o.norm, [&](auto n) {
-    lookup_lanes<decltype(n)::value>(in, count, sizes, wrap_u_, wrap_v_, o.lod_bias, r);
-  });
   const auto& [u, v, lod, fast, frac, level, offset, x0, y0, inside, tx, ty] = r;
 
   // In runs of kPrefetchRun lookups, every row of the run prefetched before any is read. A
@@ -225,17 +238,11 @@ template <int C>
 void Texture::cached_trilinear_block(const TextureLookup* in, int count, const FilterOptions& o,
                                      TextureSample* out) const {
   LookupLanes r;
-  const bool lanes_fit = level_width_[0] <= float(1 << 20) && level_height_[0] <= float(1 << 20) &&
-                         double(level_width_[0]) * level_height_[0] * C < double(1u << 31);
-  if (!lanes_fit) {
+  if (!block_lanes<C>(in, count, o, level_width_, level_height_, wrap_u_, wrap_v_, r)) {
     for (int k = 0; k < count; ++k)
       out[k] = sample(in[k].uv, in[k].j, o);
     return;
   }
-  const LevelSizes sizes{level_width_.data(), level_height_.data(), levels() - 1, C};
-  with_norm(o.norm, [&](auto n) {
-    lookup_lanes<decltype(n)::value>(in, count, sizes, wrap_u_, wrap_v_, o.lod_bias, r);
-  });
   const auto& [u, v, lod, fast, frac, level, offset, x0, y0, inside, tx, ty] = r;
   const texture_detail::CachedLevels& c = *cached_;
   for (int k = 0; k < count; ++k) {

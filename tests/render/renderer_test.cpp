@@ -19,6 +19,7 @@
 #include "dgtex/mesh/mesh.hpp"
 #include "dgtex/render/scene_json.hpp"
 #include "dgtex/texture/image.hpp"
+#include "support/psnr.hpp"
 
 namespace dgtex::render {
 namespace {
@@ -171,12 +172,7 @@ TEST(Renderer, JacobianAovMatchesFiniteDifferencesOfUvAov) {
   }
 }
 
-double psnr(const Image& a, const Image& b) {
-  double se = 0;
-  for (std::size_t k = 0; k < a.texels.size(); ++k)
-    se += (double(a.texels[k]) - b.texels[k]) * (double(a.texels[k]) - b.texels[k]);
-  return 10 * std::log10(1 / (se / double(a.texels.size())));
-}
+using test::psnr;
 
 TEST(Renderer, OneSampleEwaIsCloserToTheSupersampledReferenceThanBilinear) {
   const auto with = [](Filter f, int spp) {

@@ -16,6 +16,7 @@
 #include "dgtex/render/renderer.hpp"
 #include "dgtex/render/scene_json.hpp"
 #include "support/finite_differences.hpp"
+#include "support/psnr.hpp"
 
 namespace dgtex::render {
 namespace {
@@ -48,12 +49,7 @@ Frame render(const std::string& json, const std::function<void(Scene&)>& edit = 
   return render_frame(*w.world);
 }
 
-double psnr(const Image& a, const Image& b) {
-  double se = 0;
-  for (std::size_t k = 0; k < a.texels.size(); ++k)
-    se += (double(a.texels[k]) - b.texels[k]) * (double(a.texels[k]) - b.texels[k]);
-  return 10 * std::log10(1 / (se / double(a.texels.size())));
-}
+using test::psnr;
 
 std::string ball_in(const std::string& env, const std::string& material, int samples) {
   return R"({"camera": {"eye": [0, 0, 4], "target": [0, 0, 0], "fov_y": 30, "width": 48,

@@ -13,6 +13,7 @@
 
 #include "dgtex/render/render_scene.hpp"
 #include "dgtex/render/scene_json.hpp"
+#include "support/psnr.hpp"
 #include "support/texture_files.hpp"
 
 namespace dgtex::render {
@@ -58,12 +59,7 @@ Image pattern(int w, int h) {
   return im;
 }
 
-double psnr(const Image& a, const Image& b) {
-  double se = 0;
-  for (std::size_t k = 0; k < a.texels.size(); ++k)
-    se += (double(a.texels[k]) - b.texels[k]) * (double(a.texels[k]) - b.texels[k]);
-  return 10 * std::log10(1 / (se / double(a.texels.size())));
-}
+using test::psnr;
 
 std::string image_texture(const fs::path& p) {
   return R"({"type": "image", "path": ")" + p.string() + R"(", "wrap": "repeat"})";
