@@ -167,7 +167,7 @@ bool supported_required_extension(const std::string& name) {
 /// (s′, t′) = offset + R·(scale ⊙ (s, t)), R·(x, y) = (x cos r + y sin r, −x sin r + y cos r)
 /// (the specification's shader, `translation * rotation * scale`). With u = s, v = 1 − t on both
 /// sides that is uv′ = uv·L + c, L = [[σx cos, σx sin], [−σy sin, σy cos]],
-/// c = (o_x + σy sin, 1 − o_y − σy cos). An error for non-finite values.
+/// c = (o_x + σy sin, 1 − o_y − σy cos). (JSON holds no inf or NaN: prepare_gltf refuses 1e400.)
 std::string read_material(const tinygltf::Model& model, int index, const std::string& dir,
                           Mesh::Material& out) {
   const tinygltf::Material& mat = model.materials[std::size_t(index)];
@@ -200,9 +200,6 @@ std::string read_material(const tinygltf::Model& model, int index, const std::st
   }
   if (!pair("offset", 0, offset) || !pair("scale", 1, scale))
     return "KHR_texture_transform: offset and scale must be two numbers";
-  if (!std::isfinite(r) || !std::isfinite(offset[0]) || !std::isfinite(offset[1]) ||
-      !std::isfinite(scale[0]) || !std::isfinite(scale[1]))
-    return "KHR_texture_transform: a non-finite value";
   const double c = std::cos(r), s = std::sin(r);
   out.uv_linear << scale[0] * c, scale[0] * s, -scale[1] * s, scale[1] * c;
   out.uv_offset = Vec2<double>(offset[0] + scale[1] * s, 1 - offset[1] - scale[1] * c);
@@ -303,13 +300,12 @@ static MeshLoad load_gltf_unchecked(const std::string& path) {
     return out;
   }
   std::error_code ec;
-  const std::string base =
+  const std::string file_dir =
       std::filesystem::absolute(std::filesystem::path(path).parent_path(), ec).string();
-  const std::string& base_dir = base;
   const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
-                                                       unsigned(bytes.size()), base)
+                                                       unsigned(bytes.size()), file_dir)
                          : loader.LoadASCIIFromString(&model, &err, &warn, text.data(),
-                                                      unsigned(text.size()), base);
+                                                      unsigned(text.size()), file_dir);
   if (!ok) {
     out.error = path + ": " + (err.empty() ? "cannot read" : err);
     while (!out.error.empty() && out.error.back() == '\n')
@@ -402,7 +398,7 @@ static MeshLoad load_gltf_unchecked(const std::string& path) {
         int& slot = material_of[std::size_t(p.material)];
         if (slot < 0) {
           Mesh::Material mm;
-          if (const std::string me = read_material(model, p.material, base_dir, mm); !me.empty()) {
+          if (const std::string me = read_material(model, p.material, file_dir, mm); !me.empty()) {
             out.error = path + ": material " + std::to_string(p.material) + ": " + me;
             return out;
           }

@@ -53,10 +53,15 @@ TexCoords texture_coords(const SurfaceHit& hit, const RayDifferentials<double>& 
       tc.j.status = ms.status;
     }
   }
-  // (u,v)·scale + offset; J and the tangents follow.
-  if (m.uv_linear != Mat2<double>::Identity()) {
-    // uv′ = uv·A + offset, A = uv_linear·diag(scale): J′ = J·A, and the tangents ∂x/∂(u,v)
-    // (rows) become A⁻¹·T, since dx = d(u,v)·T = d(u,v)′·A⁻¹·T.
+  // uv′ = uv·A + offset, A = uv_linear·diag(scale): J′ = J·A, and the tangents ∂x/∂(u,v)
+  // (rows) become A⁻¹·T, since dx = d(u,v)·T = d(u,v)′·A⁻¹·T. A scene material's A is the
+  // diagonal scale, applied per axis.
+  if (m.uv_linear == Mat2<double>::Identity()) {
+    tc.uv = tc.uv.cwiseProduct(m.uv_scale) + m.uv_offset;
+    tc.j.duv_dij = tc.j.duv_dij * m.uv_scale.asDiagonal();
+    for (int r = 0; r < 2; ++r)
+      tc.tangents.row(r) /= m.uv_scale(r);
+  } else {
     const Mat2<double> a = m.uv_linear * m.uv_scale.asDiagonal();
     tc.uv = tc.uv * a + m.uv_offset;
     tc.j.duv_dij = tc.j.duv_dij * a;
@@ -65,15 +70,7 @@ TexCoords texture_coords(const SurfaceHit& hit, const RayDifferentials<double>& 
       tc.tangents = a.inverse() * tc.tangents;
     else
       tc.has_tangents = false;
-    if (wrap)
-      for (int k = 0; k < 2; ++k)
-        tc.uv(k) = reduce_to_period(tc.uv(k), *wrap, [](double u) { return std::floor(u); });
-    return tc;
   }
-  tc.uv = tc.uv.cwiseProduct(m.uv_scale) + m.uv_offset;
-  tc.j.duv_dij = tc.j.duv_dij * m.uv_scale.asDiagonal();
-  for (int r = 0; r < 2; ++r)
-    tc.tangents.row(r) /= m.uv_scale(r);
   if (wrap)
     for (int k = 0; k < 2; ++k)
       tc.uv(k) = reduce_to_period(tc.uv(k), *wrap, [](double u) { return std::floor(u); });

@@ -6,7 +6,6 @@
 #include <array>
 #include <atomic>
 #include <cmath>
-#include <map>
 #include <mutex>
 #include <span>
 #include <unordered_map>
@@ -47,6 +46,15 @@ struct TextureSystem::Impl {
   void error(const std::string& e) {
     std::lock_guard<std::mutex> lock(mutex);
     errors += (errors.empty() ? "" : "\n") + e;
+  }
+  /// Whether a tile of the handle's texture could not be read (its texels are zeros): the
+  /// lookup says false, and geterror() names the file and the tile, once.
+  bool failed(TextureHandle& h, const Texture& tex) {
+    const bool f = texture_failed(tex);
+    if (f && !h.failure_reported.exchange(true))
+      for (const std::string& e : texture_errors(tex))
+        error(e);
+    return f;
   }
 };
 
@@ -113,6 +121,12 @@ const Texture& texture_for(TextureSystem::TextureHandle& h, const TextureOpt& o)
     h.by_wrap[k].store(h.owned[k].get(), std::memory_order_release);
   }
   return *h.owned[k];
+}
+
+/// Result channel c: the file's channel firstchannel + c of `v` (which has `channels`), else fill.
+float channel_of(const TextureOpt& o, const Eigen::Array4f& v, int channels, int c) {
+  const int ch = o.firstchannel + c;
+  return ch >= 0 && ch < channels ? v(ch) : o.fill;
 }
 
 void fill_missing(const TextureOpt& o, int nchannels, float* result, float* ds, float* dt,
@@ -203,16 +217,9 @@ bool TextureSystem::texture(TextureHandle* h, Perthread*, TextureOpt& o, float s
   const FilterOptions fo = filter_options(o);
   const auto lookup = [&](float u, float v) { return tex->sample(Vec2<float>(u, v), j, fo).value; };
   const Eigen::Array4f value = lookup(s, 1 - t);
-  // A tile that could not be read: its texels are zeros; the lookup says false, and
-  // geterror() names the file and the tile (once).
-  const bool failed = texture_failed(*tex);
-  if (failed && !h->failure_reported.exchange(true))
-    for (const std::string& e : texture_errors(*tex))
-      impl_->error(e);
-  const int channels = tex->channels();
+  const bool failed = impl_->failed(*h, *tex);
   const auto channel = [&](const Eigen::Array4f& v, int c) {
-    const int ch = o.firstchannel + c;
-    return ch >= 0 && ch < channels ? v(ch) : o.fill;
+    return channel_of(o, v, tex->channels(), c);
   };
   for (int c = 0; c < nchannels; ++c)
     result[c] = channel(value, c);
@@ -258,16 +265,10 @@ bool TextureSystem::texture(TextureHandle* h, Perthread* thread_info, TextureOpt
       }
     tex.sample(std::span<const TextureLookup>(lookups, std::size_t(n)),
                std::span<TextureSample>(samples, std::size_t(n)), filter_options(o));
-    const bool failed = texture_failed(tex);
-    if (failed && !h->failure_reported.exchange(true))
-      for (const std::string& e : texture_errors(tex))
-        impl_->error(e);
-    const int channels = tex.channels();
+    const bool failed = impl_->failed(*h, tex);
     for (int i = 0; i < n; ++i)
-      for (int c = 0; c < nchannels; ++c) {
-        const int ch = o.firstchannel + c;
-        result[c * W + lane[i]] = ch >= 0 && ch < channels ? samples[i].value(ch) : o.fill;
-      }
+      for (int c = 0; c < nchannels; ++c)
+        result[c * W + lane[i]] = channel_of(o, samples[i].value, tex.channels(), c);
     return !failed;
   }
   bool ok = true;
@@ -318,11 +319,9 @@ bool TextureSystem::environment(TextureHandle* h, Perthread*, TextureOpt& o, con
   Mat23<double> dr;
   dr << (dRdx * o.swidth).cast<double>(), (dRdy * o.twidth).cast<double>();
   const Vec3<double> v = env->lookup(R.cast<double>(), dr, fo);
-  const int channels = h->base.channels() <= 2 ? 1 : 3;
-  for (int c = 0; c < nchannels; ++c) {
-    const int ch = o.firstchannel + c;
-    result[c] = ch >= 0 && ch < channels ? float(v(ch)) : o.fill;
-  }
+  const Eigen::Array4f value(float(v(0)), float(v(1)), float(v(2)), 0.0f);
+  for (int c = 0; c < nchannels; ++c)
+    result[c] = channel_of(o, value, h->base.channels() <= 2 ? 1 : 3, c);
   return true;
 }
 

@@ -20,16 +20,16 @@ std::shared_ptr<const Tile> CachedLevels::tile(int l, int tx, int ty) const {
 }
 
 std::vector<std::string> CachedLevels::errors() const {
-  std::lock_guard<std::mutex> lock(errors_mutex_);
-  return errors_;
+  std::vector<std::string> out;
+  if (!failed()) return out;  // the common case: one load, no lock
+  for (std::string& e : cache->errors())
+    if (e.rfind(error_prefix(), 0) == 0) out.push_back(std::move(e));
+  return out;
 }
 
 void CachedLevels::fail(const std::string& message) const {
   failed_.store(true, std::memory_order_relaxed);
   cache->report_error(message);
-  std::lock_guard<std::mutex> lock(errors_mutex_);
-  if (errors_.size() < 100 && std::find(errors_.begin(), errors_.end(), message) == errors_.end())
-    errors_.push_back(message);
 }
 
 std::shared_ptr<const Tile> CachedLevels::read(int l, int tx, int ty) const {
@@ -40,10 +40,10 @@ std::shared_ptr<const Tile> CachedLevels::read(int l, int tx, int ty) const {
   t->height = std::min(lv.tile_height, lv.height - y0);
   t->stride = lv.tile_width, t->channels = channels;
   t->texels.assign(std::size_t(lv.tile_width) * lv.tile_height * channels + 1, 0.0f);
-  const std::string where = path + ": level " + std::to_string(l) + ", tile (" +
-                            std::to_string(tx) + ", " + std::to_string(ty) + ") [texels " +
-                            std::to_string(x0) + "-" + std::to_string(x0 + t->width - 1) + " x " +
-                            std::to_string(y0) + "-" + std::to_string(y0 + t->height - 1) + "]: ";
+  const std::string where = error_prefix() + std::to_string(l) + ", tile (" + std::to_string(tx) +
+                            ", " + std::to_string(ty) + ") [texels " + std::to_string(x0) + "-" +
+                            std::to_string(x0 + t->width - 1) + " x " + std::to_string(y0) + "-" +
+                            std::to_string(y0 + t->height - 1) + "]: ";
   const auto zeros = [&](const std::string& why) {
     fail(where + why);
     std::fill(t->texels.begin(), t->texels.end(), 0.0f);
@@ -83,7 +83,7 @@ Texture TextureAccess::cached(std::shared_ptr<const CachedLevels> levels, Wrap w
     sizes.emplace_back(l.width, l.height);
   t.cached_ = std::move(levels);
   t.stored_levels_ = true;
-  t.set_level_sizes(sizes, true);
+  t.set_level_sizes(sizes);
   return t;
 }
 

@@ -38,12 +38,13 @@ struct CachedLevels {
   std::filesystem::file_time_type mtime;
 
   /// The tile (tx, ty) of level l, from the cache or the file; a tile that cannot be read is
-  /// zeros, and its error (file, level, tile, reason) goes to errors() and the cache's.
+  /// zeros, and its error (file, level, tile, reason) goes to the cache's errors.
   std::shared_ptr<const Tile> tile(int l, int tx, int ty) const;
   /// The same, alive until this thread's next tile() or tile_ref() (TileCache::get_ref).
   const Tile& tile_ref(int l, int tx, int ty) const {
     return cache->get_ref(TileCache::key(file_id, l, tx, ty), [&] { return read(l, tx, ty); });
   }
+  /// The cache's errors about this file.
   std::vector<std::string> errors() const;
   /// Whether any tile read failed (one atomic load: for callers that check every lookup).
   bool failed() const { return failed_.load(std::memory_order_relaxed); }
@@ -51,9 +52,9 @@ struct CachedLevels {
  private:
   std::shared_ptr<const Tile> read(int l, int tx, int ty) const;
   void fail(const std::string& message) const;
+  /// The start of this file's tile errors ("path: level ").
+  std::string error_prefix() const { return path + ": level "; }
   mutable std::atomic<bool> failed_{false};
-  mutable std::mutex errors_mutex_;
-  mutable std::vector<std::string> errors_;
 };
 
 /// A UDIM set: tile 1001 + ⌊u⌋ + 10⌊v⌋ covers [⌊u⌋, ⌊u⌋ + 1) × [⌊v⌋, ⌊v⌋ + 1) (v up,

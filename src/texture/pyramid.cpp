@@ -94,7 +94,7 @@ Texture::Texture(Image base, Wrap wrap_u, Wrap wrap_v) : wrap_u_(wrap_u), wrap_v
   std::vector<std::pair<int, int>> sizes;
   for (const Image& im : levels_)
     sizes.emplace_back(im.width, im.height);
-  set_level_sizes(sizes, false);
+  set_level_sizes(sizes);
 }
 
 Texture Texture::from_levels(std::vector<Image> levels, Wrap wrap_u, Wrap wrap_v) {
@@ -117,7 +117,7 @@ Texture Texture::from_levels(std::vector<Image> levels, Wrap wrap_u, Wrap wrap_v
   t.channels_ = levels[0].channels;
   t.levels_ = std::move(levels);
   t.stored_levels_ = true;
-  t.set_level_sizes(sizes, true);
+  t.set_level_sizes(sizes);
   return t;
 }
 
@@ -129,7 +129,7 @@ Texture Texture::rewrapped(Wrap wrap_u, Wrap wrap_v) const {
   return t;
 }
 
-void Texture::set_level_sizes(const std::vector<std::pair<int, int>>& sizes, bool box_levels) {
+void Texture::set_level_sizes(const std::vector<std::pair<int, int>>& sizes) {
   level_width_.clear(), level_height_.clear();
   for (const auto& [w, h] : sizes)
     level_width_.push_back(float(w)), level_height_.push_back(float(h));
@@ -137,9 +137,9 @@ void Texture::set_level_sizes(const std::vector<std::pair<int, int>>& sizes, boo
   // level's filter after another (variances add), in base texels² and per axis. Our own
   // levels: the tent's taps. Stored ones: a box s = n/m source texels wide, whose taps at
   // texel centres have variance (s² − 1)/12 (¼ for 2:1), maketx's default filter.
-  const auto step_variance = [box_levels](int n, int m) {
+  const auto step_variance = [box = stored_levels_](int n, int m) {
     if (m >= n) return 0.0;
-    if (!box_levels) return tent_variance(n, m);
+    if (!box) return tent_variance(n, m);
     const double s = double(n) / m;
     return (s * s - 1) / 12;
   };

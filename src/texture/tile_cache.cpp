@@ -1,7 +1,6 @@
 // The tile cache (tile_cache.hpp): one map and one least-recently-used list under a mutex. The
-// threads' memos answer most lookups without it; a render's misses are few (each tile is read
-// once while it stays resident), so one lock is not the bottleneck on the machines we measure
-// (bench/RESULTS.md, "Tile cache").
+// threads' memos answer most lookups without it, and a render's misses are few (each tile is
+// read once while it stays resident), so one lock serves (bench/RESULTS.md, "Tiled textures").
 #include "dgtex/texture/tile_cache.hpp"
 
 #include <algorithm>

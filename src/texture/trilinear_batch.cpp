@@ -107,8 +107,8 @@ void lookup_lanes(const TextureLookup* in, int count, const LevelSizes& sizes, W
   for (int k = 0; k < N; ++k)
     lod[k] = std::max(0.0f, lod[k] + lod_bias);
   // The two levels and where in them, as Texture::trilinear() and bilinear() find them. The
-  // caller guarantees (see trilinear_block) that u·width stays within floor_small's exact
-  // range and that texel indices fit an int. A slow lane's LOD may be NaN: it reads level 0.
+  // caller guarantees (lanes_fit, checked by sample(span)) that u·width stays within floor_small's
+  // exact range and that texel indices fit an int. A slow lane's LOD may be NaN: it reads level 0.
   const float top = float(sizes.top);
   for (int k = 0; k < N; ++k) {
     float l = std::min(lod[k], top);  // lod ≥ 0
@@ -138,24 +138,26 @@ void lookup_lanes(const TextureLookup* in, int count, const LevelSizes& sizes, W
 
 namespace {
 
-/// The block's lanes for the options' norm, on levels of `widths` × `heights` texels — or false
-/// for a texture too large for them: their int texel indices and floor_small need one no wider
-/// or taller than 2²⁰ texels and with fewer than 2³¹ floats, and its lookups then take the
-/// one-lookup path throughout.
+/// Whether a texture whose level 0 is width × height × channels fits the lanes: their int texel
+/// indices and floor_small need one no wider or taller than 2²⁰ texels and with fewer than 2³¹
+/// floats (a larger one takes the one-lookup path throughout).
+bool lanes_fit(float width, float height, int channels) {
+  return width <= float(1 << 20) && height <= float(1 << 20) &&
+         double(width) * height * channels < double(1u << 31);
+}
+
+/// The block's lanes for the options' norm, on levels of `widths` × `heights` texels (which
+/// lanes_fit()).
 template <int C>
-bool block_lanes(const TextureLookup* in, int count, const FilterOptions& o,
+void block_lanes(const TextureLookup* in, int count, const FilterOptions& o,
                  const std::vector<float>& widths, const std::vector<float>& heights, Wrap wrap_u,
                  Wrap wrap_v, LookupLanes& r) {
-  if (!(widths[0] <= float(1 << 20) && heights[0] <= float(1 << 20) &&
-        double(widths[0]) * heights[0] * C < double(1u << 31)))
-    return false;
   const LevelSizes sizes{widths.data(), heights.data(), int(widths.size()) - 1, C};
   // Baseline only: an AVX2 instance (dispatch.hpp) is slower here (the level sizes' lookups
   // by lane do not become gathers, and their emulation costs more at 256 bits).
   with_norm(o.norm, [&](auto n) {
     lookup_lanes<decltype(n)::value>(in, count, sizes, wrap_u, wrap_v, o.lod_bias, r);
   });
-  return true;
 }
 
 }  // namespace
@@ -165,11 +167,7 @@ void Texture::trilinear_block(const TextureLookup* in, int count, const FilterOp
                               TextureSample* out) const {
   constexpr int N = kLookupBlock;
   LookupLanes r;
-  if (!block_lanes<C>(in, count, o, level_width_, level_height_, wrap_u_, wrap_v_, r)) {
-    for (int k = 0; k < count; ++k)
-      out[k] = sample(in[k].uv, in[k].j, o);
-    return;
-  }
+  block_lanes<C>(in, count, o, level_width_, level_height_, wrap_u_, wrap_v_, r);
   const auto& [u, v, lod, fast, frac, level, offset, x0, y0, inside, tx, ty] = r;
 
   // In runs of kPrefetchRun lookups, every row of the run prefetched before any is read. A
@@ -238,11 +236,7 @@ template <int C>
 void Texture::cached_trilinear_block(const TextureLookup* in, int count, const FilterOptions& o,
                                      TextureSample* out) const {
   LookupLanes r;
-  if (!block_lanes<C>(in, count, o, level_width_, level_height_, wrap_u_, wrap_v_, r)) {
-    for (int k = 0; k < count; ++k)
-      out[k] = sample(in[k].uv, in[k].j, o);
-    return;
-  }
+  block_lanes<C>(in, count, o, level_width_, level_height_, wrap_u_, wrap_v_, r);
   const auto& [u, v, lod, fast, frac, level, offset, x0, y0, inside, tx, ty] = r;
   const texture_detail::CachedLevels& c = *cached_;
   for (int k = 0; k < count; ++k) {
@@ -278,16 +272,8 @@ void Texture::sample(std::span<const TextureLookup> lookups, std::span<TextureSa
   if (out.size() < lookups.size())
     throw std::length_error("Texture::sample: " + std::to_string(lookups.size()) +
                             " lookups but room for " + std::to_string(out.size()) + " results");
-  if (o.filter == Filter::trilinear && cached_) {
-    with_channels(channels(), [&](auto C) {
-      for (std::size_t first = 0; first < lookups.size(); first += kLookupBlock) {
-        const int count = int(std::min<std::size_t>(kLookupBlock, lookups.size() - first));
-        cached_trilinear_block<C>(lookups.data() + first, count, o, out.data() + first);
-      }
-    });
-    return;
-  }
-  if (o.filter != Filter::trilinear || levels_.empty()) {
+  if (o.filter != Filter::trilinear || udim_ || level_width_.empty() ||
+      !lanes_fit(level_width_[0], level_height_[0], channels())) {
     for (std::size_t k = 0; k < lookups.size(); ++k)
       out[k] = sample(lookups[k].uv, lookups[k].j, o);
     return;
@@ -295,7 +281,10 @@ void Texture::sample(std::span<const TextureLookup> lookups, std::span<TextureSa
   with_channels(channels(), [&](auto C) {
     for (std::size_t first = 0; first < lookups.size(); first += kLookupBlock) {
       const int count = int(std::min<std::size_t>(kLookupBlock, lookups.size() - first));
-      trilinear_block<C>(lookups.data() + first, count, o, out.data() + first);
+      if (cached_)
+        cached_trilinear_block<C>(lookups.data() + first, count, o, out.data() + first);
+      else
+        trilinear_block<C>(lookups.data() + first, count, o, out.data() + first);
     }
   });
 }

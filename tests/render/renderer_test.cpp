@@ -2,6 +2,7 @@
 // through a mirror and through glass), EWA against a supersampled reference, determinism,
 // AOV files, and a golden image of the built-in scene.
 #include "dgtex/render/renderer.hpp"
+#include "dgtex/mesh/mesh.hpp"
 #include "dgtex/render/render_scene.hpp"
 
 #include <OpenImageIO/imageio.h>
@@ -813,6 +814,22 @@ TEST(Renderer, GltfTextureTransformMovesUvAndTheJacobianAsTheSpecificationSays) 
   EXPECT_GT(fd.pixels, 1000);
   EXPECT_LT(fd.median, 1e-3);
   EXPECT_LT(fd.p95, 5e-3);
+}
+
+TEST(Renderer, AMalformedGltfTextureTransformIsAnErrorNamingTheFileAndMaterial) {
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"offset": "x"})", "KHR_texture_transform: offset and scale must be two numbers"},
+      {R"({"scale": [1, 2, 3]})", "KHR_texture_transform: offset and scale must be two numbers"},
+      {R"({"rotation": [0.3]})", "KHR_texture_transform.rotation: not a number"},
+  };
+  int k = 0;
+  for (const auto& [transform, message] : cases) {
+    const std::string path = write_gltf_quad("bad" + std::to_string(k++), transform);
+    EXPECT_EQ(load_mesh(path).error, path + ": material 0: " + message) << transform;
+  }
+  // A number beyond double never reaches the transform: the JSON itself is refused.
+  const std::string huge = write_gltf_quad("huge", R"({"offset": [0, 1e400]})");
+  EXPECT_EQ(load_mesh(huge).error, huge + ": malformed JSON");
 }
 
 }  // namespace

@@ -446,6 +446,60 @@ TEST(TextureFile, NonFiniteTexelsInATileAreAnErrorNamingTheTile) {
   EXPECT_TRUE(found);
 }
 
+TEST(TextureFile, EwaOnStoredBoxLevelsStaysNearTheExactGaussianAverage) {
+  // Levels as maketx stores them: each the 2×2 box average of the one before (made here, not
+  // by dgtex's pyramid). EWA's sum over a coarse stored level, after subtracting the level's
+  // own blur ((s² − 1)/12 level-0 texels² a step of s, ¼ for 2:1), against the Gaussian the
+  // pixel asks for (σ² JᵀJ plus the bilinear tent's 1/6) summed over level 0 by brute force,
+  // on white noise. A box level is not a Gaussian one: the worst of 20 is 0.0097 (at 16 texels
+  // a pixel), where dgtex's own tent pyramid stays under 0.0025 (texture_test.cpp); the box's
+  // shape dominates, so the variance subtracted hardly matters (0 gives 0.0088, ½ of it
+  // 0.0091, twice 0.0105).
+  std::mt19937 g(606);
+  std::uniform_real_distribution<float> unit(0, 1);
+  const int n = 256;
+  std::vector<Image> levels{make_image(n, n, 1)};
+  for (float& t : levels[0].texels)
+    t = unit(g);
+  while (levels.back().width > 1) {
+    const Image& a = levels.back();
+    Image b = make_image(a.width / 2, a.height / 2, 1);
+    for (int y = 0; y < b.height; ++y)
+      for (int x = 0; x < b.width; ++x)
+        b.at(x, y, 0) = (a.at(2 * x, 2 * y, 0) + a.at(2 * x + 1, 2 * y, 0) +
+                         a.at(2 * x, 2 * y + 1, 0) + a.at(2 * x + 1, 2 * y + 1, 0)) /
+                        4;
+    levels.push_back(std::move(b));
+  }
+  const Texture t = Texture::from_levels(levels, Wrap::repeat, Wrap::repeat);
+  for (const double scale : {4.0, 16.0, 64.0}) {
+    double worst = 0;
+    for (int k = 0; k < 20; ++k) {
+      const float u = unit(g), v = unit(g), a = 6.2831853f * unit(g);
+      Mat2<float> jt;  // texels per pixel, anisotropy 2
+      jt << float(scale * std::cos(a)), float(scale * std::sin(a)),
+          float(-0.5 * scale * std::sin(a)), float(0.5 * scale * std::cos(a));
+      const TextureSample s = t.sample(
+          {u, v}, test::jacobian(jt(0, 0) / n, -jt(0, 1) / n, jt(1, 0) / n, -jt(1, 1) / n));
+      const double sigma = FilterOptions{}.ewa_sigma;
+      const Mat2<double> cov = sigma * sigma * (jt.transpose() * jt).cast<double>() +
+                               (1.0 / 6) * Mat2<double>::Identity();
+      const Mat2<double> inv = cov.inverse();
+      const double cx = u * n, cy = (1 - v) * n, r = 3 * std::sqrt(cov.diagonal().maxCoeff());
+      double acc = 0, total = 0;
+      for (int y = int(cy - r) - 1; y <= int(cy + r) + 1; ++y)
+        for (int x = int(cx - r) - 1; x <= int(cx + r) + 1; ++x) {
+          const Vec2<double> d(x + 0.5 - cx, y + 0.5 - cy);
+          const double q = (d * inv * d.transpose())(0);
+          if (q >= 9) continue;
+          acc += std::exp(-0.5 * q) * t.texel(0, x, y)(0), total += std::exp(-0.5 * q);
+        }
+      worst = std::max(worst, std::abs(double(s.value(0)) - acc / total));
+    }
+    EXPECT_LT(worst, 0.015) << "scale " << scale;
+  }
+}
+
 TEST(TextureFile, StoredLevelsThatGrowOrDifferAreRefused) {
   std::vector<Image> grow{make_image(4, 4, 3), make_image(8, 4, 3)};
   EXPECT_THROW(Texture::from_levels(grow, Wrap::repeat, Wrap::repeat), std::invalid_argument);

@@ -133,6 +133,18 @@ dgtex_cli_exit_test(cli_merge_missing_crop_is_bad_input 1
   "merge /nonexistent/a.exr -o full.exr" "/nonexistent/a.exr")
 dgtex_cli_exit_test(cli_render_unwritable_is_bad_input 1
   "render --width 8 --height 8 -o /nonexistent-dir/x.png")
+# The tile cache's budget: out of range on the command line is a usage error, in a scene bad
+# input at its position; a render over the memory budget is refused before it starts.
+dgtex_cli_exit_test(cli_render_texture_cache_zero_is_usage_error 2
+  "render --texture-cache-mb 0 -o x.png" "texture-cache-mb")
+dgtex_cli_exit_test(cli_render_scene_texture_cache_zero_is_bad_input 1
+  "render ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-texture-cache.json -o bad.png"
+  "bad-texture-cache\\.json:2:14: render\\.texture_cache_mb: expected")
+dgtex_cli_exit_test(cli_render_over_the_memory_budget_is_bad_input 1
+  "render --width 4000 --height 4000 -o big.png"
+  "the render would need .* over the budget of 1 MiB \\(DGTEX_MEMORY_BUDGET_MB\\)")
+set_tests_properties(cli_render_over_the_memory_budget_is_bad_input PROPERTIES
+  ENVIRONMENT DGTEX_MEMORY_BUDGET_MB=1)
 add_test(NAME cli_render_aovs_exr
   COMMAND dgtex_cli render --width 64 --height 36 --aov uv,jacobian,sigma,lod,normal,depth,curvature
           --filter trilinear --norm heckbert --spp 4 --threads 2 -o aovs.exr)

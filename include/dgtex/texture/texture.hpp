@@ -141,8 +141,9 @@ class Texture {
   const double* sat() const;
   Wrap wrap_u_ = Wrap::repeat, wrap_v_ = Wrap::repeat;
 
-  /// The level sizes and blur (once the levels or the cached levels are set).
-  void set_level_sizes(const std::vector<std::pair<int, int>>& sizes, bool box_levels);
+  /// The level sizes and blur (once the levels or the cached levels, and stored_levels_, are
+  /// set).
+  void set_level_sizes(const std::vector<std::pair<int, int>>& sizes);
   /// Level l's texels [x0, x1] × [y0, y1] (inclusive, wrapped where outside the level) as a
   /// view: a resident level is its own view (`inside` says whether the box lies within it,
   /// else the caller wraps); a cached one gives the tile that holds the box, or a patch

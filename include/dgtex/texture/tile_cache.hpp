@@ -5,9 +5,9 @@
 //
 // Memory: the cache holds at most budget_bytes() of tiles (decoded to float, as the filters
 // read them). Beyond that, each thread keeps the last kMemoTiles tiles it used (so that most
-// lookups take no lock) and the one its current lookup reads — a tile evicted meanwhile lives
-// until the thread lets go of it. The fixed overhead is therefore at most
-// (kMemoTiles + 1) × threads × the largest tile.
+// lookups take no lock; the tile a lookup reads is one of them) — a tile evicted meanwhile
+// lives until the thread's memo lets go of it. The fixed overhead is therefore at most
+// kMemoTiles × threads × the largest tile.
 #pragma once
 
 #include <atomic>
