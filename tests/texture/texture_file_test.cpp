@@ -481,20 +481,8 @@ TEST(TextureFile, EwaOnStoredBoxLevelsStaysNearTheExactGaussianAverage) {
           float(-0.5 * scale * std::sin(a)), float(0.5 * scale * std::cos(a));
       const TextureSample s = t.sample(
           {u, v}, test::jacobian(jt(0, 0) / n, -jt(0, 1) / n, jt(1, 0) / n, -jt(1, 1) / n));
-      const double sigma = FilterOptions{}.ewa_sigma;
-      const Mat2<double> cov = sigma * sigma * (jt.transpose() * jt).cast<double>() +
-                               (1.0 / 6) * Mat2<double>::Identity();
-      const Mat2<double> inv = cov.inverse();
-      const double cx = u * n, cy = (1 - v) * n, r = 3 * std::sqrt(cov.diagonal().maxCoeff());
-      double acc = 0, total = 0;
-      for (int y = int(cy - r) - 1; y <= int(cy + r) + 1; ++y)
-        for (int x = int(cx - r) - 1; x <= int(cx + r) + 1; ++x) {
-          const Vec2<double> d(x + 0.5 - cx, y + 0.5 - cy);
-          const double q = (d * inv * d.transpose())(0);
-          if (q >= 9) continue;
-          acc += std::exp(-0.5 * q) * t.texel(0, x, y)(0), total += std::exp(-0.5 * q);
-        }
-      worst = std::max(worst, std::abs(double(s.value(0)) - acc / total));
+      worst =
+          std::max(worst, std::abs(double(s.value(0)) - test::gaussian_average(t, n, u, v, jt, 3)));
     }
     EXPECT_LT(worst, 0.015) << "scale " << scale;
   }

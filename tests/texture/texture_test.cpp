@@ -333,20 +333,8 @@ TEST(Texture, EwaOnAnyLevelIsTheExactGaussianAverage) {
           j.col(1) /= -float(n);
           const TextureSample s =
               t.sample(Vec2<float>(u, v), jacobian(j(0, 0), j(0, 1), j(1, 0), j(1, 1)), o);
-          const double sigma = FilterOptions{}.ewa_sigma;
-          const Mat2<double> cov = sigma * sigma * (jt.transpose() * jt).cast<double>() +
-                                   (1.0 / 6) * Mat2<double>::Identity();
-          const Mat2<double> inv = cov.inverse();
-          const double cx = u * n, cy = (1 - v) * n, r = 3 * std::sqrt(cov.diagonal().maxCoeff());
-          double acc = 0, total = 0;
-          for (int y = int(cy - r) - 1; y <= int(cy + r) + 1; ++y)
-            for (int x = int(cx - r) - 1; x <= int(cx + r) + 1; ++x) {
-              const Vec2<double> d(x + 0.5 - cx, y + 0.5 - cy);
-              const double q = (d * inv * d.transpose())(0);
-              if (q >= cutoff * cutoff) continue;
-              acc += std::exp(-0.5 * q) * t.texel(0, x, y)(0), total += std::exp(-0.5 * q);
-            }
-          worst = std::max(worst, std::abs(s.value(0) - acc / total));
+          worst = std::max(worst,
+                           std::abs(s.value(0) - test::gaussian_average(t, n, u, v, jt, cutoff)));
         }
         // The worst of 20 on white noise, where a coarser level's prefilter shows most. Bounds:
         // the worst over 41 seeds (DGTEX_TEST_SEED 0–40) with ~50 % margin; at 2σ the cut of the
