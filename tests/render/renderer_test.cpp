@@ -724,10 +724,13 @@ TEST(Renderer, ARenderOverTheMemoryBudgetIsRefusedBeforeItStarts) {
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error.rfind("big.json: the render would need ", 0), 0u) << r.error;
   EXPECT_NE(r.error.find("over the budget of"), std::string::npos) << r.error;
-  // An ordinary frame is far below it.
-  p.scene.camera.width = 640, p.scene.camera.height = 360;
-  p.scene.textures[0].resolution = 1024;
-  EXPECT_LT(estimate_memory(p.scene, all).total(), std::size_t(64) << 20);
+  // An ordinary frame is far below it, and the frame part is twice what a render allocates.
+  p.scene.camera.width = 64, p.scene.camera.height = 36;
+  p.scene.textures[0].resolution = 64;
+  const SceneRender small = render_scene(p.scene, {}, all);
+  ASSERT_TRUE(small.ok()) << small.error;
+  EXPECT_EQ(estimate_memory(p.scene, all).frame_bytes,
+            2 * (small.frame.color.texels.size() + small.frame.aovs.texels.size()) * sizeof(float));
 }
 
 /// A glTF quad z = 0 over [−1, 1]², (s, t) = ((x + 1)/2, (1 − y)/2), its material's base colour
