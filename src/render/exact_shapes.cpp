@@ -3,8 +3,8 @@
 #include <unsupported/Eigen/Polynomials>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <vector>
 
 #include "dgtex/geometry/parametric_surfaces.hpp"
 
@@ -41,18 +41,32 @@ int quadric_roots(double a, double b, double c, double& t0, double& t1) {
   return quadratic(a, b, c, t0, t1) ? 2 : 0;
 }
 
-/// The ray's hits on the torus (|x|² + R² − r²)² = 4R²(x² + y²): the real roots of the quartic
-/// f(o + t·d), found by Eigen's companion-matrix solver on a ray shifted to its closest
-/// approach to the centre (small coefficients), then polished by Newton steps on f itself.
-/// Roots in increasing order.
-std::vector<double> torus_roots(const Vec3<double>& o0, const Vec3<double>& d, double big_r,
-                                double small_r) {
+/// The ray's hits in (t_min, t_max) on the torus (|x|² + R² − r²)² = 4R²(x² + y²): the real
+/// roots of the quartic f(o + t·d), found by Eigen's companion-matrix solver on a ray shifted to
+/// its closest approach to the centre (small coefficients), then polished by Newton steps on f
+/// itself. Rays that miss the torus's slab |z| ≤ r or its bounding sphere inside the interval
+/// are answered without the solver (most rays that come near a torus do: shadow rays, rays
+/// over it). Returns how many roots were written to `roots`, in increasing order.
+int torus_roots(const Vec3<double>& o0, const Vec3<double>& d, double big_r, double small_r,
+                double t_min, double t_max, std::array<double, 4>& roots) {
   const double a = d.squaredNorm();
   const double t0 = -o0.dot(d) / a;
   const Vec3<double> o = o0 + t0 * d;
-  // Outside the bounding sphere's reach: no roots (and no work).
-  const double bound = big_r + small_r;
-  if (o.squaredNorm() > bound * bound * (1 + 1e-12)) return {};
+  // Where the ray is inside the bounding sphere and the slab (padded: the roots themselves
+  // are polished to rounding, and culling must never drop one).
+  const double bound = (big_r + small_r) * (1 + 1e-9), slab = small_r * (1 + 1e-9);
+  const double reach2 = bound * bound - o.squaredNorm();
+  if (!(reach2 >= 0)) return 0;
+  const double reach = std::sqrt(reach2 / a);
+  double lo = std::max(t_min - t0, -reach), hi = std::min(t_max - t0, reach);
+  if (d(2) != 0) {
+    const double z0 = (-slab - o(2)) / d(2), z1 = (slab - o(2)) / d(2);
+    lo = std::max(lo, std::min(z0, z1));
+    hi = std::min(hi, std::max(z0, z1));
+  } else if (std::abs(o(2)) > slab) {
+    return 0;
+  }
+  if (!(lo <= hi)) return 0;
   const double r2 = big_r * big_r, b = o.dot(d), c = o.squaredNorm() + r2 - small_r * small_r;
   const double pa = d.head<2>().squaredNorm(), pb = o.head<2>().dot(d.head<2>()),
                pc = o.head<2>().squaredNorm();
@@ -60,13 +74,13 @@ std::vector<double> torus_roots(const Vec3<double>& o0, const Vec3<double>& d, d
   poly << c * c - 4 * r2 * pc, 4 * b * c - 8 * r2 * pb, 4 * b * b + 2 * a * c - 4 * r2 * pa,
       4 * a * b, a * a;
   Eigen::PolynomialSolver<double, 4> solver(poly);
-  std::vector<double> roots;
   const auto f = [&](double t, double& df) {
     const Vec3<double> x = o + t * d;
     const double s = x.squaredNorm() + r2 - small_r * small_r;
     df = (4 * s * x - 8 * r2 * Vec3<double>(x(0), x(1), 0)).dot(d);
     return s * s - 4 * r2 * x.head<2>().squaredNorm();
   };
+  int n = 0;
   for (const auto& z : solver.roots()) {
     if (std::abs(z.imag()) > 1e-6 * (1 + std::abs(z.real()))) continue;
     double t = z.real();
@@ -78,10 +92,12 @@ std::vector<double> torus_roots(const Vec3<double>& o0, const Vec3<double>& d, d
       if (!std::isfinite(step) || std::abs(step) > 1e-3 * (1 + std::abs(t))) break;
       t -= step;
     }
-    roots.push_back(t0 + t);
+    roots[std::size_t(n++)] = t0 + t;
   }
-  std::sort(roots.begin(), roots.end());
-  return roots;
+  for (int i = 1; i < n; ++i)  // at most four: insertion (std::sort trips GCC's bounds check)
+    for (int j = i; j > 0 && roots[std::size_t(j)] < roots[std::size_t(j - 1)]; --j)
+      std::swap(roots[std::size_t(j)], roots[std::size_t(j - 1)]);
+  return n;
 }
 
 }  // namespace
@@ -133,10 +149,12 @@ double intersect_exact(const ObjectDesc& obj, const Vec3<double>& o, const Vec3<
       }
       break;
     }
-    case ObjectDesc::Kind::torus:
-      for (const double c : torus_roots(o, d, obj.radius, obj.minor_radius))
-        accept(c);
+    case ObjectDesc::Kind::torus: {
+      std::array<double, 4> roots;
+      const int n = torus_roots(o, d, obj.radius, obj.minor_radius, t_min, t_max, roots);
+      for (int r = 0; r < n; ++r) accept(roots[std::size_t(r)]);
       break;
+    }
     case ObjectDesc::Kind::bilinear_patch:
     case ObjectDesc::Kind::bezier_patch:
     case ObjectDesc::Kind::mesh:
@@ -194,6 +212,33 @@ ExactPoint exact_point(const ObjectDesc& obj, const Vec3<double>& x) {
       break;  // not analytic
   }
   return p;
+}
+
+BoundingBall object_bound(const ObjectDesc& obj) {
+  BoundingBall b;
+  switch (obj.kind) {
+    case ObjectDesc::Kind::plane:
+      if (obj.size(0) > 0 && obj.size(1) > 0) b.radius = obj.size.norm() / 2;
+      break;
+    case ObjectDesc::Kind::sphere:
+      b.radius = obj.radius;
+      break;
+    case ObjectDesc::Kind::cylinder:
+      b.radius = std::hypot(obj.radius, obj.height / 2);
+      break;
+    case ObjectDesc::Kind::cone:
+      b.centre = Vec3<double>(0, 0, obj.height / 2);
+      b.radius = std::hypot(obj.radius, obj.height / 2);
+      break;
+    case ObjectDesc::Kind::torus:
+      b.radius = obj.radius + obj.minor_radius;
+      break;
+    case ObjectDesc::Kind::bilinear_patch:
+    case ObjectDesc::Kind::bezier_patch:
+    case ObjectDesc::Kind::mesh:
+      break;  // not analytic: unbounded here (Embree bounds them)
+  }
+  return b;
 }
 
 }  // namespace dgtex::render::detail

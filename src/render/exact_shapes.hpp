@@ -25,4 +25,13 @@ struct ExactPoint {
 };
 ExactPoint exact_point(const ObjectDesc& obj, const Vec3<double>& x);
 
+/// A ball holding the whole analytic object in object space: a ray that misses it (or meets it
+/// only outside its t interval) cannot hit the object, so the closed form need not run.
+/// An unbounded plane has radius infinity.
+struct BoundingBall {
+  Vec3<double> centre = Vec3<double>::Zero();
+  double radius = std::numeric_limits<double>::infinity();
+};
+BoundingBall object_bound(const ObjectDesc& obj);
+
 }  // namespace dgtex::render::detail

@@ -1,5 +1,6 @@
 #include "dgtex/render/world.hpp"
 
+#include <Eigen/SVD>
 #include <tbb/parallel_for.h>
 
 #include <cmath>
@@ -61,7 +62,13 @@ struct World::Impl {
   std::optional<Environment> environment;
   std::vector<std::string> warnings;
   std::vector<Mat3<double>> inverse_linear;  ///< per object: L⁻¹
-  std::vector<int> analytic;                 ///< objects intersected in closed form
+  /// The objects intersected in closed form, each with a world-space ball holding it.
+  struct Analytic {
+    int id = 0;
+    Vec3<double> centre = Vec3<double>::Zero();
+    double radius2 = inf;  ///< squared; inf: unbounded
+  };
+  std::vector<Analytic> analytic;
   std::vector<detail::MeshData> meshes;      ///< by Embree geometry id
   bool has_patches = false;                  ///< shadow rays then take the exact path
   detail::EmbreeScene bvh;
@@ -70,12 +77,22 @@ struct World::Impl {
   double intersect_analytic(const Vec3<double>& o, const Vec3<double>& d, double t_min,
                             double t_max, int& object) const {
     double best = inf;
-    for (const int id : analytic) {
-      const ObjectDesc& obj = scene.objects[std::size_t(id)];
-      const Mat3<double>& linv = inverse_linear[std::size_t(id)];
+    const double dd = d.squaredNorm();
+    for (const Analytic& a : analytic) {
+      const double t_hi = std::min(t_max, best);
+      if (a.radius2 < inf) {
+        // The ray's interval inside the ball must meet (t_min, t_hi), else no hit is possible.
+        const Vec3<double> oc = o - a.centre;
+        const double b = oc.dot(d), disc = b * b - dd * (oc.squaredNorm() - a.radius2);
+        if (!(disc >= 0)) continue;
+        const double s = std::sqrt(disc);
+        if ((-b + s) / dd <= t_min || (-b - s) / dd >= t_hi) continue;
+      }
+      const ObjectDesc& obj = scene.objects[std::size_t(a.id)];
+      const Mat3<double>& linv = inverse_linear[std::size_t(a.id)];
       const double t = detail::intersect_exact(obj, (o - obj.translation) * linv, d * linv, t_min,
-                                               std::min(t_max, best));  // object space, same t
-      if (t < best) best = t, object = id;
+                                               t_hi);  // object space, same t
+      if (t < best) best = t, object = a.id;
     }
     return best;
   }
@@ -340,7 +357,18 @@ WorldLoad World::load(const Scene& scene) {
       continue;
     }
     if (obj.kind != ObjectDesc::Kind::mesh) {
-      impl->analytic.push_back(int(k));
+      // The object-space ball in world space: centre mapped, radius times L's largest
+      // stretch, padded so that rounding never culls a true hit.
+      const detail::BoundingBall ball = detail::object_bound(obj);
+      Impl::Analytic a;
+      a.id = int(k);
+      if (ball.radius < inf) {
+        const double stretch = Eigen::JacobiSVD<Mat3<double>>(obj.linear).singularValues()(0);
+        const double r = ball.radius * stretch * (1 + 1e-9);
+        a.centre = ball.centre * obj.linear + obj.translation;
+        a.radius2 = r * r;
+      }
+      impl->analytic.push_back(a);
       continue;
     }
     if (obj.optional && !std::filesystem::exists(obj.path)) {

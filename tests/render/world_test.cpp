@@ -109,6 +109,52 @@ TEST(World, AnalyticHitsLieOnTheParametricSurface) {
   }
 }
 
+// The closed forms run only for rays that meet each object's bounding ball inside their t
+// interval (and, for the torus, its slab |z| ≤ r): a cull that dropped a true hit would show as
+// a miss here. Rays aimed at random points of the surface — from far away, from inside the ball,
+// grazing the rim — must hit it at or before that point, in any interval around it.
+TEST(World, BoundingBallsNeverDropAHit) {
+  auto g = test::rng(11);
+  std::uniform_real_distribution<double> u(0, 1), s(-1, 1);
+  using K = ObjectDesc::Kind;
+  for (const K kind : {K::plane, K::sphere, K::cylinder, K::cone, K::torus}) {
+    ObjectDesc o;
+    o.kind = kind;
+    o.radius = 0.9;
+    o.minor_radius = 0.35;
+    o.height = 1.6;
+    if (kind == K::plane) o.size = Vec2<double>(2.0, 1.2);
+    transform(o);
+    const WorldLoad w = World::load(one_object(o));
+    ASSERT_TRUE(w.ok()) << w.error;
+    int misses = 0;
+    for (int k = 0; k < 20000; ++k) {
+      const double pu = u(g), pv = u(g);
+      Vec2<double> uv(pu, pv);
+      if (kind == K::plane) uv = Vec2<double>((pu - 0.5) * o.size(0), (pv - 0.5) * o.size(1));
+      const Vec3<double> aim = surface_point(o, uv);
+      Vec3<double> dir;  // drawn in order: a call's arguments are not sequenced
+      dir << s(g), s(g), s(g);
+      if (!(dir.norm() > 1e-3)) continue;
+      dir.normalize();
+      // From 0.01 to 100 units before the point; t measured along a non-unit direction.
+      const double dist = std::pow(10.0, -2 + 4 * u(g)), scale = 0.5 + u(g);
+      const Vec3<double> origin = aim - dist * dir, d = dir * scale;
+      const double t_aim = dist / scale;
+      const double t_min = t_aim * u(g) * (k % 2), t_max = t_aim * (1 + 1e-6 + u(g));
+      SurfaceHit h;
+      if (!w.world->intersect(origin, d, t_min, t_max, h)) {
+        ++misses;
+        continue;
+      }
+      EXPECT_GT(h.t, t_min);
+      EXPECT_LE(h.t, t_aim * (1 + 1e-7)) << int(kind);
+      EXPECT_TRUE(w.world->occluded(origin, d, t_min, t_max));
+    }
+    EXPECT_EQ(misses, 0) << int(kind);
+  }
+}
+
 TEST(World, PatchHitsFindTheAimedParameters) {
   // Rays from above aimed at random patch points (u*, v*) return exactly those parameters
   // (the patches are height fields over the xy plane seen from above, so the aimed point is

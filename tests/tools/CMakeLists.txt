@@ -30,6 +30,33 @@ dgtex_cli_full_stdout_test(cli_render_full_stdout
   "render --width 8 --height 6 -q -o ${CMAKE_CURRENT_BINARY_DIR}/full-stdout.png")
 dgtex_cli_full_stdout_test(cli_footprint_full_stdout
   "footprint -o ${CMAKE_CURRENT_BINARY_DIR}/full-stdout --table --samples 1000")
+# Every command that writes files, into a directory it may not write: exit 1 naming the output,
+# the previous file intact, no temporary left (expect_read_only_dir.cmake; as root, run as
+# nobody).
+function(dgtex_cli_read_only_dir_test name output args)
+  set(prepare)
+  if(ARGC GREATER 3)
+    set(prepare "-DPREPARE=${ARGV3}")
+  endif()
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:dgtex_cli> "-DARGS=${args}"
+            -DOUTPUT=${output} ${prepare} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_read_only_dir.cmake)
+endfunction()
+dgtex_cli_read_only_dir_test(cli_render_read_only_dir x.png
+  "render --width 8 --height 6 -q -o @DIR@/x.png")
+dgtex_cli_read_only_dir_test(cli_render_exr_read_only_dir x.exr
+  "render --width 8 --height 6 -q --aov uv -o @DIR@/x.exr")
+dgtex_cli_read_only_dir_test(cli_tangents_read_only_dir x.gltf
+  "tangents /usr/share/assimp/models/OBJ/box.obj -o @DIR@/x.gltf")
+dgtex_cli_read_only_dir_test(cli_tangents_ply_read_only_dir x.ply
+  "tangents /usr/share/assimp/models/OBJ/box.obj -o @DIR@/x.ply")
+dgtex_cli_read_only_dir_test(cli_curvature_read_only_dir x.ply
+  "curvature /usr/share/assimp/models/OBJ/box.obj -o @DIR@/x.ply --png @DIR@/x.png")
+dgtex_cli_read_only_dir_test(cli_footprint_read_only_dir footprint.png
+  "footprint -o @DIR@/footprint")
+dgtex_cli_read_only_dir_test(cli_merge_read_only_dir full.exr
+  "merge @WORK@/crop.exr -o @DIR@/full.exr"
+  "render --width 8 --height 6 -q --crop 0,0,8,6 -o @WORK@/crop.exr")
 dgtex_cli_exit_test(cli_tangents_unwritable_is_bad_input 1
   "tangents /usr/share/assimp/models/OBJ/box.obj -o /nonexistent-dir/x.gltf"
   "nonexistent-dir")

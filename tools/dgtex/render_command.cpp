@@ -81,10 +81,11 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
       ->delimiter(',')
       ->check(CLI::IsMember(all_names(render::kAovNames)));
   cmd->add_option("--crop", o.crop,
-                  "Render only pixels [x0, x1) x [y0, y1): an .exr keeps the full size as its "
+                  "x0,y0,x1,y1: render only pixels [x0, x1) x [y0, y1): an .exr keeps the full size as its "
                   "display window (dgtex merge puts crops together), other formats are cropped")
       ->delimiter(',')
-      ->expected(4);
+      ->expected(4)
+      ->type_name("INT");
   cmd->add_flag("-q,--quiet", o.quiet, "No progress bar");
   cmd->add_flag("--print-scene", o.print_scene, "Print the built-in scene's JSON and exit");
   return cmd;
