@@ -10,6 +10,7 @@
 
 #include "dgtex/io/atomic_file.hpp"
 #include "dgtex/io/extension.hpp"
+#include "internal/huge_page_allocator.hpp"
 #include "texel_decode.hpp"
 
 namespace dgtex {
@@ -20,7 +21,11 @@ Image make_image(int width, int height, int channels) {
                                 std::to_string(kMaxImageChannels) + " channels");
   Image im;
   im.width = width, im.height = height, im.channels = channels;
-  im.texels.assign(std::size_t(width) * height * channels, 0.0f);
+  // Large images (decoded textures, their levels) as huge pages: on a VM, first-touch page
+  // faults were a third of loading the built-in scene.
+  const std::size_t n = std::size_t(width) * height * channels;
+  detail::reserve_huge_pages(im.texels, n);
+  im.texels.assign(n, 0.0f);
   return im;
 }
 
@@ -61,6 +66,22 @@ struct Srgb8Table {
 
 }  // namespace
 
+const Srgb8Table& srgb8_table() {
+  static const Srgb8Table table;
+  return table;
+}
+
+void decode_uint8_texels(const unsigned char* bytes, float* texels, std::size_t count,
+                         int channels, bool srgb) {
+  const Srgb8Table& table = srgb8_table();
+  const int colour = srgb ? colour_channels(channels) : 0;
+  for (std::size_t p = 0; p < count; ++p)
+    for (int c = 0; c < channels; ++c) {
+      const std::size_t i = p * std::size_t(channels) + std::size_t(c);
+      texels[i] = c < colour ? table.linear[bytes[i]] : table.as_float[bytes[i]];
+    }
+}
+
 void decode_srgb_texels(float* texels, std::size_t count, int channels, bool uint8) {
   const int colour = colour_channels(channels);
   if (!uint8) {
@@ -69,7 +90,7 @@ void decode_srgb_texels(float* texels, std::size_t count, int channels, bool uin
         texels[p * channels + c] = srgb_to_linear(texels[p * channels + c]);
     return;
   }
-  static const Srgb8Table table;
+  const Srgb8Table& table = srgb8_table();
   for (std::size_t p = 0; p < count; ++p)
     for (int c = 0; c < colour; ++c) {
       float& t = texels[p * channels + c];
@@ -115,13 +136,26 @@ ImageLoad load_image(const std::string& path, Transfer transfer, ImageUse use) {
   }
   if (int(spec.channelnames.size()) >= channels)
     im.channel_names.assign(spec.channelnames.begin(), spec.channelnames.begin() + channels);
+  const std::size_t count = std::size_t(im.width) * im.height;
+  const bool srgb = texture_detail::decodes_srgb(spec, transfer);
+  if (spec.format == OIIO::TypeDesc::UINT8 && spec.channelformats.empty()) {
+    // 8-bit files (most textures) read as bytes and turned into floats by one table: OIIO's
+    // conversion to float and then the sRGB decode were two passes over the floats, the larger
+    // part of loading a JPEG.
+    std::vector<unsigned char> bytes(count * std::size_t(channels));
+    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, bytes.data())) {
+      out.error = path + ": cannot read pixels (" + in->geterror() + ")";
+      return out;
+    }
+    texture_detail::decode_uint8_texels(bytes.data(), im.texels.data(), count, channels, srgb);
+    out.image = std::move(im);
+    return out;
+  }
   if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, im.texels.data())) {
     out.error = path + ": cannot read pixels (" + in->geterror() + ")";
     return out;
   }
-  if (texture_detail::decodes_srgb(spec, transfer))
-    texture_detail::decode_srgb_texels(im.texels.data(), std::size_t(im.width) * im.height,
-                                       channels, spec.format.basetype == OIIO::TypeDesc::UINT8);
+  if (srgb) texture_detail::decode_srgb_texels(im.texels.data(), count, channels, false);
   for (float& t : im.texels)
     if (use == ImageUse::texture && !std::isfinite(t)) {
       out.error = path + ": non-finite texel values";

@@ -36,8 +36,10 @@ double tent_variance(int n, int m) {
 
 /// One separable pass: resamples `src` along x (axis 0) or y (axis 1) to `m` texels with a tent
 /// two output texels wide, centred continuously on each output texel. The taps (wrapped source
-/// indices and weights) are worked out once per output texel, then applied row by row in
-/// memory order.
+/// indices and weights) are worked out once per output texel; each output value is its taps'
+/// weighted sum in double, in tap order. The loops run in memory order — along y, whole source
+/// rows times a weight into a row of sums, where walking down columns missed the cache at
+/// every tap.
 Image downsample_axis(const Image& src, int axis, int m, Wrap wrap) {
   const int n = axis == 0 ? src.width : src.height;
   Image out = make_image(axis == 0 ? m : src.width, axis == 0 ? src.height : m, src.channels);
@@ -46,7 +48,8 @@ Image downsample_axis(const Image& src, int axis, int m, Wrap wrap) {
     int index;  ///< wrapped source index along the axis (black border taps are left out)
     double weight;
   };
-  std::vector<std::vector<Tap>> taps(static_cast<std::size_t>(m));
+  std::vector<Tap> taps;              // every output texel's, one after another
+  std::vector<std::size_t> first(std::size_t(m) + 1, 0);  // output k's taps: [first[k], first[k+1])
   std::vector<double> total(static_cast<std::size_t>(m), 0.0);
   for (int k = 0; k < m; ++k) {
     const double c = (k + 0.5) * s;  // output centre in input coordinates
@@ -55,19 +58,40 @@ Image downsample_axis(const Image& src, int axis, int m, Wrap wrap) {
       if (!(w > 0)) continue;
       total[std::size_t(k)] += w;  // black taps count in the total: the border is black
       const int j = wrap_index(i, n, wrap);
-      if (j >= 0) taps[std::size_t(k)].push_back({j, w});
+      if (j >= 0) taps.push_back({j, w});
     }
+    first[std::size_t(k) + 1] = taps.size();
   }
-  const int channels = src.channels;
-  const int other = axis == 0 ? src.height : src.width;
-  for (int o = 0; o < other; ++o)
-    for (int k = 0; k < m; ++k)
-      for (int ch = 0; ch < channels; ++ch) {
-        double acc = 0;
-        for (const Tap& t : taps[std::size_t(k)])
-          acc += t.weight * (axis == 0 ? src.at(t.index, o, ch) : src.at(o, t.index, ch));
-        (axis == 0 ? out.at(k, o, ch) : out.at(o, k, ch)) = float(acc / total[std::size_t(k)]);
-      }
+  const std::size_t channels = std::size_t(src.channels);
+  if (axis == 0) {
+    for (int y = 0; y < src.height; ++y) {
+      const float* row = src.texels.data() + std::size_t(y) * src.width * channels;
+      float* o = out.texels.data() + std::size_t(y) * m * channels;
+      for (int k = 0; k < m; ++k, o += channels)
+        for (std::size_t ch = 0; ch < channels; ++ch) {
+          double acc = 0;
+          for (std::size_t t = first[std::size_t(k)]; t < first[std::size_t(k) + 1]; ++t)
+            acc += taps[t].weight * row[std::size_t(taps[t].index) * channels + ch];
+          o[ch] = float(acc / total[std::size_t(k)]);
+        }
+    }
+    return out;
+  }
+  const std::size_t row_floats = std::size_t(src.width) * channels;
+  std::vector<double> acc(row_floats);
+  for (int k = 0; k < m; ++k) {
+    std::fill(acc.begin(), acc.end(), 0.0);
+    for (std::size_t t = first[std::size_t(k)]; t < first[std::size_t(k) + 1]; ++t) {
+      const float* row = src.texels.data() + std::size_t(taps[t].index) * row_floats;
+      const double w = taps[t].weight;
+      for (std::size_t i = 0; i < row_floats; ++i)
+        acc[i] += w * row[i];
+    }
+    float* o = out.texels.data() + std::size_t(k) * row_floats;
+    const double norm = total[std::size_t(k)];
+    for (std::size_t i = 0; i < row_floats; ++i)
+      o[i] = float(acc[i] / norm);
+  }
   return out;
 }
 

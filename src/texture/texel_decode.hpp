@@ -20,4 +20,10 @@ bool decodes_srgb(const OIIO::ImageSpec& spec, Transfer transfer);
 /// 256-entry table (the same bits as srgb_to_linear()).
 void decode_srgb_texels(float* texels, std::size_t count, int channels, bool uint8);
 
+/// `count` interleaved texels of 8-bit data as the floats OpenImageIO makes of them, their
+/// colour channels decoded from sRGB when `srgb`: the same bits as reading floats and then
+/// decode_srgb_texels, by one table lookup a value.
+void decode_uint8_texels(const unsigned char* bytes, float* texels, std::size_t count,
+                         int channels, bool srgb);
+
 }  // namespace dgtex::texture_detail

@@ -6,6 +6,7 @@
 // LOD against each norm's value (formulas.md §13); pyramid sizes and means; and bad input.
 #include "dgtex/texture/texture.hpp"
 
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -616,6 +617,40 @@ TEST(Image, RoundTripsAndErrorsNameTheFile) {
   std::ofstream(dir + "/notes.txt") << "hello";
   EXPECT_FALSE(load_image(dir + "/notes.txt").ok());
   EXPECT_NE(save_image(Image{}, dir + "/empty.png"), "");
+}
+
+// 8-bit files are read as bytes and decoded by a table: every value, in every transfer, must be
+// what OpenImageIO's own floats of the file give through srgb_to_linear (the colour channels;
+// alpha stays as stored), bit for bit.
+TEST(Image, EightBitFilesDecodeAsOpenImageIOsFloatsThroughTheSrgbCurve) {
+  const std::string path = ::testing::TempDir() + "/dgtex-all-bytes.png";
+  std::vector<unsigned char> bytes(256 * 4);
+  for (int k = 0; k < 256; ++k)
+    for (int c = 0; c < 4; ++c)
+      bytes[std::size_t(4 * k + c)] = static_cast<unsigned char>((k + 85 * c) % 256);
+  {
+    auto out = OIIO::ImageOutput::create(path);
+    ASSERT_TRUE(out);
+    ASSERT_TRUE(out->open(path, OIIO::ImageSpec(16, 16, 4, OIIO::TypeDesc::UINT8)));
+    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT8, bytes.data()));
+    ASSERT_TRUE(out->close());
+  }
+  std::vector<float> floats(bytes.size());
+  {
+    auto in = OIIO::ImageInput::open(path);
+    ASSERT_TRUE(in);
+    ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::FLOAT, floats.data()));
+  }
+  for (const Transfer t : {Transfer::automatic, Transfer::srgb, Transfer::linear}) {
+    const ImageLoad l = load_image(path, t);
+    ASSERT_TRUE(l.ok()) << l.error;
+    ASSERT_EQ(l.image.texels.size(), floats.size());
+    for (std::size_t i = 0; i < floats.size(); ++i) {
+      const bool colour = i % 4 < 3 && t != Transfer::linear;
+      ASSERT_EQ(l.image.texels[i], colour ? srgb_to_linear(floats[i]) : floats[i])
+          << "transfer " << int(t) << " value " << i;
+    }
+  }
 }
 
 TEST(Image, AnExrWindowKeepsItsPlaceInTheFullImage) {
