@@ -4,7 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <vector>
+
+#include "ggx_albedo_table.hpp"
 
 namespace dgtex {
 
@@ -79,56 +80,16 @@ S ggx_reflection_pdf(const Vec3<S>& wo, const Vec3<S>& wi, const GgxRoughness<S>
   return ggx_visible_normal_pdf(wo, h, a) / (4 * oh);
 }
 
-namespace {
-
-constexpr int kAlbedoNodes = 17;
-
-/// E(μ, α) by the midpoint rule over half-vectors (dω_i = 4 wo·h dω_h), in u with
-/// tan θ_h = α tan u: GGX's peak, α wide in tan θ_h, becomes smooth in u for every α.
-double albedo_by_quadrature(double mu, double alpha) {
-  const double pi = std::numbers::pi;
-  const Vec3<double> wo(std::sqrt(std::max(0.0, 1 - mu * mu)), 0, mu);
-  const GgxRoughness<double> a{alpha, alpha};
-  constexpr int nt = 96, np = 48;
-  const double du = (pi / 2) / nt;
-  double sum = 0;
-  for (int i = 0; i < nt; ++i) {
-    const double tu = std::tan((i + 0.5) * du);
-    const double theta = std::atan(alpha * tu);
-    const double dtheta = alpha * (1 + tu * tu) / (1 + alpha * alpha * tu * tu) * du;
-    const double z = std::cos(theta), r = std::sin(theta);
-    for (int j = 0; j < np; ++j) {
-      const double phi = pi * (j + 0.5) / np;  // symmetric in φ: half the circle, twice
-      const Vec3<double> h(r * std::cos(phi), r * std::sin(phi), z);
-      const double oh = wo.dot(h);
-      const Vec3<double> wi = 2 * oh * h - wo;
-      if (!(oh > 0) || !(wi(2) > 0)) continue;
-      sum += ggx_distribution(h, a) * ggx_masking_shadowing(wo, wi, a) * oh / mu * r * dtheta *
-             (2 * pi / np);
-    }
-  }
-  return sum;
-}
-
-}  // namespace
-
 double ggx_albedo(double mu, double alpha) {
-  // Nodes: μ_k = max(k/16, 0.02), α_k = max((k/16)², 0.001) (√α uniform).
-  static const std::vector<double> table = [] {
-    std::vector<double> t(std::size_t(kAlbedoNodes) * kAlbedoNodes);
-    for (int a = 0; a < kAlbedoNodes; ++a)
-      for (int m = 0; m < kAlbedoNodes; ++m) {
-        const double r = double(a) / (kAlbedoNodes - 1);
-        t[std::size_t(a) * kAlbedoNodes + m] = albedo_by_quadrature(
-            std::max(0.02, double(m) / (kAlbedoNodes - 1)), std::max(0.001, r * r));
-      }
-    return t;
-  }();
+  // The stored nodes (ggx_albedo_table.hpp), bilinearly.
+  using shading_detail::kAlbedoNodes;
   const double x = std::clamp(mu, 0.0, 1.0) * (kAlbedoNodes - 1);
   const double y = std::sqrt(std::clamp(alpha, 0.0, 1.0)) * (kAlbedoNodes - 1);
   const int x0 = std::min(int(x), kAlbedoNodes - 2), y0 = std::min(int(y), kAlbedoNodes - 2);
   const double fx = x - x0, fy = y - y0;
-  const auto at = [&](int a, int m) { return table[std::size_t(a) * kAlbedoNodes + m]; };
+  const auto at = [](int a, int m) {
+    return shading_detail::kGgxAlbedo[std::size_t(a) * kAlbedoNodes + std::size_t(m)];
+  };
   return (1 - fy) * ((1 - fx) * at(y0, x0) + fx * at(y0, x0 + 1)) +
          fy * ((1 - fx) * at(y0 + 1, x0) + fx * at(y0 + 1, x0 + 1));
 }

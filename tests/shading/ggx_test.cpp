@@ -9,7 +9,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iomanip>
 #include <numbers>
+#include <sstream>
 
 #include "dgtex/shading/glossy_brdf.hpp"
 #include "support/finite_differences.hpp"
@@ -165,6 +167,52 @@ TEST(Ggx, TheAlbedoTableIsTheWhiteFurnaceQuadrature) {
       EXPECT_NEAR(ggx_albedo(mu, alpha), quad, 0.01) << "α " << alpha << " μ " << mu;
     }
   EXPECT_LE(ggx_albedo(1, 1), ggx_albedo(1, 0.1));  // rougher loses more
+}
+
+/// What ggx_albedo's table holds at its nodes (src/shading/ggx_albedo_table.hpp): E(μ, α) by
+/// the midpoint rule over half-vectors (dω_i = 4 wo·h dω_h), in u with tan θ_h = α tan u:
+/// GGX's peak, α wide in tan θ_h, becomes smooth in u for every α.
+double albedo_by_quadrature(double mu, double alpha) {
+  const double pi = std::numbers::pi;
+  const Vec3<double> wo(std::sqrt(std::max(0.0, 1 - mu * mu)), 0, mu);
+  const GgxRoughness<double> a{alpha, alpha};
+  constexpr int nt = 96, np = 48;
+  const double du = (pi / 2) / nt;
+  double sum = 0;
+  for (int i = 0; i < nt; ++i) {
+    const double tu = std::tan((i + 0.5) * du);
+    const double theta = std::atan(alpha * tu);
+    const double dtheta = alpha * (1 + tu * tu) / (1 + alpha * alpha * tu * tu) * du;
+    const double z = std::cos(theta), r = std::sin(theta);
+    for (int j = 0; j < np; ++j) {
+      const double phi = pi * (j + 0.5) / np;  // symmetric in φ: half the circle, twice
+      const Vec3<double> h(r * std::cos(phi), r * std::sin(phi), z);
+      const double oh = wo.dot(h);
+      const Vec3<double> wi = 2 * oh * h - wo;
+      if (!(oh > 0) || !(wi(2) > 0)) continue;
+      sum += ggx_distribution(h, a) * ggx_masking_shadowing(wo, wi, a) * oh / mu * r * dtheta *
+             (2 * pi / np);
+    }
+  }
+  return sum;
+}
+
+TEST(Ggx, TheAlbedoTableHoldsItsQuadratureAtTheNodes) {
+  // Nodes μ_m = max(m/16, 0.02), α_a = max((a/16)², 0.001), √α uniform; the lookup at a node is
+  // the node's value. On a mismatch (the BRDF changed), the failure prints the table to paste.
+  constexpr int n = 17;
+  std::ostringstream table;
+  table << std::setprecision(17);
+  for (int a = 0; a < n; ++a) {
+    table << "\n   ";
+    for (int m = 0; m < n; ++m) {
+      const double r = double(a) / (n - 1), mu = double(m) / (n - 1);
+      const double e = albedo_by_quadrature(std::max(0.02, mu), std::max(0.001, r * r));
+      table << " " << e << ",";
+      EXPECT_NEAR(ggx_albedo(mu, r * r), e, 1e-15) << "α node " << a << " μ node " << m;
+    }
+  }
+  if (HasFailure()) ADD_FAILURE() << "the table, α rows by μ columns:" << table.str();
 }
 
 TEST(GlossyBrdf, SamplerMatchesItsPdfAndEnergyIsConserved) {
