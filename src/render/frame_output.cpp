@@ -9,9 +9,10 @@ namespace dgtex::render {
 std::string save_frame(const Frame& frame, const std::string& path) {
   const bool exr = has_extension(path, ".exr");
   if (!exr && !frame.aovs.empty()) return path + ": AOVs need an .exr output";
-  if (!exr || frame.aovs.empty()) {
-    Image color = frame.color;
-    if (exr) color.channel_names = {"R", "G", "B"};
+  if (!exr) return save_image(frame.color, path);
+  if (frame.aovs.empty()) {
+    Image color = frame.color;  // (a copy, for the channel names)
+    color.channel_names = {"R", "G", "B"};
     return save_image(color, path);
   }
   // One EXR: R, G, B, then the AOVs' named channels, interleaved per pixel.

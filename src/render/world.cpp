@@ -2,6 +2,7 @@
 
 #include <Eigen/SVD>
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include <cmath>
 #include <filesystem>
@@ -257,13 +258,41 @@ WorldLoad World::load(const Scene& scene) {
   impl->scene = scene;
   impl->materials = scene.materials;
   impl->tile_cache = std::make_shared<TileCache>(std::size_t(scene.render.texture_cache_mb) << 20);
-  // Textures are independent: decoded and their pyramids built in parallel, then taken in
-  // the scene's order (so errors and warnings come out as from a sequential load).
+  // The files are independent — textures (decoded, their pyramids built), the environment and
+  // the meshes with their materials' textures — so they load at once, in parallel, and are then
+  // taken in the scene's order (errors and warnings come out as from a sequential load).
   struct Loaded {
     Texture texture;
     std::string error, warning;
   };
   std::vector<Loaded> loaded(scene.textures.size());
+  std::optional<EnvironmentLoad> environment;
+  struct MeshFile {
+    std::optional<MeshLoad> mesh;      ///< loaded, if the object is a mesh whose file exists
+    std::vector<TextureLoad> images;  ///< its file materials' textures, by material
+  };
+  std::vector<MeshFile> mesh_files(scene.objects.size());
+  tbb::task_group files;
+  if (const std::optional<EnvironmentDesc>& e = scene.environment)
+    files.run([&] { environment = load_environment(e->path, e->rotation, e->intensity); });
+  files.run([&] {
+    tbb::parallel_for(std::size_t(0), scene.objects.size(), [&](std::size_t k) {
+      const ObjectDesc& obj = scene.objects[k];
+      if (obj.kind != ObjectDesc::Kind::mesh || (obj.optional && !std::filesystem::exists(obj.path)))
+        return;
+      MeshFile& f = mesh_files[k];
+      f.mesh = load_mesh(obj.path);
+      if (!f.mesh->ok() || !obj.file_materials) return;
+      const Mesh& mesh = f.mesh->mesh;
+      f.images.resize(mesh.materials.size());
+      TextureFileOptions options;
+      options.cache = impl->tile_cache;
+      tbb::parallel_for(std::size_t(0), mesh.materials.size(), [&](std::size_t m) {
+        if (!mesh.materials[m].diffuse_texture.empty())
+          f.images[m] = load_texture(mesh.materials[m].diffuse_texture, options);
+      });
+    });
+  });
   tbb::parallel_for(std::size_t(0), scene.textures.size(), [&](std::size_t k) {
     const TextureDesc& t = scene.textures[k];
     Loaded& l = loaded[k];
@@ -292,6 +321,7 @@ WorldLoad World::load(const Scene& scene) {
                 (stand_in.kind == TextureDesc::Kind::checker ? "checker" : "grid");
     l.texture = Texture(rasterize(stand_in), t.wrap);
   });
+  files.wait();
   for (Loaded& l : loaded) {
     if (!l.error.empty()) {
       out.error = l.error;
@@ -318,7 +348,7 @@ WorldLoad World::load(const Scene& scene) {
     }
 
   if (const std::optional<EnvironmentDesc>& e = scene.environment) {
-    EnvironmentLoad env = load_environment(e->path, e->rotation, e->intensity);
+    EnvironmentLoad env = std::move(*environment);
     if (!env.ok() && e->fallback_sky) {
       impl->warnings.push_back("environment: " + env.error +
                                " (is blender-data installed?); using a procedural sky");
@@ -371,13 +401,13 @@ WorldLoad World::load(const Scene& scene) {
       impl->analytic.push_back(a);
       continue;
     }
-    if (obj.optional && !std::filesystem::exists(obj.path)) {
+    if (!mesh_files[k].mesh) {  // optional, and not found
       impl->warnings.push_back("object " + (obj.name.empty() ? std::to_string(k) : obj.name) +
                                ": " + obj.path +
                                " not found (is assimp-testmodels installed?); left out");
       continue;
     }
-    MeshLoad ml = load_mesh(obj.path);
+    const MeshLoad& ml = *mesh_files[k].mesh;
     if (!ml.ok()) {
       out.error = where(scene, k) + ml.error;
       return out;
@@ -424,14 +454,7 @@ WorldLoad World::load(const Scene& scene) {
     // File materials: one renderer material per textured MTL material.
     std::vector<int> file_material(mesh.materials.size(), obj.material);
     if (obj.file_materials) {
-      // Loaded and their pyramids built in parallel, as the scene's textures are.
-      std::vector<TextureLoad> images(mesh.materials.size());
-      TextureFileOptions options;
-      options.cache = impl->tile_cache;
-      tbb::parallel_for(std::size_t(0), mesh.materials.size(), [&](std::size_t f) {
-        if (mesh.materials[f].diffuse_texture.empty()) return;
-        images[f] = load_texture(mesh.materials[f].diffuse_texture, options);
-      });
+      std::vector<TextureLoad>& images = mesh_files[k].images;  // loaded with the mesh
       for (std::size_t f = 0; f < mesh.materials.size(); ++f) {
         const auto& mm = mesh.materials[f];
         if (mm.diffuse_texture.empty()) continue;

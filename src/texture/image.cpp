@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 
 #include "dgtex/io/atomic_file.hpp"
@@ -165,6 +166,71 @@ ImageLoad load_image(const std::string& path, Transfer transfer, ImageUse use) {
   return out;
 }
 
+namespace {
+
+/// Linear values to the 8-bit sRGB bytes OpenImageIO makes of linear_to_srgb(clamp(x, 0, 1)):
+/// the same bytes, by table. thresholds[k] is the least x whose byte is at least k (found once
+/// by bisection over the floats, the byte being monotone in x); a 4096-bucket index over [0, 1]
+/// starts each value within a step or two of its byte. Per value a pow and a conversion were
+/// most of writing a PNG.
+struct Srgb8Encoder {
+  static constexpr int kBuckets = 4096;
+  std::array<float, 257> thresholds{};  ///< [0] = 0, [256] = +inf
+  std::array<unsigned char, kBuckets + 1> start{};
+  static unsigned char slow(float x) {
+    const float e = linear_to_srgb(std::clamp(x, 0.0f, 1.0f));
+    unsigned char b;
+    OIIO::convert_pixel_values(OIIO::TypeDesc::FLOAT, &e, OIIO::TypeDesc::UINT8, &b, 1);
+    return b;
+  }
+  Srgb8Encoder() {
+    thresholds[256] = std::numeric_limits<float>::infinity();
+    for (int k = 1; k < 256; ++k) {
+      float lo = 0, hi = 1;  // slow(lo) < k <= slow(hi)
+      while (std::nextafter(lo, hi) < hi) {
+        const float mid = lo + (hi - lo) / 2;
+        const float m = mid > lo && mid < hi ? mid : std::nextafter(lo, hi);
+        (slow(m) >= k ? hi : lo) = m;
+      }
+      thresholds[std::size_t(k)] = hi;
+    }
+    for (int i = 0; i <= kBuckets; ++i) {
+      const float x = float(i) / kBuckets;
+      int b = 0;
+      while (b < 255 && thresholds[std::size_t(b) + 1] <= x) ++b;
+      start[std::size_t(i)] = static_cast<unsigned char>(b);
+    }
+  }
+  unsigned char operator()(float x) const {
+    if (!(x > 0)) return 0;  // and NaN
+    if (x >= 1) return 255;
+    int b = start[std::size_t(x * kBuckets)];
+    while (thresholds[std::size_t(b) + 1] <= x) ++b;
+    return static_cast<unsigned char>(b);
+  }
+};
+
+/// The colour channels (colour_channels(): not alpha) as sRGB bytes, the others as OpenImageIO
+/// turns floats into bytes.
+std::vector<unsigned char> encode_srgb8(const Image& im) {
+  static const Srgb8Encoder encode;
+  std::vector<unsigned char> bytes(im.texels.size());
+  const int colour = colour_channels(im.channels);
+  const std::size_t pixels = std::size_t(im.width) * im.height;
+  for (std::size_t p = 0; p < pixels; ++p)
+    for (int c = 0; c < im.channels; ++c) {
+      const std::size_t i = p * std::size_t(im.channels) + std::size_t(c);
+      if (c < colour)
+        bytes[i] = encode(im.texels[i]);
+      else
+        OIIO::convert_pixel_values(OIIO::TypeDesc::FLOAT, &im.texels[i], OIIO::TypeDesc::UINT8,
+                                   &bytes[i], 1);
+    }
+  return bytes;
+}
+
+}  // namespace
+
 std::string save_image(const Image& im, const std::string& path, Transfer transfer) {
   if (im.empty()) return path + ": empty image";
   if (im.texels.size() != std::size_t(im.width) * im.height * im.channels)
@@ -191,20 +257,20 @@ std::string save_image(const Image& im, const std::string& path, Transfer transf
     spec.channelnames = im.channel_names;
     spec.alpha_channel = -1;
   }
-  std::vector<float> data = im.texels;
+  std::vector<unsigned char> bytes;
   if (encode) {
-    const int colour = colour_channels(im.channels);
-    for (std::size_t p = 0; p < std::size_t(im.width) * im.height; ++p)
-      for (int c = 0; c < colour; ++c) {
-        float& t = data[p * im.channels + c];
-        t = linear_to_srgb(std::clamp(t, 0.0f, 1.0f));
-      }
+    bytes = encode_srgb8(im);
     spec.attribute("oiio:ColorSpace", "sRGB");
+    // zlib level 3, not libpng's 6: on a rendered frame half the time for 7 % more bytes.
+    if (has_extension(path, ".png")) spec.attribute("png:compressionLevel", 3);
   }
   // Atomically: a temporary sibling with the same extension, then a rename over `path`.
   const std::string tmp = temporary_sibling(path);
-  if (!out->open(tmp, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, data.data()) ||
-      !out->close()) {
+  const auto write = [&] {
+    return encode ? out->write_image(OIIO::TypeDesc::UINT8, bytes.data())
+                  : out->write_image(OIIO::TypeDesc::FLOAT, im.texels.data());
+  };
+  if (!out->open(tmp, spec) || !write() || !out->close()) {
     const std::string e = out->geterror();
     std::error_code ec;
     std::filesystem::remove(tmp, ec);

@@ -653,6 +653,42 @@ TEST(Image, EightBitFilesDecodeAsOpenImageIOsFloatsThroughTheSrgbCurve) {
   }
 }
 
+// 8-bit outputs are encoded by a table: every byte must be what OpenImageIO makes of the float
+// linear_to_srgb(clamp(x, 0, 1)) — at random values, out of range, and within 64 floats either
+// side of every byte's boundary, where a rounding slip would show.
+TEST(Image, EightBitOutputsEncodeAsOpenImageIODoesTheSrgbCurve) {
+  std::vector<float> values = {0.0f, -0.0f, -1.0f, 1.0f, 2.0f, 1e-30f, 1e-45f,
+                               std::numeric_limits<float>::infinity()};
+  for (int k = 0; k < 255; ++k) {
+    float x = srgb_to_linear((k + 0.5f) / 255);
+    for (int j = 0; j < 64; ++j) x = std::nextafter(x, 0.0f);
+    for (int j = 0; j < 129; ++j, x = std::nextafter(x, 1.0f)) values.push_back(x);
+  }
+  auto g = test::rng(907);
+  while (values.size() % 3 != 0 || values.size() < 300000) values.push_back(test::uniform(g, 0, 1));
+  const int width = 500, height = int(values.size() / 3 + width - 1) / width;
+  Image im = make_image(width, height, 3);
+  std::copy(values.begin(), values.end(), im.texels.begin());
+  const std::string path = ::testing::TempDir() + "/dgtex-encode.png";
+  ASSERT_EQ(save_image(im, path), "");
+  std::vector<unsigned char> bytes(im.texels.size());
+  {
+    auto in = OIIO::ImageInput::open(path);
+    ASSERT_TRUE(in);
+    ASSERT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, bytes.data()));
+  }
+  int wrong = 0;
+  for (std::size_t i = 0; i < im.texels.size(); ++i) {
+    const float e = linear_to_srgb(std::clamp(im.texels[i], 0.0f, 1.0f));
+    unsigned char expected;
+    OIIO::convert_pixel_values(OIIO::TypeDesc::FLOAT, &e, OIIO::TypeDesc::UINT8, &expected, 1);
+    if (bytes[i] != expected && ++wrong < 5)
+      ADD_FAILURE() << "x = " << im.texels[i] << ": byte " << int(bytes[i]) << ", OIIO's "
+                    << int(expected);
+  }
+  EXPECT_EQ(wrong, 0);
+}
+
 TEST(Image, AnExrWindowKeepsItsPlaceInTheFullImage) {
   Image im = make_image(5, 3, 2);
   for (std::size_t k = 0; k < im.texels.size(); ++k)
