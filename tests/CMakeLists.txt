@@ -12,6 +12,7 @@ endfunction()
 
 dgtex_test(math_test
   math/norms_test.cpp
+  math/polynomial_roots_test.cpp
   math/small_matrix_test.cpp
   math/simd_level_test.cpp
   math/simd_scalar_test.cpp

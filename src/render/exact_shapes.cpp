@@ -1,12 +1,11 @@
 #include "exact_shapes.hpp"
 
-#include <unsupported/Eigen/Polynomials>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 
 #include "dgtex/geometry/parametric_surfaces.hpp"
+#include "dgtex/math/polynomial_roots.hpp"
 
 namespace dgtex::render::detail {
 
@@ -42,9 +41,9 @@ int quadric_roots(double a, double b, double c, double& t0, double& t1) {
 }
 
 /// The ray's hits in (t_min, t_max) on the torus (|x|² + R² − r²)² = 4R²(x² + y²): the real
-/// roots of the quartic f(o + t·d), found by Eigen's companion-matrix solver on a ray shifted to
-/// its closest approach to the centre (small coefficients), then polished by Newton steps on f
-/// itself. Rays that miss the torus's slab |z| ≤ r or its bounding sphere inside the interval
+/// roots of the quartic f(o + t·d) on a ray shifted to its closest approach to the centre (small
+/// coefficients), isolated in the interval (math/polynomial_roots.hpp), then polished by Newton
+/// steps on f itself. Rays that miss the torus's slab |z| ≤ r or its bounding sphere inside the interval
 /// are answered without the solver (most rays that come near a torus do: shadow rays, rays
 /// over it). Returns how many roots were written to `roots`, in increasing order.
 int torus_roots(const Vec3<double>& o0, const Vec3<double>& d, double big_r, double small_r,
@@ -70,20 +69,18 @@ int torus_roots(const Vec3<double>& o0, const Vec3<double>& d, double big_r, dou
   const double r2 = big_r * big_r, b = o.dot(d), c = o.squaredNorm() + r2 - small_r * small_r;
   const double pa = d.head<2>().squaredNorm(), pb = o.head<2>().dot(d.head<2>()),
                pc = o.head<2>().squaredNorm();
-  Eigen::Matrix<double, 5, 1> poly;  // increasing powers of t
-  poly << c * c - 4 * r2 * pc, 4 * b * c - 8 * r2 * pb, 4 * b * b + 2 * a * c - 4 * r2 * pa,
-      4 * a * b, a * a;
-  Eigen::PolynomialSolver<double, 4> solver(poly);
+  const std::array<double, 5> poly = {  // increasing powers of t
+      c * c - 4 * r2 * pc, 4 * b * c - 8 * r2 * pb, 4 * b * b + 2 * a * c - 4 * r2 * pa, 4 * a * b,
+      a * a};
   const auto f = [&](double t, double& df) {
     const Vec3<double> x = o + t * d;
     const double s = x.squaredNorm() + r2 - small_r * small_r;
     df = (4 * s * x - 8 * r2 * Vec3<double>(x(0), x(1), 0)).dot(d);
     return s * s - 4 * r2 * x.head<2>().squaredNorm();
   };
-  int n = 0;
-  for (const auto& z : solver.roots()) {
-    if (std::abs(z.imag()) > 1e-6 * (1 + std::abs(z.real()))) continue;
-    double t = z.real();
+  const int n = polynomial_roots_in(poly, lo, hi, roots.data());
+  for (int r = 0; r < n; ++r) {
+    double t = roots[std::size_t(r)];
     for (int k = 0; k < 3; ++k) {
       double df;
       const double v = f(t, df);
@@ -92,7 +89,7 @@ int torus_roots(const Vec3<double>& o0, const Vec3<double>& d, double big_r, dou
       if (!std::isfinite(step) || std::abs(step) > 1e-3 * (1 + std::abs(t))) break;
       t -= step;
     }
-    roots[std::size_t(n++)] = t0 + t;
+    roots[std::size_t(r)] = t0 + t;
   }
   for (int i = 1; i < n; ++i)  // at most four: insertion (std::sort trips GCC's bounds check)
     for (int j = i; j > 0 && roots[std::size_t(j)] < roots[std::size_t(j - 1)]; --j)
