@@ -82,7 +82,7 @@ def default_scene():
 def render(scene=None, *, width=None, height=None, spp=None, filter=None, norm=None,
            footprint=None, fast_ewa=False, max_anisotropy=None, lod_bias=None, ewa_cutoff=None,
            ewa_minor_texels=None, aovs=(), threads=0, base_dir=None, specular_aa=None,
-           texture_cache_mb=None):
+           texture_cache_mb=None, max_texture_texels=None):
     """Renders a scene as ``dgtex render`` does, returning ``(image, aovs)``.
 
     scene: None (the built-in scene), a path to a scene file (str or os.PathLike), or a dict
@@ -91,7 +91,9 @@ def render(scene=None, *, width=None, height=None, spp=None, filter=None, norm=N
     the scene's size, samples per pixel, footprint model (FOOTPRINTS) and, for every material,
     the texture filter; specular_aa=False is ``--no-specular-aa`` (None: the scene's);
     texture_cache_mb is ``--texture-cache-mb``, the tile cache's budget for tiled (.tx)
-    textures (None: the scene's render.texture_cache_mb).
+    textures (None: the scene's render.texture_cache_mb); max_texture_texels is
+    ``--max-texture-texels``, the most texels an image texture read whole may have (None: the
+    scene's render.max_texture_texels, 16384²).
 
     image: (height, width, 3) float32, linear RGB. aovs: dict of name → (height, width, k)
     float32 for each requested AOV (uv, jacobian, sigma, lod, normal, depth, curvature), with
@@ -113,7 +115,8 @@ def render(scene=None, *, width=None, height=None, spp=None, filter=None, norm=N
                          max_anisotropy,
                          lod_bias, ewa_cutoff, ewa_minor_texels, list(aovs), int(threads),
                          None if specular_aa is None else bool(specular_aa),
-                         None if texture_cache_mb is None else int(texture_cache_mb))
+                         None if texture_cache_mb is None else int(texture_cache_mb),
+                         None if max_texture_texels is None else int(max_texture_texels))
 
 
 __all__ = [

@@ -239,4 +239,5 @@ def render(scene: Union[None, Path, Mapping[str, Any]] = None, *, width: int | N
            ewa_cutoff: float | None = None, ewa_minor_texels: float | None = None,
            aovs: Union[str, Sequence[AovName]] = (), threads: int = 0,
            base_dir: Path | None = None, specular_aa: bool | None = None,
-           texture_cache_mb: int | None = None) -> tuple[np.ndarray, dict[str, np.ndarray]]: ...
+           texture_cache_mb: int | None = None,
+           max_texture_texels: int | None = None) -> tuple[np.ndarray, dict[str, np.ndarray]]: ...

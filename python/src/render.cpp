@@ -29,7 +29,8 @@ py::tuple render_scene(const std::optional<std::string>& text,
                        const py::object& lod_bias, const py::object& ewa_cutoff,
                        const py::object& ewa_minor_texels,
                        const std::vector<std::string>& aov_names, int threads,
-                       const py::object& specular_aa, const py::object& texture_cache_mb) {
+                       const py::object& specular_aa, const py::object& texture_cache_mb,
+                       const py::object& max_texture_texels) {
   using namespace dgtex::render;
   render::SceneOverrides o;
   o.width = optional_of<int>(width), o.height = optional_of<int>(height);
@@ -47,6 +48,10 @@ py::tuple render_scene(const std::optional<std::string>& text,
   o.texture_cache_mb = optional_of<int>(texture_cache_mb);
   if (o.texture_cache_mb)
     in_range(*o.texture_cache_mb, {1, double(kMaxTextureCacheMb)}, "texture_cache_mb");
+  o.max_texture_texels = optional_of<long long>(max_texture_texels);
+  if (o.max_texture_texels)
+    in_range(double(*o.max_texture_texels), {1, double(kMaxTextureTexelsLimit)},
+             "max_texture_texels");
   o.max_anisotropy = optional_of<float>(max_anisotropy);
   o.lod_bias = optional_of<float>(lod_bias);
   o.ewa_cutoff = optional_of<float>(ewa_cutoff);
@@ -104,7 +109,8 @@ void bind_render(py::module_& m) {
         py::arg("width"), py::arg("height"), py::arg("spp"), py::arg("filter"), py::arg("norm"),
         py::arg("footprint"), py::arg("fast_ewa"), py::arg("max_anisotropy"), py::arg("lod_bias"),
         py::arg("ewa_cutoff"), py::arg("ewa_minor_texels"), py::arg("aovs"), py::arg("threads"),
-        py::arg("specular_aa"), py::arg("texture_cache_mb"), "dgtex.render()'s native half");
+        py::arg("specular_aa"), py::arg("texture_cache_mb"), py::arg("max_texture_texels"),
+        "dgtex.render()'s native half");
   m.def(
       "_default_scene_json", [] { return std::string(render::default_scene_json()); },
       "The built-in scene as JSON text");

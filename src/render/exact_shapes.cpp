@@ -43,8 +43,8 @@ int quadric_roots(double a, double b, double c, double& t0, double& t1) {
 /// The ray's hits in (t_min, t_max) on the torus (|x|² + R² − r²)² = 4R²(x² + y²): the real
 /// roots of the quartic f(o + t·d) on a ray shifted to its closest approach to the centre (small
 /// coefficients), isolated in the interval (math/polynomial_roots.hpp), then polished by Newton
-/// steps on f itself. Rays that miss the torus's slab |z| ≤ r or its bounding sphere inside the interval
-/// are answered without the solver (most rays that come near a torus do: shadow rays, rays
+/// steps on f itself. Rays that miss the torus's slab |z| ≤ r or its bounding sphere inside the
+/// interval are answered without the solver (most rays that come near a torus do: shadow rays, rays
 /// over it). Returns how many roots were written to `roots`, in increasing order.
 int torus_roots(const Vec3<double>& o0, const Vec3<double>& d, double big_r, double small_r,
                 double t_min, double t_max, std::array<double, 4>& roots) {
@@ -69,9 +69,9 @@ int torus_roots(const Vec3<double>& o0, const Vec3<double>& d, double big_r, dou
   const double r2 = big_r * big_r, b = o.dot(d), c = o.squaredNorm() + r2 - small_r * small_r;
   const double pa = d.head<2>().squaredNorm(), pb = o.head<2>().dot(d.head<2>()),
                pc = o.head<2>().squaredNorm();
-  const std::array<double, 5> poly = {  // increasing powers of t
-      c * c - 4 * r2 * pc, 4 * b * c - 8 * r2 * pb, 4 * b * b + 2 * a * c - 4 * r2 * pa, 4 * a * b,
-      a * a};
+  const std::array<double, 5> poly = {// increasing powers of t
+                                      c * c - 4 * r2 * pc, 4 * b * c - 8 * r2 * pb,
+                                      4 * b * b + 2 * a * c - 4 * r2 * pa, 4 * a * b, a * a};
   const auto f = [&](double t, double& df) {
     const Vec3<double> x = o + t * d;
     const double s = x.squaredNorm() + r2 - small_r * small_r;
@@ -149,7 +149,8 @@ double intersect_exact(const ObjectDesc& obj, const Vec3<double>& o, const Vec3<
     case ObjectDesc::Kind::torus: {
       std::array<double, 4> roots;
       const int n = torus_roots(o, d, obj.radius, obj.minor_radius, t_min, t_max, roots);
-      for (int r = 0; r < n; ++r) accept(roots[std::size_t(r)]);
+      for (int r = 0; r < n; ++r)
+        accept(roots[std::size_t(r)]);
       break;
     }
     case ObjectDesc::Kind::bilinear_patch:

@@ -28,6 +28,7 @@ void apply_overrides(Scene& scene, const SceneOverrides& o) {
   if (o.footprint) scene.render.footprint = *o.footprint;
   if (o.specular_aa) scene.render.specular_aa = *o.specular_aa;
   if (o.texture_cache_mb) scene.render.texture_cache_mb = *o.texture_cache_mb;
+  if (o.max_texture_texels) scene.render.max_texture_texels = *o.max_texture_texels;
   apply(scene.render.filter, o);
   for (MaterialDesc& m : scene.materials)
     if (m.filter) apply(*m.filter, o);

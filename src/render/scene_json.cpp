@@ -275,6 +275,8 @@ class SceneReader {
     r.ambient = color(f, "ambient", r.ambient);
     r.specular_aa = f.boolean("specular_aa", r.specular_aa);
     r.texture_cache_mb = f.integer("texture_cache_mb", r.texture_cache_mb, 1, kMaxTextureCacheMb);
+    r.max_texture_texels =
+        f.integer("max_texture_texels", int(r.max_texture_texels), 1, int(kMaxTextureTexelsLimit));
     f.finish();
   }
 

@@ -1,8 +1,8 @@
 #include "dgtex/render/world.hpp"
 
-#include <Eigen/SVD>
 #include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
+#include <Eigen/SVD>
 
 #include <cmath>
 #include <filesystem>
@@ -70,8 +70,8 @@ struct World::Impl {
     double radius2 = inf;  ///< squared; inf: unbounded
   };
   std::vector<Analytic> analytic;
-  std::vector<detail::MeshData> meshes;      ///< by Embree geometry id
-  bool has_patches = false;                  ///< shadow rays then take the exact path
+  std::vector<detail::MeshData> meshes;  ///< by Embree geometry id
+  bool has_patches = false;              ///< shadow rays then take the exact path
   detail::EmbreeScene bvh;
 
   /// The closest analytic hit in (t_min, t_max): its t and object, or t = inf.
@@ -268,17 +268,20 @@ WorldLoad World::load(const Scene& scene) {
   std::vector<Loaded> loaded(scene.textures.size());
   std::optional<EnvironmentLoad> environment;
   struct MeshFile {
-    std::optional<MeshLoad> mesh;      ///< loaded, if the object is a mesh whose file exists
+    std::optional<MeshLoad> mesh;     ///< loaded, if the object is a mesh whose file exists
     std::vector<TextureLoad> images;  ///< its file materials' textures, by material
   };
   std::vector<MeshFile> mesh_files(scene.objects.size());
   tbb::task_group files;
+  const auto max_texels = std::size_t(scene.render.max_texture_texels);
   if (const std::optional<EnvironmentDesc>& e = scene.environment)
-    files.run([&] { environment = load_environment(e->path, e->rotation, e->intensity); });
+    files.run(
+        [&] { environment = load_environment(e->path, e->rotation, e->intensity, max_texels); });
   files.run([&] {
     tbb::parallel_for(std::size_t(0), scene.objects.size(), [&](std::size_t k) {
       const ObjectDesc& obj = scene.objects[k];
-      if (obj.kind != ObjectDesc::Kind::mesh || (obj.optional && !std::filesystem::exists(obj.path)))
+      if (obj.kind != ObjectDesc::Kind::mesh ||
+          (obj.optional && !std::filesystem::exists(obj.path)))
         return;
       MeshFile& f = mesh_files[k];
       f.mesh = load_mesh(obj.path);
@@ -287,6 +290,7 @@ WorldLoad World::load(const Scene& scene) {
       f.images.resize(mesh.materials.size());
       TextureFileOptions options;
       options.cache = impl->tile_cache;
+      options.max_texels = max_texels;
       tbb::parallel_for(std::size_t(0), mesh.materials.size(), [&](std::size_t m) {
         if (!mesh.materials[m].diffuse_texture.empty())
           f.images[m] = load_texture(mesh.materials[m].diffuse_texture, options);
@@ -305,6 +309,7 @@ WorldLoad World::load(const Scene& scene) {
     options.wrap_u = options.wrap_v = t.wrap;
     options.cache = impl->tile_cache;
     options.missing_color.head<3>() = t.missing_color.cast<float>();
+    options.max_texels = max_texels;
     TextureLoad img = load_texture(t.path, options);
     if (img.ok()) {
       l.texture = std::move(img.texture);
@@ -316,9 +321,12 @@ WorldLoad World::load(const Scene& scene) {
     }
     TextureDesc stand_in = t;
     stand_in.kind = *t.fallback;
-    l.warning = "texture " + t.name + ": " + img.error +
-                " (is assimp-testmodels installed?); using a procedural " +
-                (stand_in.kind == TextureDesc::Kind::checker ? "checker" : "grid");
+    l.warning =
+        "texture " + t.name + ": " + img.error +
+        (std::filesystem::exists(t.path) ? std::string()
+                                         : std::string(" (is assimp-testmodels installed?)")) +
+        "; using a procedural " +
+        (stand_in.kind == TextureDesc::Kind::checker ? "checker" : "grid");
     l.texture = Texture(rasterize(stand_in), t.wrap);
   });
   files.wait();

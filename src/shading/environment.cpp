@@ -220,10 +220,10 @@ Mat23<double> widened_direction_footprint(const Mat23<double>& dr_dij, const Vec
   return root * basis.transpose();
 }
 
-EnvironmentLoad load_environment(const std::string& path, double rotation_degrees,
-                                 double intensity) {
+EnvironmentLoad load_environment(const std::string& path, double rotation_degrees, double intensity,
+                                 std::size_t max_texels) {
   EnvironmentLoad r;
-  ImageLoad im = load_image(path, Transfer::automatic, ImageUse::texture);
+  ImageLoad im = load_image(path, Transfer::automatic, ImageUse::texture, max_texels);
   if (!im.ok()) {
     r.error = im.error;
     return r;

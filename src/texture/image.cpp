@@ -41,6 +41,10 @@ void decode_srgb(Image& image) {
 
 namespace texture_detail {
 
+std::string over_texel_budget(std::size_t budget) {
+  return " over the texture budget of " + std::to_string(budget) + " texels (max_texture_texels)";
+}
+
 bool decodes_srgb(const OIIO::ImageSpec& spec, Transfer transfer) {
   if (transfer != Transfer::automatic) return transfer == Transfer::srgb;
   const std::string space = spec.get_string_attribute("oiio:ColorSpace");
@@ -72,8 +76,8 @@ const Srgb8Table& srgb8_table() {
   return table;
 }
 
-void decode_uint8_texels(const unsigned char* bytes, float* texels, std::size_t count,
-                         int channels, bool srgb) {
+void decode_uint8_texels(const unsigned char* bytes, float* texels, std::size_t count, int channels,
+                         bool srgb) {
   const Srgb8Table& table = srgb8_table();
   const int colour = srgb ? colour_channels(channels) : 0;
   for (std::size_t p = 0; p < count; ++p)
@@ -107,7 +111,8 @@ float linear_to_srgb(float l) {
   return l <= 0.0031308f ? 12.92f * l : 1.055f * std::pow(l, 1 / 2.4f) - 0.055f;
 }
 
-ImageLoad load_image(const std::string& path, Transfer transfer, ImageUse use) {
+ImageLoad load_image(const std::string& path, Transfer transfer, ImageUse use,
+                     std::size_t max_texels) {
   ImageLoad out;
   auto in = OIIO::ImageInput::open(path);
   if (!in) {
@@ -120,6 +125,11 @@ ImageLoad load_image(const std::string& path, Transfer transfer, ImageUse use) {
     return out;
   }
   const int channels = use == ImageUse::texture ? std::min(spec.nchannels, 4) : spec.nchannels;
+  if (use == ImageUse::texture && double(spec.width) * double(spec.height) > double(max_texels)) {
+    out.error = path + ": " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                " is" + texture_detail::over_texel_budget(max_texels);
+    return out;
+  }
   // The header's size against a budget before anything is allocated: a hostile or corrupt
   // header must not become a multi-gigabyte allocation (or an overflowing size).
   if (channels > kMaxImageChannels ||
@@ -197,7 +207,8 @@ struct Srgb8Encoder {
     for (int i = 0; i <= kBuckets; ++i) {
       const float x = float(i) / kBuckets;
       int b = 0;
-      while (b < 255 && thresholds[std::size_t(b) + 1] <= x) ++b;
+      while (b < 255 && thresholds[std::size_t(b) + 1] <= x)
+        ++b;
       start[std::size_t(i)] = static_cast<unsigned char>(b);
     }
   }
@@ -205,7 +216,8 @@ struct Srgb8Encoder {
     if (!(x > 0)) return 0;  // and NaN
     if (x >= 1) return 255;
     int b = start[std::size_t(x * kBuckets)];
-    while (thresholds[std::size_t(b) + 1] <= x) ++b;
+    while (thresholds[std::size_t(b) + 1] <= x)
+      ++b;
     return static_cast<unsigned char>(b);
   }
 };

@@ -48,7 +48,7 @@ Image downsample_axis(const Image& src, int axis, int m, Wrap wrap) {
     int index;  ///< wrapped source index along the axis (black border taps are left out)
     double weight;
   };
-  std::vector<Tap> taps;              // every output texel's, one after another
+  std::vector<Tap> taps;                                  // every output texel's, one after another
   std::vector<std::size_t> first(std::size_t(m) + 1, 0);  // output k's taps: [first[k], first[k+1])
   std::vector<double> total(static_cast<std::size_t>(m), 0.0);
   for (int k = 0; k < m; ++k) {

@@ -6,10 +6,15 @@
 #include <OpenImageIO/imageio.h>
 
 #include <cstddef>
+#include <string>
 
 #include "dgtex/texture/image.hpp"
 
 namespace dgtex::texture_detail {
+
+/// " over the texture budget of N texels (max_texture_texels)": the end of the error for a
+/// file whose header asks for more (load_image(), load_texture()).
+std::string over_texel_budget(std::size_t budget);
 
 /// Whether texels of a file with `spec` are decoded from sRGB: Transfer::srgb always;
 /// automatic when the file says sRGB, or is 8/16-bit integer data not marked linear.
@@ -23,7 +28,7 @@ void decode_srgb_texels(float* texels, std::size_t count, int channels, bool uin
 /// `count` interleaved texels of 8-bit data as the floats OpenImageIO makes of them, their
 /// colour channels decoded from sRGB when `srgb`: the same bits as reading floats and then
 /// decode_srgb_texels, by one table lookup a value.
-void decode_uint8_texels(const unsigned char* bytes, float* texels, std::size_t count,
-                         int channels, bool srgb);
+void decode_uint8_texels(const unsigned char* bytes, float* texels, std::size_t count, int channels,
+                         bool srgb);
 
 }  // namespace dgtex::texture_detail

@@ -52,7 +52,7 @@ TextureLoad load_texture_file(const std::string& path, const TextureFileOptions&
   const bool tiled = s0.tile_width > 0 && s0.tile_height > 0;
   if (specs.size() == 1 && !(tiled && o.cache)) {  // one untiled level: read whole, as ever
     in.reset();
-    ImageLoad img = load_image(path, o.transfer);
+    ImageLoad img = load_image(path, o.transfer, ImageUse::texture, o.max_texels);
     if (!img.ok()) {
       out.error = img.error;
       return out;
@@ -118,9 +118,17 @@ TextureLoad load_texture_file(const std::string& path, const TextureFileOptions&
     return out;
   }
   // Every level read whole, budgeted together as one image is.
-  double values = 0;
-  for (const OIIO::ImageSpec& s : specs)
+  double values = 0, texels = 0;
+  for (const OIIO::ImageSpec& s : specs) {
     values += double(s.width) * double(s.height) * channels;
+    texels += double(s.width) * double(s.height);
+  }
+  if (texels > double(o.max_texels)) {
+    out.error = path + ": its " + std::to_string(specs.size()) + " levels of " +
+                std::to_string(s0.width) + "x" + std::to_string(s0.height) + " are" +
+                over_texel_budget(o.max_texels);
+    return out;
+  }
   if (values > double(kMaxImageValues)) {
     out.error = path + ": its " + std::to_string(specs.size()) + " levels of " +
                 std::to_string(s0.width) + "x" + std::to_string(s0.height) + "x" +

@@ -42,7 +42,8 @@ TYPED_TEST(PolynomialRootsTest, QuarticsFromKnownRoots) {
     // Four separated real roots, or two and a complex pair (t² + p t + q, p² < 4q).
     std::vector<double> real;
     double r[4];
-    for (double& x : r) x = test::uniform(g, -2, 2);
+    for (double& x : r)
+      x = test::uniform(g, -2, 2);
     std::sort(r, r + 4);
     if (r[1] - r[0] < 0.05 || r[2] - r[1] < 0.05 || r[3] - r[2] < 0.05) continue;
     const bool pair = trial % 2 == 1;
@@ -60,9 +61,8 @@ TYPED_TEST(PolynomialRootsTest, QuarticsFromKnownRoots) {
     std::vector<double> expected;
     for (const double x : real)
       if (x > lo + 1e-6 && x < hi - 1e-6) expected.push_back(x);
-    if (std::any_of(real.begin(), real.end(), [&](double x) {
-          return std::abs(x - lo) <= 1e-6 || std::abs(x - hi) <= 1e-6;
-        }))
+    if (std::any_of(real.begin(), real.end(),
+                    [&](double x) { return std::abs(x - lo) <= 1e-6 || std::abs(x - hi) <= 1e-6; }))
       continue;  // a root on an end: the float coefficients may put it either side
     S roots[4];
     const int n = polynomial_roots_in(cast<S>(c), S(lo), S(hi), roots);
@@ -78,16 +78,20 @@ TEST(PolynomialRoots, AgreeWithEigensCompanionMatrixSolver) {
   for (int trial = 0; trial < 20000; ++trial) {
     std::array<double, 5> c;
     Eigen::Matrix<double, 5, 1> e;
-    for (int k = 0; k < 5; ++k) e(k) = c[std::size_t(k)] = test::uniform(g, -1, 1);
+    for (int k = 0; k < 5; ++k)
+      e(k) = c[std::size_t(k)] = test::uniform(g, -1, 1);
     Eigen::PolynomialSolver<double, 4> solver(e);
     std::vector<double> real;
     bool near_double = false;
     for (const auto& z : solver.roots()) {
-      if (std::abs(z.imag()) < 1e-7) real.push_back(z.real());
-      else if (std::abs(z.imag()) < 1e-3) near_double = true;
+      if (std::abs(z.imag()) < 1e-7)
+        real.push_back(z.real());
+      else if (std::abs(z.imag()) < 1e-3)
+        near_double = true;
     }
     std::sort(real.begin(), real.end());
-    for (std::size_t i = 1; i < real.size(); ++i) near_double |= real[i] - real[i - 1] < 1e-3;
+    for (std::size_t i = 1; i < real.size(); ++i)
+      near_double |= real[i] - real[i - 1] < 1e-3;
     if (near_double) continue;  // a near-double root: either answer is right
     const double lo = -3, hi = 3;
     std::vector<double> expected;

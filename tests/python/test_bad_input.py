@@ -100,6 +100,21 @@ def test_bad_parameters_raise_value_errors():
         dgtex.BezierPatch(np.zeros((3, 4, 3)))
 
 
+def test_a_texture_over_the_texel_budget_is_refused_naming_it():
+    ribs = "/usr/share/assimp/models/glTF2/ClearCoat-glTF/RibsNormal.png"  # 512 x 512
+    scene = {"camera": {"width": 4, "height": 4},
+             "textures": {"r": {"type": "image", "path": ribs}},
+             "materials": {"m": {"type": "diffuse", "texture": "r"}},
+             "objects": [{"type": "sphere", "material": "m"}]}
+    with pytest.raises(ValueError, match=r"textures\.r: .*RibsNormal\.png: 512x512 is over the "
+                                         r"texture budget of 262143 texels"):
+        dgtex.render(scene, max_texture_texels=512 * 512 - 1)
+    image, _ = dgtex.render(scene, max_texture_texels=512 * 512)
+    assert image.shape == (4, 4, 3)
+    with pytest.raises(ValueError, match="max_texture_texels"):
+        dgtex.render(scene, max_texture_texels=0)
+
+
 def test_contiguous_native_input_is_not_copied():
     uv64 = np.full((100, 2), 0.3)
     uv32 = uv64.astype(np.float32)

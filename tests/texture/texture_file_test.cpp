@@ -184,6 +184,36 @@ TEST(TextureFile, LevelZeroIsTheUntiledImage) {
         ASSERT_EQ(cached.texture.texel(0, x, y)(c), im.at(x, y, c));
 }
 
+// A texture read whole is budgeted in texels before anything is read: an untiled file by its
+// size, a MIP-mapped one by all its levels together; a tiled file through a cache is not read
+// whole, so its size is not held against the budget.
+TEST(TextureFile, TheTexelBudgetRefusesAFileBeforeReadingIt) {
+  const fs::path dir = scratch();
+  const Image im = pattern(200, 130, 3, 5);
+  write_texture(im, dir / "budget.tx", 64);
+  ASSERT_EQ(save_image(im, (dir / "budget.png").string()), "");
+  TextureFileOptions o;
+  o.max_texels = 200 * 130;  // exactly level 0: the PNG fits, the .tx's levels do not
+  EXPECT_TRUE(load_texture((dir / "budget.png").string(), o).ok());
+  const TextureLoad mip = load_texture((dir / "budget.tx").string(), o);
+  EXPECT_EQ(mip.error, (dir / "budget.tx").string() +
+                           ": its 8 levels of 200x130 are over the texture budget of 26000 "
+                           "texels (max_texture_texels)");
+  o.max_texels = 200 * 130 - 1;
+  EXPECT_EQ(load_texture((dir / "budget.png").string(), o).error,
+            (dir / "budget.png").string() +
+                ": 200x130 is over the texture budget of 25999 texels (max_texture_texels)");
+  EXPECT_FALSE(load_image((dir / "budget.png").string(), Transfer::automatic, ImageUse::texture,
+                          200 * 130 - 1)
+                   .ok());
+  EXPECT_TRUE(load_image((dir / "budget.png").string(), Transfer::automatic, ImageUse::data,
+                         200 * 130 - 1)
+                  .ok());  // data (AOVs) is not a texture
+  o.max_texels = 1;
+  o.cache = std::make_shared<TileCache>(std::size_t(1) << 20);
+  EXPECT_TRUE(load_texture((dir / "budget.tx").string(), o).ok());  // read a tile at a time
+}
+
 TEST(TextureFile, ABudgetSmallerThanOneLevelRendersTheSameLookups) {
   const fs::path dir = scratch();
   write_texture(pattern(512, 512, 3, 5), dir / "c.tx", 64);

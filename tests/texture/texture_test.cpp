@@ -657,15 +657,18 @@ TEST(Image, EightBitFilesDecodeAsOpenImageIOsFloatsThroughTheSrgbCurve) {
 // linear_to_srgb(clamp(x, 0, 1)) — at random values, out of range, and within 64 floats either
 // side of every byte's boundary, where a rounding slip would show.
 TEST(Image, EightBitOutputsEncodeAsOpenImageIODoesTheSrgbCurve) {
-  std::vector<float> values = {0.0f, -0.0f, -1.0f, 1.0f, 2.0f, 1e-30f, 1e-45f,
-                               std::numeric_limits<float>::infinity()};
+  std::vector<float> values = {0.0f, -0.0f,  -1.0f,  1.0f,
+                               2.0f, 1e-30f, 1e-45f, std::numeric_limits<float>::infinity()};
   for (int k = 0; k < 255; ++k) {
     float x = srgb_to_linear((k + 0.5f) / 255);
-    for (int j = 0; j < 64; ++j) x = std::nextafter(x, 0.0f);
-    for (int j = 0; j < 129; ++j, x = std::nextafter(x, 1.0f)) values.push_back(x);
+    for (int j = 0; j < 64; ++j)
+      x = std::nextafter(x, 0.0f);
+    for (int j = 0; j < 129; ++j, x = std::nextafter(x, 1.0f))
+      values.push_back(x);
   }
   auto g = test::rng(907);
-  while (values.size() % 3 != 0 || values.size() < 300000) values.push_back(test::uniform(g, 0, 1));
+  while (values.size() % 3 != 0 || values.size() < 300000)
+    values.push_back(test::uniform(g, 0, 1));
   const int width = 500, height = int(values.size() / 3 + width - 1) / width;
   Image im = make_image(width, height, 3);
   std::copy(values.begin(), values.end(), im.texels.begin());

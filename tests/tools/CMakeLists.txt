@@ -167,6 +167,18 @@ dgtex_cli_exit_test(cli_render_texture_cache_zero_is_usage_error 2
 dgtex_cli_exit_test(cli_render_scene_texture_cache_zero_is_bad_input 1
   "render ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-texture-cache.json -o bad.png"
   "bad-texture-cache\\.json:2:14: render\\.texture_cache_mb: expected")
+# The texel budget of a texture read whole: a file over it is bad input naming the texture,
+# the file and the budget; out of range, a usage error or bad input at its position.
+dgtex_cli_exit_test(cli_render_texture_over_the_texel_budget_is_bad_input 1
+  "render ${CMAKE_CURRENT_SOURCE_DIR}/data/texture-budget.json --max-texture-texels 262143 -o tb.png"
+  "textures\\.ribs: .*RibsNormal\\.png: 512x512 is over the texture budget of 262143 texels")
+dgtex_cli_exit_test(cli_render_texture_within_the_texel_budget 0
+  "render ${CMAKE_CURRENT_SOURCE_DIR}/data/texture-budget.json --max-texture-texels 262144 -q -o tb.png")
+dgtex_cli_exit_test(cli_render_texel_budget_zero_is_usage_error 2
+  "render --max-texture-texels 0 -o x.png" "max-texture-texels")
+dgtex_cli_exit_test(cli_render_scene_texel_budget_zero_is_bad_input 1
+  "render ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-texture-budget.json -o bad.png"
+  "bad-texture-budget\\.json:2:14: render\\.max_texture_texels: expected")
 dgtex_cli_exit_test(cli_render_over_the_memory_budget_is_bad_input 1
   "render --width 4000 --height 4000 -o big.png"
   "the render would need .* over the budget of 1 MiB \\(DGTEX_MEMORY_BUDGET_MB\\)")

@@ -65,6 +65,11 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
                   "Memory for tiled textures' tiles (.tx; read as lookups need them, least "
                   "recently used evicted; default: the scene's render.texture_cache_mb, 1024)")
       ->check(CLI::Range(1, render::kMaxTextureCacheMb));
+  cmd->add_option("--max-texture-texels", o.max_texture_texels,
+                  "The most texels an image texture or environment read whole may have, its "
+                  "levels together; a larger file is an error before it is read (default: the "
+                  "scene's render.max_texture_texels, 268435456 = 16384^2)")
+      ->check(CLI::Range(1LL, static_cast<long long>(kMaxTextureTexelsLimit)));
   cmd->add_flag("--fast-ewa", o.fast_ewa,
                 "EWA's speed settings (FilterOptions::fast_ewa(): cutoff 2, minor texels 0.5, "
                 "max anisotropy 8; texture.md)");
@@ -80,9 +85,10 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
                   "AOVs as EXR channels: uv,jacobian,sigma,lod,normal,depth,curvature")
       ->delimiter(',')
       ->check(CLI::IsMember(all_names(render::kAovNames)));
-  cmd->add_option("--crop", o.crop,
-                  "x0,y0,x1,y1: render only pixels [x0, x1) x [y0, y1): an .exr keeps the full size as its "
-                  "display window (dgtex merge puts crops together), other formats are cropped")
+  cmd->add_option(
+         "--crop", o.crop,
+         "x0,y0,x1,y1: render only pixels [x0, x1) x [y0, y1): an .exr keeps the full size as its "
+         "display window (dgtex merge puts crops together), other formats are cropped")
       ->delimiter(',')
       ->expected(4)
       ->type_name("INT");
@@ -116,6 +122,7 @@ int run_render(const RenderOptions& o) {
   over.fast_ewa = o.fast_ewa;
   if (o.no_specular_aa) over.specular_aa = false;
   over.texture_cache_mb = o.texture_cache_mb;
+  over.max_texture_texels = o.max_texture_texels;
   over.max_anisotropy = o.max_aniso, over.lod_bias = o.lod_bias;
   over.ewa_cutoff = o.ewa_cutoff, over.ewa_minor_texels = o.ewa_minor_texels;
   RenderSettings settings;

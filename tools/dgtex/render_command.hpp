@@ -16,6 +16,7 @@ struct RenderOptions {
   std::optional<float> max_aniso, lod_bias, ewa_cutoff, ewa_minor_texels;
   bool no_specular_aa = false;          ///< glossy highlights without the footprint's widening
   std::optional<int> texture_cache_mb;  ///< the tile cache's budget for tiled textures
+  std::optional<long long> max_texture_texels;  ///< the budget of a texture read whole
   bool fast_ewa = false;  ///< FilterOptions::fast_ewa()'s knobs (the flags above override them)
   std::optional<int> spp, width, height;
   int threads = 0;

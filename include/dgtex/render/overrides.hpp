@@ -16,6 +16,7 @@ struct SceneOverrides {
   std::optional<FootprintModel> footprint;
   std::optional<bool> specular_aa;
   std::optional<int> texture_cache_mb;
+  std::optional<long long> max_texture_texels;
   std::optional<Filter> filter;
   std::optional<Norm> norm;
   bool fast_ewa = false;  ///< FilterOptions::fast_ewa()'s knobs; the ones below override them

@@ -162,6 +162,9 @@ struct RenderDesc {
   /// The tile cache's budget for tiled texture files (.tx; texture_file.hpp), MiB: tiles are
   /// read as lookups touch them and evicted least recently used.
   int texture_cache_mb = 1024;
+  /// The most texels an image texture (or the environment) read whole may have, all its
+  /// levels together (image.hpp's kMaxTextureTexels; 1 … kMaxTextureTexelsLimit).
+  long long max_texture_texels = static_cast<long long>(kMaxTextureTexels);
 };
 
 /// texture_cache_mb's range (1 MiB to 1 TiB).

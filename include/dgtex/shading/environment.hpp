@@ -102,9 +102,10 @@ Mat23<double> widened_direction_footprint(const Mat23<double>& dr_dij, const Vec
                                           double variance, double pixel_variance);
 
 /// Reads a lat-long HDR (EXR, HDR, or any load_image() format; 8/16-bit files are decoded from
-/// sRGB) and checks it as Environment's constructor does.
+/// sRGB) and checks it as Environment's constructor does; a file over `max_texels` texels
+/// (image.hpp) is refused before it is read.
 EnvironmentLoad load_environment(const std::string& path, double rotation_degrees = 0,
-                                 double intensity = 1);
+                                 double intensity = 1, std::size_t max_texels = kMaxTextureTexels);
 
 /// A procedural sky as a 2:1 lat-long image `height` texels tall: `zenith` straight up,
 /// blending to `horizon` at the horizon (smoothly, over the sine of the elevation), `ground`

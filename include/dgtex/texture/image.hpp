@@ -56,6 +56,14 @@ struct ImageLoad {
 inline constexpr std::size_t kMaxImageValues = std::size_t(1) << 30;
 inline constexpr int kMaxImageChannels = 64;
 
+/// The default budget of a texture read whole, in texels (width × height, all its levels
+/// together for a MIP-mapped file): 16384² — as RGBA floats 4 GiB, 5.3 GiB with its pyramid,
+/// which a 24 GB machine survives. A header asking for more is an error naming the file and
+/// the budget, before anything is allocated (the CLI's --max-texture-texels, a scene's
+/// render.max_texture_texels). At most kMaxTextureTexelsLimit.
+inline constexpr std::size_t kMaxTextureTexels = std::size_t(1) << 28;
+inline constexpr std::size_t kMaxTextureTexelsLimit = kMaxImageValues;
+
 /// What an image is loaded for: a texture (at most 4 channels, extra ones dropped; NaN or ±Inf
 /// texels are an error, since every filter needs finite texels), or data such as the
 /// renderer's AOV EXRs (every channel, NaN where there is none, kept as is).
@@ -63,8 +71,9 @@ enum class ImageUse { texture, data };
 
 /// Reads `path`. Transfer::automatic decodes sRGB for 8/16-bit integer data unless the file
 /// says it is linear, and keeps float data as is.
+/// A texture (ImageUse::texture) over `max_texels` texels is refused (kMaxTextureTexels).
 ImageLoad load_image(const std::string& path, Transfer transfer = Transfer::automatic,
-                     ImageUse use = ImageUse::texture);
+                     ImageUse use = ImageUse::texture, std::size_t max_texels = kMaxTextureTexels);
 
 /// Writes `image` (linear) to `path`, atomically (dgtex/io/atomic_file.hpp); 8-bit formats get
 /// the sRGB encoding (Transfer::automatic or srgb), or the values as they are (linear: for

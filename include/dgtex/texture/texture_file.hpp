@@ -28,6 +28,9 @@ struct TextureFileOptions {
   std::shared_ptr<TileCache> cache;
   /// A UDIM lookup outside every tile's file (channels beyond the set's: unused).
   Eigen::Array4f missing_color = Eigen::Array4f::Zero();
+  /// The most texels a file read whole may have, all its levels together (image.hpp's
+  /// kMaxTextureTexels); tiled files read through `cache` are read a tile at a time instead.
+  std::size_t max_texels = kMaxTextureTexels;
 };
 
 struct TextureLoad {
@@ -43,7 +46,7 @@ bool is_udim_path(const std::string& path);
 inline constexpr int kMaxUdimTiles = 1000;
 
 /// Opens `path` as the file comment says. A MIP-mapped file read whole is budgeted as
-/// load_image() budgets an image (all levels together, kMaxImageValues).
+/// load_image() budgets an image (all levels together, kMaxImageValues and max_texels).
 TextureLoad load_texture(const std::string& path, const TextureFileOptions& options = {});
 
 /// What a texture's lookups met and could not read (a cached file's bad tiles: file, level,
