@@ -1,4 +1,5 @@
 find_package(benchmark REQUIRED)
+find_package(TBB REQUIRED)
 add_executable(dgtex_bench neighborhood_bench.cpp footprint_bench.cpp wavefront_bench.cpp
                simd_context.cpp)
 target_link_libraries(dgtex_bench PRIVATE dgtex::dgtex benchmark::benchmark_main dgtex_build_options)
@@ -10,7 +11,7 @@ add_executable(dgtex_texture_bench texture_bench.cpp simd_context.cpp)
 target_link_libraries(dgtex_texture_bench PRIVATE dgtex_bench_scenes PkgConfig::OIIO
                       benchmark::benchmark_main dgtex_build_options)
 add_executable(dgtex_mesh_bench mesh_bench.cpp)
-target_link_libraries(dgtex_mesh_bench PRIVATE dgtex::dgtex benchmark::benchmark_main dgtex_build_options)
+target_link_libraries(dgtex_mesh_bench PRIVATE dgtex::dgtex TBB::tbb benchmark::benchmark_main dgtex_build_options)
 add_executable(dgtex_render_bench render_bench.cpp simd_context.cpp)
 target_link_libraries(dgtex_render_bench PRIVATE dgtex::render benchmark::benchmark_main dgtex_build_options)
 add_executable(dgtex_render_figures render_figures.cpp)

@@ -1,7 +1,9 @@
-// Mesh tangents and curvature on generated tori, single thread (issue: 1,048,576 triangles;
+// Mesh tangents and curvature on generated tori (issue: 1,048,576 triangles;
 // MikkTSpace's reference implementation takes 1.9 s there, a corrected Rusinkiewicz ≈ 0.35 s).
 // Three sizes show the scaling. Tessellation is setup, not timed.
 #include <benchmark/benchmark.h>
+
+#include <tbb/task_arena.h>
 
 #include <map>
 
@@ -39,10 +41,13 @@ void BM_MeshTangentsMikkTSpace(benchmark::State& state) {
   state.counters["triangles"] = double(m.triangles.size());
 }
 
+/// Curvature on range(1) threads (a oneTBB arena of that many): its face pass and its
+/// per-vertex sums run in parallel, with the same bits on any number of threads.
 void BM_MeshCurvature(benchmark::State& state) {
   const dgtex::Mesh& m = torus(int(state.range(0)));
+  tbb::task_arena arena(int(state.range(1)));
   for (auto _ : state)
-    benchmark::DoNotOptimize(dgtex::vertex_curvatures(m));
+    arena.execute([&] { benchmark::DoNotOptimize(dgtex::vertex_curvatures(m)); });
   state.counters["triangles"] = double(m.triangles.size());
 }
 
@@ -50,4 +55,7 @@ void BM_MeshCurvature(benchmark::State& state) {
 
 BENCHMARK(BM_MeshTangents)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MeshTangentsMikkTSpace)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_MeshCurvature)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MeshCurvature)
+    ->ArgsProduct({{256, 512, 1024}, {1, 2}})
+    ->ArgNames({"nu", "threads"})
+    ->Unit(benchmark::kMillisecond);

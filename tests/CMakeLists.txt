@@ -96,7 +96,7 @@ dgtex_test(mesh_test
   mesh/mikktspace_test.cpp
   mesh/triangle_hit_test.cpp)
 # The MikkTSpace test reads its inputs as the reference driver did, with tinyobjloader.
-target_link_libraries(mesh_test PRIVATE tinyobjloader::tinyobjloader)
+target_link_libraries(mesh_test PRIVATE tinyobjloader::tinyobjloader TBB::tbb)
 target_compile_definitions(mesh_test PRIVATE DGTEX_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/mesh/data")
 dgtex_test(ply_test
   mesh/ply_test.cpp)

@@ -4,8 +4,12 @@
 #include <cstdint>
 #include <cstring>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "dgtex/math/orthonormal_frame.hpp"
 #include "dgtex/math/symmetric_eigen2.hpp"
+#include "internal/huge_page_allocator.hpp"
 #include "vertex_normals.hpp"
 
 namespace dgtex {
@@ -78,81 +82,114 @@ std::vector<VertexCurvature> vertex_curvatures(const Mesh& m) {
   const std::vector<Vec3<double>>& normals = detail::vertex_normals(m, computed_normals);
   std::size_t slots = 0;
   const std::vector<int> slot = weld_by_position(m.positions, slots);
-  std::vector<Vec3<double>> slot_normal(slots, Vec3<double>::Zero());
+  detail::LargeVector<Vec3<double>> slot_normal(slots, Vec3<double>::Zero());
   for (std::size_t v = 0; v < m.positions.size(); ++v)
     slot_normal[slot[v]] += normals[v];
-  std::vector<Vec3<double>> e1(slots), e2(slots);
-  for (std::size_t s = 0; s < slots; ++s) {
-    slot_normal[s].normalize();
-    orthonormal_frame(slot_normal[s], e1[s], e2[s]);
-  }
-  std::vector<Mat2<double>> acc(slots, Mat2<double>::Zero());
-  std::vector<double> weight(slots, 0);
+  detail::LargeVector<Vec3<double>> e1(slots), e2(slots);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, slots), [&](const auto& r) {
+    for (std::size_t s = r.begin(); s != r.end(); ++s) {
+      slot_normal[s].normalize();
+      orthonormal_frame(slot_normal[s], e1[s], e2[s]);
+    }
+  });
 
-  for (const auto& t : m.triangles) {
-    const Vec3<double> p[3] = {m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]};
-    const int s[3] = {slot[t[0]], slot[t[1]], slot[t[2]]};
-    const Vec3<double> n[3] = {slot_normal[s[0]], slot_normal[s[1]], slot_normal[s[2]]};
-    const Vec3<double> fn_raw = (p[1] - p[0]).cross(p[2] - p[0]);
-    const double twice_area = fn_raw.norm();
-    if (!(twice_area > 0)) continue;
-    const Vec3<double> fn = fn_raw / twice_area;
-    const Vec3<double> ft = (p[1] - p[0]).normalized(), fb = fn.cross(ft);
-    // Least squares over the three edges for the face's shape operator W (Δn = Δx W in the
-    // face frame): unknowns (w00, w01, w11), two equations per edge (e_t, e_b), accumulated
-    // straight into the 3×3 normal equations.
-    Mat3<double> ata = Mat3<double>::Zero();
-    Vec3<double> atr = Vec3<double>::Zero();
-    for (int k = 0; k < 3; ++k) {
-      const Vec3<double> e = p[(k + 2) % 3] - p[(k + 1) % 3];
-      const Vec3<double> dn = n[(k + 2) % 3] - n[(k + 1) % 3];
-      const double et = e.dot(ft), eb = e.dot(fb), dt = dn.dot(ft), db = dn.dot(fb);
-      ata(0, 0) += et * et;
-      ata(0, 1) += et * eb;
-      ata(2, 2) += eb * eb;
-      atr += Vec3<double>(dt * et, dt * eb + db * et, db * eb);
+  // Each face's say at its three corners, in parallel: the face's shape operator projected
+  // into each corner's vertex frame, weighted by the corner's mixed area (area 0: no say).
+  // Then each vertex sums its corners in corner order — the order a single loop over the
+  // faces would add them in, so the result is the same bits for any number of threads.
+  struct Corner {
+    Mat2<double> tensor = Mat2<double>::Zero();  ///< area × the face tensor in the vertex frame
+    double area = 0;
+  };
+  const std::size_t faces = m.triangles.size();
+  detail::LargeVector<Corner> corners(3 * faces);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, faces), [&](const auto& range) {
+    for (std::size_t f = range.begin(); f != range.end(); ++f) {
+      const auto& t = m.triangles[f];
+      const Vec3<double> p[3] = {m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]};
+      const int s[3] = {slot[t[0]], slot[t[1]], slot[t[2]]};
+      const Vec3<double> n[3] = {slot_normal[s[0]], slot_normal[s[1]], slot_normal[s[2]]};
+      const Vec3<double> fn_raw = (p[1] - p[0]).cross(p[2] - p[0]);
+      const double twice_area = fn_raw.norm();
+      if (!(twice_area > 0)) continue;
+      const Vec3<double> fn = fn_raw / twice_area;
+      const Vec3<double> ft = (p[1] - p[0]).normalized(), fb = fn.cross(ft);
+      // Least squares over the three edges for the face's shape operator W (Δn = Δx W in the
+      // face frame): unknowns (w00, w01, w11), two equations per edge (e_t, e_b), accumulated
+      // straight into the 3×3 normal equations.
+      Mat3<double> ata = Mat3<double>::Zero();
+      Vec3<double> atr = Vec3<double>::Zero();
+      for (int k = 0; k < 3; ++k) {
+        const Vec3<double> e = p[(k + 2) % 3] - p[(k + 1) % 3];
+        const Vec3<double> dn = n[(k + 2) % 3] - n[(k + 1) % 3];
+        const double et = e.dot(ft), eb = e.dot(fb), dt = dn.dot(ft), db = dn.dot(fb);
+        ata(0, 0) += et * et;
+        ata(0, 1) += et * eb;
+        ata(2, 2) += eb * eb;
+        atr += Vec3<double>(dt * et, dt * eb + db * et, db * eb);
+      }
+      ata(1, 1) = ata(0, 0) + ata(2, 2);
+      ata(1, 0) = ata(1, 2) = ata(2, 1) = ata(0, 1);
+      const Vec3<double> w = atr * ata.inverse();  // symmetric: row or column form alike
+      if (!w.allFinite()) continue;  // a sliver too thin for its normal equations: no say
+      Mat2<double> d_face;           // this library's sign: D = −W (κ = −dn·dx/dx·dx)
+      d_face << -w(0), -w(1), -w(1), -w(2);
+      const std::array<double, 3> areas = mixed_areas(p, twice_area);
+      for (int k = 0; k < 3; ++k) {
+        // Rotate the vertex frame (e1, e2) into the face plane by the minimal rotation taking
+        // n_v to fn (trimesh2's rot_coord_sys: no square root), then project the face tensor.
+        const Vec3<double>& nv = n[k];
+        const double ndot = nv.dot(fn);
+        Vec3<double> r1 = e1[s[k]], r2 = e2[s[k]];
+        if (1 + ndot > 1e-12) {
+          const Vec3<double> perp = fn - ndot * nv, dperp = (nv + fn) / (1 + ndot);
+          r1 -= dperp * perp.dot(r1);
+          r2 -= dperp * perp.dot(r2);
+        }  // antiparallel: the rotation by π negates both, which leaves pr·D·prᵀ unchanged
+        Mat2<double> pr;  // rows: the rotated e1, e2 in the face frame
+        pr << r1.dot(ft), r1.dot(fb), r2.dot(ft), r2.dot(fb);
+        corners[3 * f + std::size_t(k)] = {areas[k] * (pr * d_face * pr.transpose()), areas[k]};
+      }
     }
-    ata(1, 1) = ata(0, 0) + ata(2, 2);
-    ata(1, 0) = ata(1, 2) = ata(2, 1) = ata(0, 1);
-    const Vec3<double> w = atr * ata.inverse();  // symmetric: row or column form alike
-    if (!w.allFinite()) continue;  // a sliver too thin for its normal equations: no say
-    Mat2<double> d_face;           // this library's sign: D = −W (κ = −dn·dx/dx·dx)
-    d_face << -w(0), -w(1), -w(1), -w(2);
-    const std::array<double, 3> areas = mixed_areas(p, twice_area);
-    for (int k = 0; k < 3; ++k) {
-      // Rotate the vertex frame (e1, e2) into the face plane by the minimal rotation taking
-      // n_v to fn (trimesh2's rot_coord_sys: no square root), then project the face tensor.
-      const Vec3<double>& nv = n[k];
-      const double ndot = nv.dot(fn);
-      Vec3<double> r1 = e1[s[k]], r2 = e2[s[k]];
-      if (1 + ndot > 1e-12) {
-        const Vec3<double> perp = fn - ndot * nv, dperp = (nv + fn) / (1 + ndot);
-        r1 -= dperp * perp.dot(r1);
-        r2 -= dperp * perp.dot(r2);
-      }  // antiparallel: the rotation by π negates both, which leaves pr·D·prᵀ unchanged
-      Mat2<double> pr;  // rows: the rotated e1, e2 in the face frame
-      pr << r1.dot(ft), r1.dot(fb), r2.dot(ft), r2.dot(fb);
-      acc[s[k]] += areas[k] * (pr * d_face * pr.transpose());
-      weight[s[k]] += areas[k];
-    }
-  }
+  });
+  // The corners of each slot, in corner order (a counting sort).
+  detail::LargeVector<std::size_t> first(slots + 1, 0);
+  for (std::size_t c = 0; c < 3 * faces; ++c)
+    ++first[std::size_t(slot[m.triangles[c / 3][c % 3]]) + 1];
+  for (std::size_t s = 0; s < slots; ++s)
+    first[s + 1] += first[s];
+  detail::LargeVector<std::size_t> members(3 * faces), fill(first.begin(), first.end() - 1);
+  for (std::size_t c = 0; c < 3 * faces; ++c)
+    members[fill[std::size_t(slot[m.triangles[c / 3][c % 3]])]++] = c;
 
   std::vector<VertexCurvature> per_slot(slots);
-  for (std::size_t s = 0; s < slots; ++s) {
-    if (!(weight[s] > 0)) continue;
-    const Mat2<double> d = acc[s] / weight[s];
-    const SymmetricEigen2<double> e = symmetric_eigen2(d(0, 0), (d(0, 1) + d(1, 0)) / 2, d(1, 1));
-    VertexCurvature& c = per_slot[s];
-    c.kappa1 = e.lambda1, c.kappa2 = e.lambda2;
-    c.direction1 = e.v1(0) * e1[s] + e.v1(1) * e2[s];
-    c.direction2 = slot_normal[s].cross(c.direction1);
-    c.mean = (c.kappa1 + c.kappa2) / 2;
-    c.gaussian = c.kappa1 * c.kappa2;
-    c.valid = std::isfinite(c.kappa1) && std::isfinite(c.kappa2);
-  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, slots), [&](const auto& range) {
+    for (std::size_t s = range.begin(); s != range.end(); ++s) {
+      Mat2<double> acc = Mat2<double>::Zero();
+      double weight = 0;
+      for (std::size_t i = first[s]; i < first[s + 1]; ++i) {
+        const Corner& c = corners[members[i]];
+        if (!(c.area != 0)) continue;  // (a face with no say adds nothing, as before)
+        acc += c.tensor;
+        weight += c.area;
+      }
+      if (!(weight > 0)) continue;
+      const Mat2<double> d = acc / weight;
+      const SymmetricEigen2<double> e = symmetric_eigen2(d(0, 0), (d(0, 1) + d(1, 0)) / 2, d(1, 1));
+      VertexCurvature& c = per_slot[s];
+      c.kappa1 = e.lambda1, c.kappa2 = e.lambda2;
+      c.direction1 = e.v1(0) * e1[s] + e.v1(1) * e2[s];
+      c.direction2 = slot_normal[s].cross(c.direction1);
+      c.mean = (c.kappa1 + c.kappa2) / 2;
+      c.gaussian = c.kappa1 * c.kappa2;
+      c.valid = std::isfinite(c.kappa1) && std::isfinite(c.kappa2);
+    }
+  });
   std::vector<VertexCurvature> out(m.positions.size());
-  for (std::size_t v = 0; v < out.size(); ++v)
-    out[v] = per_slot[slot[v]];
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.size()), [&](const auto& r) {
+    for (std::size_t v = r.begin(); v != r.end(); ++v)
+      out[v] = per_slot[std::size_t(slot[v])];
+  });
   return out;
 }
 

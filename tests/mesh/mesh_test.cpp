@@ -5,6 +5,7 @@
 // Real meshes from Debian's assimp-testmodels load and give finite results; malformed files
 // give errors naming the file.
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include <functional>
 #include <iterator>
@@ -199,6 +200,27 @@ TEST(MeshCurvature, TorusConvergesAtSecondOrder) {
   for (int k = 0; k < 2; ++k) {  // order 2: ×4 per doubling (≥ ×3 asserted)
     EXPECT_GT(errs[k].k1_rms / errs[k + 1].k1_rms, 3);
     EXPECT_GT(errs[k].k2_rms / errs[k + 1].k2_rms, 3);
+  }
+}
+
+// The faces' contributions are computed in parallel and each vertex adds its corners in corner
+// order: one thread and two give the same bits (on a real mesh with seams and a torus).
+TEST(MeshCurvature, TheSameBitsOnOneThreadAndOnTwo) {
+  const Torus<double> torus{3, 1};
+  const MeshLoad spider = load_mesh("/usr/share/assimp/models/OBJ/spider.obj");
+  ASSERT_TRUE(spider.ok()) << spider.error;
+  for (const Mesh& m : {grid(torus, 192, 64, 0, 1, 0, 1, true, true), spider.mesh}) {
+    std::vector<VertexCurvature> one, two;
+    tbb::task_arena(1).execute([&] { one = vertex_curvatures(m); });
+    tbb::task_arena(2).execute([&] { two = vertex_curvatures(m); });
+    ASSERT_EQ(one.size(), two.size());
+    for (std::size_t v = 0; v < one.size(); ++v) {
+      ASSERT_EQ(one[v].valid, two[v].valid) << v;
+      if (!one[v].valid) continue;
+      ASSERT_EQ(one[v].kappa1, two[v].kappa1) << v;
+      ASSERT_EQ(one[v].kappa2, two[v].kappa2) << v;
+      ASSERT_EQ(one[v].direction1, two[v].direction1) << v;
+    }
   }
 }
 
