@@ -1,6 +1,8 @@
 #include <draco/compression/decode.h>
 #include <tiny_gltf.h>
 
+#include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -287,6 +289,93 @@ std::string prepare_gltf(const std::string& path, bool binary, std::string& text
 
 }  // namespace
 
+namespace {
+
+/// The most vertices a glTF's instanced meshes may add up to (a small file can place one mesh
+/// at many nodes): 2²⁶, about 6 GiB as a Mesh.
+constexpr std::size_t kMaxInstancedVertices = std::size_t(1) << 26;
+
+/// A mesh placed by a node: x_world = M·x (glTF's column vectors), M the product of the node's
+/// and its ancestors' local matrices.
+struct Instance {
+  int mesh = 0;
+  Eigen::Matrix4d world = Eigen::Matrix4d::Identity();
+};
+
+/// A node's local matrix: `matrix` (column-major), or T·R·S from translation, rotation (a
+/// quaternion x, y, z, w) and scale.
+std::string local_matrix(const tinygltf::Node& n, Eigen::Matrix4d& m) {
+  m.setIdentity();
+  if (!n.matrix.empty()) {
+    if (n.matrix.size() != 16) return "a matrix of " + std::to_string(n.matrix.size()) + " numbers";
+    for (int k = 0; k < 16; ++k)
+      m(k % 4, k / 4) = n.matrix[std::size_t(k)];
+  } else {
+    if (!n.translation.empty() && n.translation.size() != 3) return "a translation not of 3";
+    if (!n.rotation.empty() && n.rotation.size() != 4) return "a rotation not of 4";
+    if (!n.scale.empty() && n.scale.size() != 3) return "a scale not of 3";
+    Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+    if (!n.rotation.empty()) {
+      const Eigen::Quaterniond q(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]);
+      if (!(q.norm() > 0) || !std::isfinite(q.norm())) return "a rotation that is not a quaternion";
+      r = q.normalized().toRotationMatrix();
+    }
+    Eigen::Vector3d sc(1, 1, 1);
+    if (!n.scale.empty()) sc = Eigen::Vector3d(n.scale[0], n.scale[1], n.scale[2]);
+    m.topLeftCorner<3, 3>() = r * sc.asDiagonal();
+    if (!n.translation.empty())
+      m.topRightCorner<3, 1>() =
+          Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]);
+  }
+  if (!m.allFinite()) return "a transform that is not finite";
+  return {};
+}
+
+/// The meshes the file's scene (its default scene, else its first) places, each with its
+/// node's world matrix, in the order a depth-first walk of the scene's nodes meets them. A file
+/// without scenes: every mesh once, where it stands. A node reached twice (glTF nodes have one
+/// parent: a cycle, or a shared child) or out of range is an error naming it.
+std::string scene_instances(const tinygltf::Model& model, std::vector<Instance>& out) {
+  out.clear();
+  if (model.scenes.empty()) {
+    for (std::size_t m = 0; m < model.meshes.size(); ++m)
+      out.push_back({int(m), Eigen::Matrix4d::Identity()});
+    return {};
+  }
+  const int scene = model.defaultScene >= 0 && std::size_t(model.defaultScene) < model.scenes.size()
+                        ? model.defaultScene
+                        : 0;
+  std::vector<char> seen(model.nodes.size(), 0);
+  std::vector<std::pair<int, Eigen::Matrix4d>> stack;  // explicit: no recursion on file depth
+  const std::vector<int>& roots = model.scenes[std::size_t(scene)].nodes;
+  for (auto it = roots.rbegin(); it != roots.rend(); ++it)
+    stack.emplace_back(*it, Eigen::Matrix4d::Identity());
+  while (!stack.empty()) {
+    const auto [index, parent] = stack.back();
+    stack.pop_back();
+    if (index < 0 || std::size_t(index) >= model.nodes.size())
+      return "node " + std::to_string(index) + " does not exist";
+    if (seen[std::size_t(index)]++)
+      return "node " + std::to_string(index) + " is reached twice (a node has one parent)";
+    const tinygltf::Node& node = model.nodes[std::size_t(index)];
+    Eigen::Matrix4d local;
+    if (const std::string e = local_matrix(node, local); !e.empty())
+      return "node " + std::to_string(index) + ": " + e;
+    const Eigen::Matrix4d world = parent * local;
+    if (node.mesh >= 0) {
+      if (std::size_t(node.mesh) >= model.meshes.size())
+        return "node " + std::to_string(index) + ": mesh " + std::to_string(node.mesh) +
+               " does not exist";
+      out.push_back({node.mesh, world});
+    }
+    for (auto it = node.children.rbegin(); it != node.children.rend(); ++it)
+      stack.emplace_back(*it, world);
+  }
+  return {};
+}
+
+}  // namespace
+
 static MeshLoad load_gltf_unchecked(const std::string& path) {
   MeshLoad out;
   tinygltf::Model model;
@@ -320,7 +409,25 @@ static MeshLoad load_gltf_unchecked(const std::string& path) {
   Mesh& m = out.mesh;
   bool normals = true, uvs = true, tangents = true;
   std::vector<int> material_of(model.materials.size(), -1);  // glTF material → m.materials
-  for (std::size_t mi = 0; mi < model.meshes.size(); ++mi)
+  std::vector<Instance> instances;
+  if (const std::string e = scene_instances(model, instances); !e.empty()) {
+    out.error = path + ": " + e;
+    return out;
+  }
+  for (const Instance& instance : instances) {
+    // Positions by the node's matrix, normals by its inverse transpose, tangents by its linear
+    // part; a mirroring matrix (det < 0) turns the winding over (glTF 2.0 §3.7.4) and with it
+    // the tangents' handedness.
+    const Eigen::Matrix3d linear = instance.world.topLeftCorner<3, 3>();
+    const Eigen::Vector3d offset = instance.world.topRightCorner<3, 1>();
+    const Eigen::Matrix3d normal_matrix = linear.inverse().transpose();
+    const bool mirrored = linear.determinant() < 0;
+    if (!normal_matrix.allFinite()) {
+      out.error = path + ": a node placing mesh " + std::to_string(instance.mesh) +
+                  " has a singular transform";
+      return out;
+    }
+    const std::size_t mi = std::size_t(instance.mesh);
     for (std::size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
       const tinygltf::Primitive& p = model.meshes[mi].primitives[pi];
       const bool strip = p.mode == TINYGLTF_MODE_TRIANGLE_STRIP;
@@ -366,12 +473,28 @@ static MeshLoad load_gltf_unchecked(const std::string& path) {
       tangents = tangents && tan.size() == pos.size();
       const int base = int(m.positions.size());
       const std::size_t first_triangle = m.triangles.size();
+      if (m.positions.size() + pos.size() > kMaxInstancedVertices) {
+        out.error = path + ": its meshes, as the scene's nodes place them, have more than " +
+                    std::to_string(kMaxInstancedVertices) + " vertices";
+        return out;
+      }
       for (std::size_t k = 0; k < pos.size(); ++k) {
-        m.positions.push_back(pos[k]);
-        m.normals.push_back(k < nor.size() ? nor[k] : Vec3<double>::Zero());
+        m.positions.push_back((linear * pos[k].transpose() + offset).transpose());
+        Vec3<double> n = Vec3<double>::Zero();
+        if (k < nor.size()) {
+          n = (normal_matrix * nor[k].transpose()).transpose();
+          if (n.norm() > 0) n.normalize();
+        }
+        m.normals.push_back(n);
         m.uvs.push_back(k < tex.size() ? Vec2<double>(tex[k](0), 1 - tex[k](1))
                                        : Vec2<double>::Zero());
-        m.file_tangents.push_back(k < tan.size() ? tan[k] : Vec4<double>::Zero());
+        Vec4<double> t = Vec4<double>::Zero();
+        if (k < tan.size()) {
+          Vec3<double> x = (linear * tan[k].head<3>().transpose()).transpose();
+          if (x.norm() > 0) x.normalize();
+          t << x, mirrored ? -tan[k](3) : tan[k](3);
+        }
+        m.file_tangents.push_back(t);
       }
       for (const int i : idx)
         if (i < 0 || i >= int(pos.size())) {
@@ -392,6 +515,9 @@ static MeshLoad load_gltf_unchecked(const std::string& path) {
         for (std::size_t k = 0; k + 2 < idx.size(); k += 3)
           m.triangles.push_back({base + idx[k], base + idx[k + 1], base + idx[k + 2]});
       }
+      if (mirrored)
+        for (std::size_t t = first_triangle; t < m.triangles.size(); ++t)
+          std::swap(m.triangles[t][1], m.triangles[t][2]);
       // The primitive's material, for every triangle it added.
       int material = -1;
       if (p.material >= 0 && std::size_t(p.material) < model.materials.size()) {
@@ -411,6 +537,7 @@ static MeshLoad load_gltf_unchecked(const std::string& path) {
       std::fill(m.face_materials.begin() + std::ptrdiff_t(first_triangle), m.face_materials.end(),
                 material);
     }
+  }
   if (m.triangles.empty()) {
     out.error = path + ": no triangles (points and lines are not read)";
     return out;

@@ -540,6 +540,99 @@ TEST(MeshLoading, GltfTriangleStripsAndFansAreTriangles) {
             std::string::npos);
 }
 
+/// A glTF of one triangle (positions, normals, tangents; the .bin beside it) with `nodes` and
+/// `scenes` as given (JSON text); returns the .gltf's path.
+std::string node_test_gltf(const std::string& name, const std::string& nodes,
+                           const std::string& scenes) {
+  const std::string dir = ::testing::TempDir();
+  const float data[] = {0, 0, 0, 1, 0, 0, 0, 1, 0,            // POSITION
+                        0, 0, 1, 0, 0, 1, 0, 0, 1,            // NORMAL
+                        1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1};  // TANGENT (w = +1)
+  std::ofstream(dir + "/" + name + ".bin", std::ios::binary)
+      .write(reinterpret_cast<const char*>(data), sizeof data);
+  std::ofstream(dir + "/" + name + ".gltf") << R"({"asset": {"version": "2.0"},
+    "buffers": [{"uri": ")" << name << R"(.bin", "byteLength": 120}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36},
+                    {"buffer": 0, "byteOffset": 36, "byteLength": 36},
+                    {"buffer": 0, "byteOffset": 72, "byteLength": 48}],
+    "accessors": [
+      {"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+       "min": [0, 0, 0], "max": [1, 1, 0]},
+      {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3"},
+      {"bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC4"}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TANGENT": 2}}]}],
+    "nodes": )" << nodes << R"(, "scenes": )"
+                                            << scenes << "}";
+  return dir + "/" + name + ".gltf";
+}
+
+// Node transforms (glTF 2.0 §3.7.3): each mesh where its node's world matrix — the product of
+// its ancestors' local matrices, a matrix or translation·rotation·scale — puts it; normals by
+// the inverse transpose; a mirroring node turns the winding over and the tangents' handedness.
+TEST(MeshLoading, GltfNodesPlaceTheirMeshes) {
+  // Node 0: T(1, 2, 3) · R(90° about z) · S(2, 1, 1), the mesh; its child 1: a column-major
+  // matrix translating by (0, 0, 5), the mesh again; node 2 (a root): scale (−1, 1, 1).
+  const double h = std::sqrt(0.5);
+  const std::string nodes =
+      R"([{"mesh": 0, "children": [1], "translation": [1, 2, 3], "rotation": [0, 0, )" +
+      std::to_string(h) + ", " + std::to_string(h) + R"(], "scale": [2, 1, 1]},
+          {"mesh": 0, "matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,5,1]},
+          {"mesh": 0, "scale": [-1, 1, 1]}])";
+  const MeshLoad l = load_mesh(node_test_gltf("nodes", nodes, R"([{"nodes": [0, 2]}])"));
+  ASSERT_TRUE(l.ok()) << l.error;
+  ASSERT_EQ(l.mesh.positions.size(), 9u);
+  ASSERT_EQ(l.mesh.triangles.size(), 3u);
+  const Eigen::Matrix3d rz =
+      Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d a = rz * Eigen::Vector3d(2, 1, 1).asDiagonal();
+  const Eigen::Matrix3d mirror = Eigen::Vector3d(-1, 1, 1).asDiagonal();
+  const Eigen::Vector3d ta(1, 2, 3), tb = ta + a * Eigen::Vector3d(0, 0, 5);
+  const Eigen::Vector3d corners[3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  const struct {
+    Eigen::Matrix3d linear;
+    Eigen::Vector3d offset;
+  } expected[3] = {{a, ta}, {a, tb}, {mirror, Eigen::Vector3d::Zero()}};
+  for (int i = 0; i < 3; ++i) {  // instances in the order of a depth-first walk: 0, 1, 2
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d x = expected[i].linear * corners[k] + expected[i].offset;
+      EXPECT_NEAR((l.mesh.positions[std::size_t(3 * i + k)].transpose() - x).norm(), 0, 1e-12)
+          << "instance " << i << " corner " << k;
+      const Eigen::Vector3d n =
+          (expected[i].linear.inverse().transpose() * Eigen::Vector3d::UnitZ()).normalized();
+      EXPECT_NEAR((l.mesh.normals[std::size_t(3 * i + k)].transpose() - n).norm(), 0, 1e-12);
+      const Vec4<double>& t = l.mesh.file_tangents[std::size_t(3 * i + k)];
+      EXPECT_NEAR(
+          (t.head<3>().transpose() - (expected[i].linear * Eigen::Vector3d::UnitX()).normalized())
+              .norm(),
+          0, 1e-12);
+      EXPECT_EQ(t(3), i == 2 ? -1 : 1);  // the mirror flips the handedness
+    }
+    // The winding faces the normal, the mirrored instance's too.
+    const auto& tri = l.mesh.triangles[std::size_t(i)];
+    const Vec3<double> g =
+        (l.mesh.positions[std::size_t(tri[1])] - l.mesh.positions[std::size_t(tri[0])])
+            .cross(l.mesh.positions[std::size_t(tri[2])] - l.mesh.positions[std::size_t(tri[0])]);
+    EXPECT_GT(g.dot(l.mesh.normals[std::size_t(tri[0])]), 0) << "instance " << i;
+  }
+  // No scenes: every mesh once, where it stands.
+  const MeshLoad plain = load_mesh(node_test_gltf("no-scenes", nodes, "[]"));
+  ASSERT_TRUE(plain.ok()) << plain.error;
+  ASSERT_EQ(plain.mesh.positions.size(), 3u);
+  EXPECT_EQ(plain.mesh.positions[1], Vec3<double>(1, 0, 0));
+  // A node reached twice (a cycle), a missing node, a singular scale: errors naming them.
+  const std::string cycle = R"([{"mesh": 0, "children": [1]}, {"children": [0]}])";
+  EXPECT_NE(load_mesh(node_test_gltf("cycle", cycle, R"([{"nodes": [0]}])"))
+                .error.find("node 0 is reached twice"),
+            std::string::npos);
+  EXPECT_NE(load_mesh(node_test_gltf("missing", R"([{"mesh": 0}])", R"([{"nodes": [3]}])"))
+                .error.find("node 3 does not exist"),
+            std::string::npos);
+  EXPECT_NE(load_mesh(node_test_gltf("flat", R"([{"mesh": 0, "scale": [1, 0, 1]}])",
+                                     R"([{"nodes": [0]}])"))
+                .error.find("singular transform"),
+            std::string::npos);
+}
+
 TEST(MeshLoading, GltfThatCannotBeReadSaysWhy) {
   const std::string dir = ::testing::TempDir();
   auto write = [&](const std::string& name, const std::string& text) {
