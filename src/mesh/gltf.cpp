@@ -121,7 +121,7 @@ std::string read_draco_attribute(const draco::Mesh& mesh, const tinygltf::Value&
 std::string read_draco(const tinygltf::Model& model, const tinygltf::Value& ext,
                        std::vector<Vec3<double>>& pos, std::vector<Vec3<double>>& nor,
                        std::vector<Vec2<double>>& tex, std::vector<Vec4<double>>& tan,
-                       std::vector<int>& idx) {
+                       std::vector<int>& idx, const std::string& texcoord) {
   const tinygltf::Value& view = ext.Get("bufferView");
   const tinygltf::Value& attributes = ext.Get("attributes");
   if (!view.IsInt() || !attributes.IsObject())
@@ -144,7 +144,7 @@ std::string read_draco(const tinygltf::Model& model, const tinygltf::Value& ext,
   if (!mesh) return "KHR_draco_mesh_compression: the stream holds no mesh";
   std::string e = read_draco_attribute<3>(*mesh, attributes, "POSITION", pos);
   if (e.empty()) e = read_draco_attribute<3>(*mesh, attributes, "NORMAL", nor);
-  if (e.empty()) e = read_draco_attribute<2>(*mesh, attributes, "TEXCOORD_0", tex);
+  if (e.empty()) e = read_draco_attribute<2>(*mesh, attributes, texcoord.c_str(), tex);
   if (e.empty()) e = read_draco_attribute<4>(*mesh, attributes, "TANGENT", tan);
   if (!e.empty()) return e;
   if (pos.empty()) return "KHR_draco_mesh_compression: no POSITION";
@@ -170,6 +170,22 @@ bool supported_required_extension(const std::string& name) {
 /// (the specification's shader, `translation * rotation * scale`). With u = s, v = 1 − t on both
 /// sides that is uv′ = uv·L + c, L = [[σx cos, σx sin], [−σy sin, σy cos]],
 /// c = (o_x + σy sin, 1 − o_y − σy cos). (JSON holds no inf or NaN: prepare_gltf refuses 1e400.)
+/// The texture coordinate set a material's base-colour texture reads: its `texCoord`, unless
+/// its KHR_texture_transform names another (the extension's `texCoord` overrides); 0 without a
+/// texture or a material.
+int base_color_texcoord(const tinygltf::Model& model, int material) {
+  if (material < 0 || std::size_t(material) >= model.materials.size()) return 0;
+  const tinygltf::TextureInfo& info =
+      model.materials[std::size_t(material)].pbrMetallicRoughness.baseColorTexture;
+  if (info.index < 0) return 0;
+  int set = info.texCoord;
+  const auto ext = info.extensions.find("KHR_texture_transform");
+  if (ext != info.extensions.end() && ext->second.IsObject() && ext->second.Has("texCoord") &&
+      ext->second.Get("texCoord").IsInt())
+    set = ext->second.Get("texCoord").GetNumberAsInt();
+  return set;
+}
+
 std::string read_material(const tinygltf::Model& model, int index, const std::string& dir,
                           Mesh::Material& out) {
   const tinygltf::Material& mat = model.materials[std::size_t(index)];
@@ -449,15 +465,24 @@ static MeshLoad load_gltf_unchecked(const std::string& path) {
       }
       std::string e;
       std::vector<int> idx;
+      // The mesh's (u, v) are the set its base-colour texture reads (TEXCOORD_0 unless the
+      // material's texCoord says otherwise), which must then exist.
+      const int set = base_color_texcoord(model, p.material);
+      const std::string texcoord = "TEXCOORD_" + std::to_string(set);
       const auto draco = p.extensions.find("KHR_draco_mesh_compression");
       const bool compressed = draco != p.extensions.end();
+      if (set < 0 || (set != 0 && !compressed && attr(texcoord.c_str()) < 0)) {
+        out.error = where + "material " + std::to_string(p.material) +
+                    "'s base-colour texture reads " + texcoord + ", which it does not have";
+        return out;
+      }
       if (compressed) {
-        e = read_draco(model, draco->second, pos, nor, tex, tan, idx);
+        e = read_draco(model, draco->second, pos, nor, tex, tan, idx, texcoord);
       } else {
         e = read_floats<3>(model, attr("POSITION"), pos);
         if (e.empty() && attr("NORMAL") >= 0) e = read_floats<3>(model, attr("NORMAL"), nor);
-        if (e.empty() && attr("TEXCOORD_0") >= 0)
-          e = read_floats<2>(model, attr("TEXCOORD_0"), tex);
+        if (e.empty() && attr(texcoord.c_str()) >= 0)
+          e = read_floats<2>(model, attr(texcoord.c_str()), tex);
         if (e.empty() && attr("TANGENT") >= 0) e = read_floats<4>(model, attr("TANGENT"), tan);
         if (e.empty() && p.indices >= 0) e = read_indices(model, p.indices, idx);
       }

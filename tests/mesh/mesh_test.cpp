@@ -633,6 +633,65 @@ TEST(MeshLoading, GltfNodesPlaceTheirMeshes) {
             std::string::npos);
 }
 
+/// A glTF triangle with TEXCOORD_0 and TEXCOORD_1 (or only TEXCOORD_0) and one material whose
+/// base-colour texture info is `texture_info` (JSON).
+std::string texcoord_test_gltf(const std::string& name, const std::string& texture_info,
+                               bool second_set = true) {
+  const std::string dir = ::testing::TempDir();
+  const float data[] = {0,     0,    0,     1,    0,     0, 0, 1, 0,  // POSITION
+                        0,     0,    1,     0,    0,     1,           // TEXCOORD_0
+                        0.25f, 0.5f, 0.75f, 0.5f, 0.25f, 1};          // TEXCOORD_1
+  std::ofstream(dir + "/" + name + ".bin", std::ios::binary)
+      .write(reinterpret_cast<const char*>(data), sizeof data);
+  std::ofstream(dir + "/" + name + ".gltf")
+      << R"({"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_texture_transform"],
+    "buffers": [{"uri": ")"
+      << name << R"(.bin", "byteLength": 84}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36},
+                    {"buffer": 0, "byteOffset": 36, "byteLength": 24},
+                    {"buffer": 0, "byteOffset": 60, "byteLength": 24}],
+    "accessors": [
+      {"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+       "min": [0, 0, 0], "max": [1, 1, 0]},
+      {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC2"},
+      {"bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC2"}],
+    "images": [{"uri": "base.png"}], "textures": [{"source": 0}],
+    "materials": [{"pbrMetallicRoughness": {"baseColorTexture": )"
+      << texture_info << R"(}}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1)"
+      << (second_set ? R"(, "TEXCOORD_1": 2)" : "") << R"(}, "material": 0}]}]})";
+  return dir + "/" + name + ".gltf";
+}
+
+// A base-colour texture's texCoord (or its KHR_texture_transform's, which overrides it) picks
+// the set read as the mesh's (u, v): v = 1 − t as for TEXCOORD_0.
+TEST(MeshLoading, GltfTexCoordPicksTheTextureCoordinateSet) {
+  const std::vector<Vec2<double>> set0 = {{0, 1}, {1, 1}, {0, 0}},
+                                  set1 = {{0.25, 0.5}, {0.75, 0.5}, {0.25, 0}};
+  const auto uvs = [](const std::string& path) {
+    const MeshLoad l = load_mesh(path);
+    EXPECT_TRUE(l.ok()) << l.error;
+    return l.mesh.uvs;
+  };
+  EXPECT_EQ(uvs(texcoord_test_gltf("set0", R"({"index": 0})")), set0);
+  EXPECT_EQ(uvs(texcoord_test_gltf("set1", R"({"index": 0, "texCoord": 1})")), set1);
+  EXPECT_EQ(
+      uvs(texcoord_test_gltf(
+          "ext1", R"({"index": 0, "extensions": {"KHR_texture_transform": {"texCoord": 1}}})")),
+      set1);
+  EXPECT_EQ(
+      uvs(texcoord_test_gltf(
+          "ext0",
+          R"({"index": 0, "texCoord": 1, "extensions": {"KHR_texture_transform": {"texCoord": 0}}})")),
+      set0);
+  const MeshLoad missing =
+      load_mesh(texcoord_test_gltf("missing1", R"({"index": 0, "texCoord": 1})", false));
+  EXPECT_NE(missing.error.find("mesh 0 primitive 0: material 0's base-colour texture reads "
+                               "TEXCOORD_1, which it does not have"),
+            std::string::npos)
+      << missing.error;
+}
+
 TEST(MeshLoading, GltfThatCannotBeReadSaysWhy) {
   const std::string dir = ::testing::TempDir();
   auto write = [&](const std::string& name, const std::string& text) {
