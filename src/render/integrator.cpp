@@ -8,6 +8,7 @@
 #include "dgtex/shading/specular_aa.hpp"
 #include "dgtex/texture/solid_texture.hpp"
 #include "dgtex/wavefront/ray_differential_tracing.hpp"
+#include "dgtex/wavefront/wavefront_tracing.hpp"
 #include "normal_perturbation.hpp"
 #include "texture_coords.hpp"
 
@@ -91,9 +92,24 @@ PathRay Integrator::camera_ray(const Vec2<double>& ij, int n) const {
   return p;
 }
 
+RayDifferentials<double> Integrator::reflect_bundle(const RayDifferentials<double>& at,
+                                                    const Interface<double>& s) const {
+  return scene_.render.footprint == FootprintModel::wavefront ? reflect_by_wavefront(at, s)
+                                                              : reflect(at, s);
+}
+
+RayDifferentials<double> Integrator::refract_bundle(const RayDifferentials<double>& at,
+                                                    const Interface<double>& s, double eta_i,
+                                                    double eta_t) const {
+  return scene_.render.footprint == FootprintModel::wavefront
+             ? refract_by_wavefront(at, s, eta_i, eta_t)
+             : refract(at, s, eta_i, eta_t);
+}
+
 RayDifferentials<double> Integrator::footprint_ray(const PathRay& at, const Vec3<double>& x) const {
   switch (scene_.render.footprint) {
     case FootprintModel::differentials:
+    case FootprintModel::wavefront:  // (the bundle's events took §12's law)
       return at.ray;
     case FootprintModel::cone:
     case FootprintModel::aniso_cone:
@@ -117,6 +133,7 @@ Mat23<double> Integrator::direction_footprint(const PathRay& path) const {
   const Vec3<double>& d = path.ray.direction;
   switch (scene_.render.footprint) {
     case FootprintModel::differentials:
+    case FootprintModel::wavefront:
       return path.ray.valid() ? path.ray.ddirection_dij : Mat23<double>::Zero();
     case FootprintModel::cone:
     case FootprintModel::aniso_cone:
@@ -172,7 +189,7 @@ Color Integrator::radiance(const PathRay& path, int depth, double weight, Sample
                                                          : hit.shading_normal;
   const Vec3<double>& x = hit.surface.position;
   const auto reflected = [&]() {
-    return PathRay{onward(s, x, reflect_direction(d, n), [&] { return reflect(at, s); }),
+    return PathRay{onward(s, x, reflect_direction(d, n), [&] { return reflect_bundle(at, s); }),
                    reflect(at_path.cone, s, d), path.subpixel, onward_pdf};
   };
   if (m.kind == MaterialDesc::Kind::mirror) {
@@ -188,7 +205,7 @@ Color Integrator::radiance(const PathRay& path, int depth, double weight, Sample
   if (!rf.valid || weight * f > 1e-3)
     c += f * radiance(reflected(), depth + 1, weight * f, rng, rf.valid ? nullptr : aov);
   if (rf.valid) {
-    const PathRay r{onward(s, x, rf.direction, [&] { return refract(at, s, eta_i, eta_t); }),
+    const PathRay r{onward(s, x, rf.direction, [&] { return refract_bundle(at, s, eta_i, eta_t); }),
                     refract(at_path.cone, s, d, eta_i, eta_t), path.subpixel, onward_pdf};
     c += (1 - f) * radiance(r, depth + 1, weight * (1 - f), rng, aov);
   }
@@ -347,9 +364,11 @@ Color Integrator::shade_surface(const SurfaceHit& hit, const PathRay& at_path,
     const Interface<double> s = hit.interface(d);
     Mat23<double> dr = Mat23<double>::Zero();
     if (s.valid()) {
-      const PathRay reflected{reflect(at_path.ray, s), reflect(at_path.cone, s, d),
+      const PathRay reflected{reflect_bundle(at_path.ray, s), reflect(at_path.cone, s, d),
                               at_path.subpixel};
-      if (reflected.ray.valid() || scene_.render.footprint != FootprintModel::differentials)
+      const FootprintModel model = scene_.render.footprint;
+      if (reflected.ray.valid() ||
+          (model != FootprintModel::differentials && model != FootprintModel::wavefront))
         dr = direction_footprint(reflected);
     }
     const double pixel_variance = double(options.ewa_sigma) * options.ewa_sigma;

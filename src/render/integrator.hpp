@@ -77,6 +77,13 @@ class Integrator {
   /// What a ray that hits nothing sees: the background, or the environment — filtered over the
   /// ray's direction footprint, or (a BRDF-drawn ray) its texel with the MIS weight.
   Color miss(const PathRay& ray) const;
+  /// A bundle's reflection and refraction: Igehy's law, or §12's curvature-tensor one for
+  /// FootprintModel::wavefront.
+  RayDifferentials<double> reflect_bundle(const RayDifferentials<double>& at,
+                                          const Interface<double>& s) const;
+  RayDifferentials<double> refract_bundle(const RayDifferentials<double>& at,
+                                          const Interface<double>& s, double eta_i,
+                                          double eta_t) const;
   /// ∂direction/∂(i,j) of the scene's footprint model (for environment lookups).
   Mat23<double> direction_footprint(const PathRay& ray) const;
   /// The differentials whose slide gives the model's footprint at the diffuse hit x.

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "dgtex/footprint/texture_jacobian.hpp"
 #include "dgtex/math/finite.hpp"
 #include "dgtex/math/small_matrix.hpp"
 #include "dgtex/math/symmetric_eigen2.hpp"
@@ -129,6 +130,57 @@ template <class S>
   return finish(out);
 }
 
+namespace {
+
+/// The outgoing bundle of an event whose outgoing wavefront is `w`: X_h (r's position
+/// differentials slid onto the surface) and D = −(X_h Fᵀ) Q F.
+template <class S>
+RayDifferentials<S> bundle_of(const RayDifferentials<S>& r, const Interface<S>& s,
+                              const Wavefront<S>& w) {
+  if (!w.valid()) return failed<RayDifferentials<S>>(w.status);
+  bool ok = false;
+  const Mat23<S> xh = slide_onto_surface(r.dorigin_dij, r.direction, s.normal, &ok);
+  if (!ok) return failed<RayDifferentials<S>>(Status::edge_on);
+  Mat23<S> f;
+  f << w.e1, w.e2;
+  RayDifferentials<S> out;
+  out.origin = s.position;
+  out.direction = w.direction;
+  out.dorigin_dij = xh;
+  out.ddirection_dij = -(Mat2<S>(xh * f.transpose()) * w.q) * f;
+  if (!all_finite<S>(out.origin, out.direction, out.dorigin_dij, out.ddirection_dij))
+    return failed<RayDifferentials<S>>(Status::non_finite_result);
+  out.status = Status::ok;
+  return out;
+}
+
+/// r's wavefront at the interface (its Q, placed at the hit).
+template <class S>
+Wavefront<S> incident_wavefront(const RayDifferentials<S>& r, const Interface<S>& s) {
+  Wavefront<S> w = wavefront_from_differentials(r);
+  w.position = s.position;
+  return w;
+}
+
+}  // namespace
+
+template <class S>
+RayDifferentials<S> reflect_by_wavefront(const RayDifferentials<S>& r, const Interface<S>& s) {
+  if (!r.valid()) return failed<RayDifferentials<S>>(r.status);
+  if (!s.valid()) return failed<RayDifferentials<S>>(s.status);
+  return bundle_of(r, s, reflect(incident_wavefront(r, s), s));
+}
+
+template <class S>
+RayDifferentials<S> refract_by_wavefront(const RayDifferentials<S>& r, const Interface<S>& s,
+                                         S eta_i, S eta_t) {
+  if (!(eta_i > S(0)) || !(eta_t > S(0)) || !std::isfinite(eta_i) || !std::isfinite(eta_t))
+    return failed<RayDifferentials<S>>(Status::invalid_parameter);
+  if (!r.valid()) return failed<RayDifferentials<S>>(r.status);
+  if (!s.valid()) return failed<RayDifferentials<S>>(s.status);
+  return bundle_of(r, s, refract(incident_wavefront(r, s), s, eta_i, eta_t));
+}
+
 template <class S>
 WavefrontAxes<S> principal_axes(const Wavefront<S>& w) {
   const SymmetricEigen2<S> e = symmetric_eigen2(w.q(0, 0), (w.q(0, 1) + w.q(1, 0)) / 2, w.q(1, 1));
@@ -142,6 +194,10 @@ WavefrontAxes<S> principal_axes(const Wavefront<S>& w) {
 
 #define DGTEX_INSTANTIATE(S)                                                      \
   template Wavefront<S> wavefront_from_differentials(const RayDifferentials<S>&); \
+  template RayDifferentials<S> reflect_by_wavefront(const RayDifferentials<S>&,   \
+                                                    const Interface<S>&);         \
+  template RayDifferentials<S> refract_by_wavefront(const RayDifferentials<S>&,   \
+                                                    const Interface<S>&, S, S);   \
   template Wavefront<S> transfer(const Wavefront<S>&, S);                         \
   template Wavefront<S> reflect(const Wavefront<S>&, const Interface<S>&);        \
   template Wavefront<S> refract(const Wavefront<S>&, const Interface<S>&, S, S);  \

@@ -52,7 +52,7 @@ def test_a_dict_scene_with_a_filter_override(tmp_path, cli):
 def test_the_footprint_model_is_the_clis_and_the_scenes(tmp_path, cli):
     scene = dgtex.default_scene()
     scene["camera"]["width"], scene["camera"]["height"] = 48, 27
-    assert dgtex.FOOTPRINTS == ("differentials", "cone", "aniso-cone", "camera")
+    assert dgtex.FOOTPRINTS == ("differentials", "wavefront", "cone", "aniso-cone", "camera")
     images = {}
     for model in dgtex.FOOTPRINTS:
         out = tmp_path / (model + ".exr")

@@ -384,6 +384,35 @@ TEST(Renderer, FootprintModelsAgreeAtTheCentreAndDifferAfterACurvedMirror) {
   EXPECT_NEAR(am.at(80, 60, 0), dm.at(80, 60, 0), 0.05 * dm.at(80, 60, 0));
 }
 
+TEST(Renderer, TheWavefrontModelIsTheDifferentialsToRounding) {
+  // The same first-order bundle through §12's curvature-tensor law at each event instead of
+  // Igehy's: the footprint (jacobian AOV) in a curved mirror and through glass agrees to
+  // rounding, and so do the images. (WavefrontTracing.* checks one event against traced rays.)
+  for (const char* kind : {"mirror", "glass"}) {
+    const std::string json = specular_scene(kind);
+    const auto run = [&](FootprintModel m) {
+      return render_json(json, {Aov::jacobian}, [&](Scene& s) { s.render.footprint = m; }).frame;
+    };
+    const Frame d = run(FootprintModel::differentials), w = run(FootprintModel::wavefront);
+    int compared = 0;
+    double worst = 0;
+    for (std::size_t k = 0; k < d.aovs.texels.size(); k += 4) {
+      const Eigen::Map<const Eigen::Vector4f> jd(&d.aovs.texels[k]), jw(&w.aovs.texels[k]);
+      if (!jd.allFinite() || !(jd.norm() > 0)) continue;
+      ASSERT_TRUE(jw.allFinite()) << kind << " pixel " << k / 4;
+      worst = std::max(worst, double((jd - jw).norm() / jd.norm()));
+      ++compared;
+    }
+    EXPECT_GT(compared, 5000) << kind;
+    EXPECT_LT(worst, 1e-5) << kind;  // float AOVs of double footprints
+    double image = 0;
+    for (std::size_t k = 0; k < d.color.texels.size(); ++k)
+      image = std::max(image, double(std::abs(d.color.texels[k] - w.color.texels[k])));
+    EXPECT_LT(image, 1e-4) << kind;
+    std::printf("%s: jacobian %.2e relative, colour %.2e\n", kind, worst, image);
+  }
+}
+
 TEST(Renderer, WithoutTexturesTheFootprintModelChangesNothing) {
   // The model sizes texture lookups and nothing else: shading, shadows and the two-sided rule
   // follow the ray itself. Lit, untextured, seen directly and in a mirror and through glass —

@@ -5,7 +5,8 @@
 // and direction derivatives are taken by Richardson central differences. Against that:
 //  - Igehy's ray differentials (X_h, Dd after the event), and
 //  - the curvature-tensor update (Q after transfer and the event), compared with
-//    Q = −X₂⁻¹D₂ of the measured bundle,
+//    Q = −X₂⁻¹D₂ of the measured bundle, and the bundle it gives (reflect_by_wavefront,
+//    refract_by_wavefront: the renderer's wavefront footprint model),
 // for reflection, refraction into glass (μ = 1/1.5) and out of it (μ = 1.5), on a sphere,
 // cylinder, torus, ellipsoid and bicubic patch, 1000 seeded cases each, incidence from normal
 // to near-grazing (85°; 38° leaving glass, below total internal reflection). Double; tolerance
@@ -125,7 +126,7 @@ void expect_bundles_match(const Surface& surface, double v_lo, double v_hi, unsi
     SCOPED_TRACE(name(mode));
     auto g = test::rng(seed);
     int done = 0;
-    double worst_x = 0, worst_d = 0, worst_q = 0, worst_float = 0;
+    double worst_x = 0, worst_d = 0, worst_q = 0, worst_float = 0, worst_float_q = 0;
     for (int tries = 0; done < 1000 && tries < 5000; ++tries) {
       const double u = test::uniform(g, 0, 1), v = test::uniform(g, v_lo, v_hi);
       const double side = mode == Mode::refract_out ? -1 : 1;
@@ -176,6 +177,22 @@ void expect_bundles_match(const Surface& surface, double v_lo, double v_hi, unsi
       worst_q = std::max(worst_q, eq);
       ASSERT_LE(ex, 1e-6) << "X after the event";
       ASSERT_LE(ed, 1e-6) << "Dd after the event";
+      // The bundle through the curvature-tensor law (the renderer's --footprint wavefront):
+      // the same ray, the same X_h, and Dd against the arbiter and against Igehy's.
+      const RayDifferentials<double> by_q = mode == Mode::reflect ? reflect_by_wavefront(at, s)
+                                            : mode == Mode::refract_in
+                                                ? refract_by_wavefront(at, s, 1.0, 1.5)
+                                                : refract_by_wavefront(at, s, 1.5, 1.0);
+      ASSERT_TRUE(by_q.valid()) << to_string(by_q.status);
+      ASSERT_EQ(by_q.origin, out.origin);
+      ASSERT_EQ(by_q.direction, out.direction);
+      ASSERT_EQ(by_q.dorigin_dij, out.dorigin_dij);
+      ASSERT_LE((by_q.ddirection_dij - d_fd).norm() / std::max(d_fd.norm(), 1e-3), 1e-6)
+          << "Dd by the curvature tensor";
+      ASSERT_LE((by_q.ddirection_dij - out.ddirection_dij).norm() /
+                    std::max(out.ddirection_dij.norm(), 1e-3),
+                1e-9)
+          << "the two laws";
       ASSERT_LE(eq, 1e-6) << "Q after the event\n" << w.q << "\nvs\n" << q_fd;
       // The two representations agree: Q from Igehy's differentials in the tensor's frame.
       const Mat2<double> q_rd =
@@ -193,6 +210,13 @@ void expect_bundles_match(const Surface& surface, double v_lo, double v_hi, unsi
                                                 ? refract(at_f, s_f, 1.0f, 1.5f)
                                                 : refract(at_f, s_f, 1.5f, 1.0f);
       ASSERT_TRUE(out_f.valid()) << to_string(out_f.status);
+      const RayDifferentials<float> by_q_f = mode == Mode::reflect ? reflect_by_wavefront(at_f, s_f)
+                                             : mode == Mode::refract_in
+                                                 ? refract_by_wavefront(at_f, s_f, 1.0f, 1.5f)
+                                                 : refract_by_wavefront(at_f, s_f, 1.5f, 1.0f);
+      ASSERT_TRUE(by_q_f.valid()) << to_string(by_q_f.status);
+      worst_float_q = std::max(worst_float_q, (by_q_f.ddirection_dij.cast<double>() - d_fd).norm() /
+                                                  std::max(d_fd.norm(), 1e-3));
       worst_float = std::max(
           {worst_float, (out_f.dorigin_dij.cast<double>() - x_fd).norm() / x_fd.norm(),
            (out_f.ddirection_dij.cast<double>() - d_fd).norm() / std::max(d_fd.norm(), 1e-3)});
@@ -200,6 +224,10 @@ void expect_bundles_match(const Surface& surface, double v_lo, double v_hi, unsi
     }
     EXPECT_EQ(done, 1000);
     EXPECT_LE(worst_float, 1e-4) << "float events";  // float rounding through one event
+    // Through Q = −X₂⁻¹D₂ (an inverse more than Igehy's update) float rounds a little more.
+    EXPECT_LE(worst_float_q, 3e-4) << "float events by the curvature tensor";
+    std::printf("%s: float Dd error, Igehy %.2e, curvature tensor %.2e\n", name(mode), worst_float,
+                worst_float_q);
     ::testing::Test::RecordProperty(std::string("worst_q_") + name(mode), std::to_string(worst_q));
     ::testing::Test::RecordProperty(std::string("worst_float_") + name(mode),
                                     std::to_string(worst_float));

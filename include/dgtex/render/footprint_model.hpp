@@ -11,14 +11,17 @@ namespace dgtex::render {
 
 enum class FootprintModel {
   differentials,  ///< Igehy's ray differentials through every event (§12; the default)
+  wavefront,      ///< the same bundle through §12's curvature-tensor law at each event
+                  ///< (reflect_by_wavefront): a second computation, equal to rounding
   cone,           ///< isotropic ray cones (Ray Tracing Gems 2019), exact curvature at events
   aniso_cone,     ///< the same cone, its ellipse on the surface (JCGT 2021)
   camera,         ///< as if the hit were seen straight from the camera (pbrt-v4's
                   ///< Approximate_dp_dxy): the bounces' curvature ignored
 };
 
-inline constexpr std::array<NamedValue<FootprintModel>, 4> kFootprintModelNames{
+inline constexpr std::array<NamedValue<FootprintModel>, 5> kFootprintModelNames{
     {{"differentials", FootprintModel::differentials},
+     {"wavefront", FootprintModel::wavefront},
      {"cone", FootprintModel::cone},
      {"aniso-cone", FootprintModel::aniso_cone},
      {"camera", FootprintModel::camera}}};

@@ -42,6 +42,19 @@ Wavefront<S> reflect(const Wavefront<S>& w, const Interface<S>& s);
 template <class S>
 Wavefront<S> refract(const Wavefront<S>& w, const Interface<S>& s, S eta_i, S eta_t);
 
+/// A ray bundle's specular event by §12's curvature-tensor law instead of Igehy's differential
+/// one (ray_differential_tracing.hpp's reflect/refract): the bundle r at the hit (advanced to
+/// it) gives its wavefront Q = −X₂⁻¹D₂, Q is reflected or refracted as above, and the outgoing
+/// differentials are the position differentials slid onto the surface, X_h, with directions
+/// D = −(X_h Fᵀ) Q′ F (F: the outgoing frame's rows e1, e2). The same first-order wavefront
+/// as Igehy's, computed a second way (the renderer's `--footprint wavefront`). The ray itself
+/// is the exact reflected or refracted one.
+template <class S>
+RayDifferentials<S> reflect_by_wavefront(const RayDifferentials<S>& r, const Interface<S>& s);
+template <class S>
+RayDifferentials<S> refract_by_wavefront(const RayDifferentials<S>& r, const Interface<S>& s,
+                                         S eta_i, S eta_t);
+
 /// The principal curvatures κ1 ≥ κ2 and unit 3-D axes of a wavefront.
 template <class S>
 struct WavefrontAxes {
