@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 
 #include "dgtex/geometry/neighborhood.hpp"
 #include "dgtex/geometry/parametric_surfaces.hpp"
@@ -540,30 +541,44 @@ TEST(MeshLoading, GltfTriangleStripsAndFansAreTriangles) {
             std::string::npos);
 }
 
-/// A glTF of one triangle (positions, normals, tangents; the .bin beside it) with `nodes` and
-/// `scenes` as given (JSON text); returns the .gltf's path.
+/// A glTF of one triangle: its accessors' floats (three of VEC3 positions first, then one
+/// block per further accessor of `types`) in a .bin beside it, and `rest` — the JSON members
+/// after "accessors" (meshes, materials, nodes, …). Returns the .gltf's path.
+std::string triangle_gltf(const std::string& name, const std::vector<std::vector<float>>& blocks,
+                          const std::vector<std::string>& types, const std::string& rest) {
+  const std::string dir = ::testing::TempDir();
+  std::ofstream bin(dir + "/" + name + ".bin", std::ios::binary);
+  std::ostringstream views, accessors;  // (streams: GCC 12's -Wrestrict misfires on string +)
+  std::size_t offset = 0;
+  for (std::size_t k = 0; k < blocks.size(); ++k) {
+    const std::size_t bytes = blocks[k].size() * sizeof(float);
+    bin.write(reinterpret_cast<const char*>(blocks[k].data()), std::streamsize(bytes));
+    views << (k ? ", " : "") << R"({"buffer": 0, "byteOffset": )" << offset << R"(, "byteLength": )"
+          << bytes << "}";
+    accessors << (k ? ", " : "") << R"({"bufferView": )" << k
+              << R"(, "componentType": 5126, "count": 3, "type": ")" << types[k] << "\""
+              << (k == 0 ? R"(, "min": [0, 0, 0], "max": [1, 1, 0]})" : "}");
+    offset += bytes;
+  }
+  std::ofstream(dir + "/" + name + ".gltf")
+      << R"({"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_texture_transform"],
+    "buffers": [{"uri": ")"
+      << name << R"(.bin", "byteLength": )" << offset << R"(}], "bufferViews": [)" << views.str()
+      << R"(], "accessors": [)" << accessors.str() << "], " << rest << "}";
+  return dir + "/" + name + ".gltf";
+}
+
+const std::vector<float> kTrianglePositions = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+
+/// The triangle with normals (+z) and tangents (+x, w = +1), placed by `nodes` and `scenes`.
 std::string node_test_gltf(const std::string& name, const std::string& nodes,
                            const std::string& scenes) {
-  const std::string dir = ::testing::TempDir();
-  const float data[] = {0, 0, 0, 1, 0, 0, 0, 1, 0,            // POSITION
-                        0, 0, 1, 0, 0, 1, 0, 0, 1,            // NORMAL
-                        1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1};  // TANGENT (w = +1)
-  std::ofstream(dir + "/" + name + ".bin", std::ios::binary)
-      .write(reinterpret_cast<const char*>(data), sizeof data);
-  std::ofstream(dir + "/" + name + ".gltf") << R"({"asset": {"version": "2.0"},
-    "buffers": [{"uri": ")" << name << R"(.bin", "byteLength": 120}],
-    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36},
-                    {"buffer": 0, "byteOffset": 36, "byteLength": 36},
-                    {"buffer": 0, "byteOffset": 72, "byteLength": 48}],
-    "accessors": [
-      {"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
-       "min": [0, 0, 0], "max": [1, 1, 0]},
-      {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3"},
-      {"bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC4"}],
-    "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TANGENT": 2}}]}],
-    "nodes": )" << nodes << R"(, "scenes": )"
-                                            << scenes << "}";
-  return dir + "/" + name + ".gltf";
+  return triangle_gltf(
+      name, {kTrianglePositions, {0, 0, 1, 0, 0, 1, 0, 0, 1}, {1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1}},
+      {"VEC3", "VEC3", "VEC4"},
+      R"("meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TANGENT": 2}}]}],
+    "nodes": )" +
+          nodes + R"(, "scenes": )" + scenes);
 }
 
 // Node transforms (glTF 2.0 §3.7.3): each mesh where its node's world matrix — the product of
@@ -633,34 +648,18 @@ TEST(MeshLoading, GltfNodesPlaceTheirMeshes) {
             std::string::npos);
 }
 
-/// A glTF triangle with TEXCOORD_0 and TEXCOORD_1 (or only TEXCOORD_0) and one material whose
+/// The triangle with TEXCOORD_0 and TEXCOORD_1 (or only TEXCOORD_0) and one material whose
 /// base-colour texture info is `texture_info` (JSON).
 std::string texcoord_test_gltf(const std::string& name, const std::string& texture_info,
                                bool second_set = true) {
-  const std::string dir = ::testing::TempDir();
-  const float data[] = {0,     0,    0,     1,    0,     0, 0, 1, 0,  // POSITION
-                        0,     0,    1,     0,    0,     1,           // TEXCOORD_0
-                        0.25f, 0.5f, 0.75f, 0.5f, 0.25f, 1};          // TEXCOORD_1
-  std::ofstream(dir + "/" + name + ".bin", std::ios::binary)
-      .write(reinterpret_cast<const char*>(data), sizeof data);
-  std::ofstream(dir + "/" + name + ".gltf")
-      << R"({"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_texture_transform"],
-    "buffers": [{"uri": ")"
-      << name << R"(.bin", "byteLength": 84}],
-    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36},
-                    {"buffer": 0, "byteOffset": 36, "byteLength": 24},
-                    {"buffer": 0, "byteOffset": 60, "byteLength": 24}],
-    "accessors": [
-      {"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
-       "min": [0, 0, 0], "max": [1, 1, 0]},
-      {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC2"},
-      {"bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC2"}],
-    "images": [{"uri": "base.png"}], "textures": [{"source": 0}],
-    "materials": [{"pbrMetallicRoughness": {"baseColorTexture": )"
-      << texture_info << R"(}}],
-    "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1)"
-      << (second_set ? R"(, "TEXCOORD_1": 2)" : "") << R"(}, "material": 0}]}]})";
-  return dir + "/" + name + ".gltf";
+  return triangle_gltf(
+      name, {kTrianglePositions, {0, 0, 1, 0, 0, 1}, {0.25f, 0.5f, 0.75f, 0.5f, 0.25f, 1}},
+      {"VEC3", "VEC2", "VEC2"},
+      R"("images": [{"uri": "base.png"}], "textures": [{"source": 0}],
+    "materials": [{"pbrMetallicRoughness": {"baseColorTexture": )" +
+          texture_info + R"(}}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1)" +
+          (second_set ? R"(, "TEXCOORD_1": 2)" : "") + R"(}, "material": 0}]}])");
 }
 
 // A base-colour texture's texCoord (or its KHR_texture_transform's, which overrides it) picks
