@@ -19,6 +19,7 @@ add_library(dgtex
   mesh/tangents.cpp
   mesh/triangle_hit.cpp
   texture/cached_levels.cpp
+  texture/exr_header.cpp
   texture/image.cpp
   texture/procedural.cpp
   texture/solid_texture.cpp

@@ -84,6 +84,7 @@ dgtex_test(texture_test
   texture/tile_cache_test.cpp)
 # The texture-file test makes its tiled files with OpenImageIO's make_texture (maketx's call).
 target_link_libraries(texture_test PRIVATE PkgConfig::OIIO TBB::tbb)
+target_compile_definitions(texture_test PRIVATE DGTEX_TEXTURE_DATA="${CMAKE_CURRENT_SOURCE_DIR}/texture/data")
 dgtex_test(shading_test
   shading/ggx_test.cpp
   shading/environment_test.cpp

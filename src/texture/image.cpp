@@ -11,6 +11,7 @@
 
 #include "dgtex/io/atomic_file.hpp"
 #include "dgtex/io/extension.hpp"
+#include "exr_header.hpp"
 #include "internal/huge_page_allocator.hpp"
 #include "texel_decode.hpp"
 
@@ -114,6 +115,10 @@ float linear_to_srgb(float l) {
 ImageLoad load_image(const std::string& path, Transfer transfer, ImageUse use,
                      std::size_t max_texels) {
   ImageLoad out;
+  if (const std::string e = texture_detail::exr_header_problem(path); !e.empty()) {
+    out.error = path + ": " + e;
+    return out;
+  }
   auto in = OIIO::ImageInput::open(path);
   if (!in) {
     out.error = path + ": cannot open (" + OIIO::geterror() + ")";

@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "cached_levels.hpp"
+#include "exr_header.hpp"
 #include "texel_decode.hpp"
 
 namespace dgtex {
@@ -30,6 +31,10 @@ namespace texture_detail {
 /// One file (not a UDIM pattern): see load_texture().
 TextureLoad load_texture_file(const std::string& path, const TextureFileOptions& o) {
   TextureLoad out;
+  if (const std::string e = exr_header_problem(path); !e.empty()) {
+    out.error = path + ": " + e;
+    return out;
+  }
   auto in = OIIO::ImageInput::open(path);
   if (!in) {
     std::string why = OIIO::geterror();

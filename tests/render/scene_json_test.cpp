@@ -117,7 +117,8 @@ TEST(SceneJson, WrongValuesNameTheElementAndWhatWasExpected) {
            "\"transform\": {\"rotate\": []}}]}",
        "\"rotate\"", "objects[0].transform.rotate: expected [x, y, z, degrees] or a list of them"},
       {"{" + m + "\"objects\": [], \"render\": {\"footprint\": \"beam\"}}", "\"footprint\"",
-       "render.footprint: expected one of differentials, cone, aniso-cone, camera; got \"beam\""},
+       "render.footprint: expected one of differentials, wavefront, cone, aniso-cone, camera; got "
+       "\"beam\""},
   };
   for (const Case& c : cases) {
     const SceneParse p = parse_scene(c.text, "t.json");

@@ -11,7 +11,9 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+
 #include <tbb/parallel_for.h>
+#include <cstring>
 
 #include <chrono>
 #include <filesystem>
@@ -187,6 +189,40 @@ TEST(TextureFile, LevelZeroIsTheUntiledImage) {
 // A texture read whole is budgeted in texels before anything is read: an untiled file by its
 // size, a MIP-mapped one by all its levels together; a tiled file through a cache is not read
 // whole, so its size is not held against the budget.
+// An EXR header is looked at before OpenEXR opens the file, which allocates what the header
+// claims: the exr fuzzer's finding (a 200-byte file whose string attribute claims 1.7 GB:
+// OpenEXR's C++ library allocated it, 1.8 GB and 8 s), and a real tiled file whose data window
+// is patched to claim 2²⁰ × 2²⁰ pixels in 16² tiles (4 G tiles: the offset table alone 32 GB).
+TEST(TextureFile, AnExrHeaderClaimingTooMuchIsRefusedBeforeOpenExrAllocatesIt) {
+  const std::string finding = std::string(DGTEX_TEXTURE_DATA) + "/fuzz-exr-attribute-size.exr";
+  for (const std::string& e : {load_image(finding).error, load_texture(finding).error}) {
+    EXPECT_EQ(e, finding +
+                     ": its header's attribute Exiv:ImageHistory claims 1768882176 bytes, "
+                     "more than the file holds");
+  }
+  const fs::path dir = scratch();
+  const Image im = pattern(40, 30, 3, 7);
+  write_texture(im, dir / "window.exr", 16);  // a tiled, MIP-mapped EXR
+  std::string bytes;
+  {
+    std::ifstream in(dir / "window.exr", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::string key("dataWindow\0box2i\0", 17);
+  const std::size_t at = bytes.find(key);
+  ASSERT_NE(at, std::string::npos);
+  const std::int32_t window[4] = {0, 0, (1 << 20) - 1, (1 << 20) - 1};
+  std::memcpy(&bytes[at + key.size() + 4], window, sizeof window);  // little-endian, as EXR
+  std::ofstream(dir / "huge.exr", std::ios::binary) << bytes;
+  const std::string huge = (dir / "huge.exr").string();
+  EXPECT_NE(load_image(huge).error.find("huge.exr: its header claims 1048576x1048576 pixels in"),
+            std::string::npos)
+      << load_image(huge).error;
+  EXPECT_NE(load_texture(huge).error.find("chunks, over the bound of 16777216"), std::string::npos);
+  // The unpatched file, and EXRs in general, are read as before.
+  EXPECT_TRUE(load_texture((dir / "window.exr").string()).ok());
+}
+
 TEST(TextureFile, TheTexelBudgetRefusesAFileBeforeReadingIt) {
   const fs::path dir = scratch();
   const Image im = pattern(200, 130, 3, 5);
