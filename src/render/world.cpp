@@ -297,38 +297,48 @@ WorldLoad World::load(const Scene& scene) {
       });
     });
   });
-  tbb::parallel_for(std::size_t(0), scene.textures.size(), [&](std::size_t k) {
-    const TextureDesc& t = scene.textures[k];
-    Loaded& l = loaded[k];
-    if (t.kind != TextureDesc::Kind::image) {
-      l.texture = Texture(rasterize(t), t.wrap);
-      return;
-    }
-    TextureFileOptions options;
-    options.transfer = t.transfer;
-    options.wrap_u = options.wrap_v = t.wrap;
-    options.cache = impl->tile_cache;
-    options.missing_color.head<3>() = t.missing_color.cast<float>();
-    options.max_texels = max_texels;
-    TextureLoad img = load_texture(t.path, options);
-    if (img.ok()) {
-      l.texture = std::move(img.texture);
-      return;
-    }
-    if (!t.fallback) {
-      l.error = scene.source + ": textures." + t.name + ": " + img.error;
-      return;
-    }
-    TextureDesc stand_in = t;
-    stand_in.kind = *t.fallback;
-    l.warning =
-        "texture " + t.name + ": " + img.error +
-        (std::filesystem::exists(t.path) ? std::string()
-                                         : std::string(" (is assimp-testmodels installed?)")) +
-        "; using a procedural " +
-        (stand_in.kind == TextureDesc::Kind::checker ? "checker" : "grid");
-    l.texture = Texture(rasterize(stand_in), t.wrap);
-  });
+  // (The group is waited for before any exception leaves: a task_group destroyed unwaited
+  // throws, and during unwinding that would terminate.)
+  const auto load_textures = [&] {
+    tbb::parallel_for(std::size_t(0), scene.textures.size(), [&](std::size_t k) {
+      const TextureDesc& t = scene.textures[k];
+      Loaded& l = loaded[k];
+      if (t.kind != TextureDesc::Kind::image) {
+        l.texture = Texture(rasterize(t), t.wrap);
+        return;
+      }
+      TextureFileOptions options;
+      options.transfer = t.transfer;
+      options.wrap_u = options.wrap_v = t.wrap;
+      options.cache = impl->tile_cache;
+      options.missing_color.head<3>() = t.missing_color.cast<float>();
+      options.max_texels = max_texels;
+      TextureLoad img = load_texture(t.path, options);
+      if (img.ok()) {
+        l.texture = std::move(img.texture);
+        return;
+      }
+      if (!t.fallback) {
+        l.error = scene.source + ": textures." + t.name + ": " + img.error;
+        return;
+      }
+      TextureDesc stand_in = t;
+      stand_in.kind = *t.fallback;
+      l.warning =
+          "texture " + t.name + ": " + img.error +
+          (std::filesystem::exists(t.path) ? std::string()
+                                           : std::string(" (is assimp-testmodels installed?)")) +
+          "; using a procedural " +
+          (stand_in.kind == TextureDesc::Kind::checker ? "checker" : "grid");
+      l.texture = Texture(rasterize(stand_in), t.wrap);
+    });
+  };
+  try {
+    load_textures();
+  } catch (...) {
+    files.wait();
+    throw;
+  }
   files.wait();
   for (Loaded& l : loaded) {
     if (!l.error.empty()) {
