@@ -122,6 +122,8 @@ TYPED_TEST(PolynomialRootsTest, EdgesLowerDegreesAndDoubleRoots) {
   // A zero leading coefficient is the lower degree: 2t − 1 written as a quartic.
   ASSERT_EQ(polynomial_roots_in(std::array<S, 5>{-1, 2, 0, 0, 0}, S(0), S(1), r), 1);
   EXPECT_NEAR(double(r[0]), 0.5, 1e-6);
+  // The zero polynomial reports none (every t is a root), whatever its length.
+  EXPECT_EQ(polynomial_roots_in(std::array<S, 5>{0, 0, 0, 0, 0}, S(-1), S(1), r), 0);
   // Constants have no roots; an empty or reversed interval has none.
   EXPECT_EQ(polynomial_roots_in(std::array<S, 2>{3, 0}, S(-1), S(1), r), 0);
   EXPECT_EQ(polynomial_roots_in(std::array<S, 3>{-1, 0, 1}, S(2), S(-2), r), 0);

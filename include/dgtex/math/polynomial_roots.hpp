@@ -27,11 +27,14 @@ S polynomial_value(const std::array<S, M>& c, S t) {
 }
 
 /// The real roots of c[0] + c[1] t + … + c[N] t^N in [lo, hi], written to `roots` in increasing
-/// order; returns how many (at most N). c[N] may be 0 (a lower degree).
+/// order; returns how many (at most N). c[N] may be 0 (a lower degree); the zero polynomial has
+/// none.
 template <class S, std::size_t M>
 int polynomial_roots_in(const std::array<S, M>& c, S lo, S hi, S* roots) {
   static_assert(M >= 2, "a polynomial of degree ≥ 1");
   if (!(lo <= hi)) return 0;
+  // The zero polynomial vanishes everywhere: no roots are reported (and none overflow `roots`).
+  if (std::all_of(c.begin(), c.end(), [](S x) { return x == S(0); })) return 0;
   if constexpr (M == 2) {
     if (c[1] == 0) return 0;
     const S t = -c[0] / c[1];
