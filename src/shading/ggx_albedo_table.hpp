@@ -3,8 +3,8 @@
 // α_a = max((a/16)², 0.001) down the rows (√α uniform). Computed once, offline, by the
 // half-vector midpoint quadrature that tests/shading/ggx_test.cpp holds and checks this table
 // against (to 1e-15; on a mismatch that test prints the table anew). Stored rather than
-// computed at first use: the quadrature (1.3 million BRDF evaluations) was a sixth of the
-// built-in scene's set-up, on the render's critical path.
+// computed at first use: the quadrature evaluates the BRDF 4,608 times a node, and the first
+// glossy shading of a render would wait for it.
 #pragma once
 
 namespace dgtex::shading_detail {

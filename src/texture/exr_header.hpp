@@ -1,9 +1,10 @@
 // Private to the texture module: a look at an OpenEXR file's header before OpenImageIO opens
-// it. OpenEXR's C++ library allocates, while opening, the chunk-offset table the header implies
-// (a 200-byte file claiming a huge tiled image: 1.8 GB and 8 s, found by the exr fuzzer),
-// before any size can be checked against dgtex's budgets. So the few attributes that size that
-// table — dataWindow, tiles — are read here first, with every length bounds-checked, and a file
-// whose table would be unreasonable is refused. Pixels are still decoded by OpenEXR only.
+// it. OpenEXR's C++ library allocates, while opening, what the header claims — each attribute's
+// value at its stated size, the chunk-offset table its data window and tiles imply — before any
+// size can be checked against dgtex's budgets. So attribute sizes are checked against the file's
+// and the attributes that size that table (dataWindow, tiles, compression) are read here first,
+// every length bounds-checked; a file whose claims are unreasonable is refused. Pixels are still
+// decoded by OpenEXR only.
 #pragma once
 
 #include <cstddef>

@@ -23,8 +23,8 @@ Image make_image(int width, int height, int channels) {
                                 std::to_string(kMaxImageChannels) + " channels");
   Image im;
   im.width = width, im.height = height, im.channels = channels;
-  // Large images (decoded textures, their levels) as huge pages: on a VM, first-touch page
-  // faults were a third of loading the built-in scene.
+  // Large images (decoded textures, their levels) as huge pages: a fresh buffer's first-touch
+  // page faults, one per 4 KiB, are otherwise a large share of loading a texture.
   const std::size_t n = std::size_t(width) * height * channels;
   detail::reserve_huge_pages(im.texels, n);
   im.texels.assign(n, 0.0f);
@@ -155,9 +155,8 @@ ImageLoad load_image(const std::string& path, Transfer transfer, ImageUse use,
   const std::size_t count = std::size_t(im.width) * im.height;
   const bool srgb = texture_detail::decodes_srgb(spec, transfer);
   if (spec.format == OIIO::TypeDesc::UINT8 && spec.channelformats.empty()) {
-    // 8-bit files (most textures) read as bytes and turned into floats by one table: OIIO's
-    // conversion to float and then the sRGB decode were two passes over the floats, the larger
-    // part of loading a JPEG.
+    // 8-bit files (most textures) read as bytes and turned into floats by one table lookup a
+    // value, instead of OIIO's conversion to float followed by a second pass to decode sRGB.
     std::vector<unsigned char> bytes(count * std::size_t(channels));
     if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, bytes.data())) {
       out.error = path + ": cannot read pixels (" + in->geterror() + ")";
@@ -186,8 +185,7 @@ namespace {
 /// Linear values to the 8-bit sRGB bytes OpenImageIO makes of linear_to_srgb(clamp(x, 0, 1)):
 /// the same bytes, by table. thresholds[k] is the least x whose byte is at least k (found once
 /// by bisection over the floats, the byte being monotone in x); a 4096-bucket index over [0, 1]
-/// starts each value within a step or two of its byte. Per value a pow and a conversion were
-/// most of writing a PNG.
+/// starts each value within a step or two of its byte: no pow and no conversion per value.
 struct Srgb8Encoder {
   static constexpr int kBuckets = 4096;
   std::array<float, 257> thresholds{};  ///< [0] = 0, [256] = +inf
@@ -278,7 +276,8 @@ std::string save_image(const Image& im, const std::string& path, Transfer transf
   if (encode) {
     bytes = encode_srgb8(im);
     spec.attribute("oiio:ColorSpace", "sRGB");
-    // zlib level 3, not libpng's 6: on a rendered frame half the time for 7 % more bytes.
+    // zlib level 3, not libpng's 6: a faster write for slightly larger files (bench/RESULTS.md,
+    // "Renderer: the default scene").
     if (has_extension(path, ".png")) spec.attribute("png:compressionLevel", 3);
   }
   // Atomically: a temporary sibling with the same extension, then a rename over `path`.

@@ -186,12 +186,9 @@ TEST(TextureFile, LevelZeroIsTheUntiledImage) {
         ASSERT_EQ(cached.texture.texel(0, x, y)(c), im.at(x, y, c));
 }
 
-// A texture read whole is budgeted in texels before anything is read: an untiled file by its
-// size, a MIP-mapped one by all its levels together; a tiled file through a cache is not read
-// whole, so its size is not held against the budget.
 // An EXR header is looked at before OpenEXR opens the file, which allocates what the header
-// claims: the exr fuzzer's finding (a 200-byte file whose string attribute claims 1.7 GB:
-// OpenEXR's C++ library allocated it, 1.8 GB and 8 s), and a real tiled file whose data window
+// claims: the exr fuzzer's finding (a 200-byte file whose string attribute claims 1.7 GB, which
+// OpenEXR's C++ library allocated), and a real tiled file whose data window
 // is patched to claim 2²⁰ × 2²⁰ pixels in 16² tiles (4 G tiles: the offset table alone 32 GB).
 TEST(TextureFile, AnExrHeaderClaimingTooMuchIsRefusedBeforeOpenExrAllocatesIt) {
   const std::string finding = std::string(DGTEX_TEXTURE_DATA) + "/fuzz-exr-attribute-size.exr";
@@ -223,6 +220,9 @@ TEST(TextureFile, AnExrHeaderClaimingTooMuchIsRefusedBeforeOpenExrAllocatesIt) {
   EXPECT_TRUE(load_texture((dir / "window.exr").string()).ok());
 }
 
+// A texture read whole is budgeted in texels before anything is read: an untiled file by its
+// size, a MIP-mapped one by all its levels together; a tiled file through a cache is not read
+// whole, so its size is not held against the budget.
 TEST(TextureFile, TheTexelBudgetRefusesAFileBeforeReadingIt) {
   const fs::path dir = scratch();
   const Image im = pattern(200, 130, 3, 5);
