@@ -218,6 +218,22 @@ TEST(TextureFile, AnExrHeaderClaimingTooMuchIsRefusedBeforeOpenExrAllocatesIt) {
   EXPECT_NE(load_texture(huge).error.find("chunks, over the bound of 16777216"), std::string::npos);
   // The unpatched file, and EXRs in general, are read as before.
   EXPECT_TRUE(load_texture((dir / "window.exr").string()).ok());
+  // A scanline EXR (OIIO writes zip, 16 lines a chunk) patched to 8 × 2³⁰ rows: 2²⁶ chunks.
+  ASSERT_EQ(save_image(im, (dir / "lines.exr").string()), "");
+  {
+    std::ifstream in(dir / "lines.exr", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::size_t lines_at = bytes.find(key);
+  ASSERT_NE(lines_at, std::string::npos);
+  const std::int32_t tall[4] = {0, 0, 7, (1 << 30) - 1};
+  std::memcpy(&bytes[lines_at + key.size() + 4], tall, sizeof tall);
+  std::ofstream(dir / "tall.exr", std::ios::binary) << bytes;
+  EXPECT_NE(load_image((dir / "tall.exr").string())
+                .error.find("its header claims 8x1073741824 pixels in 67108864 chunks"),
+            std::string::npos)
+      << load_image((dir / "tall.exr").string()).error;
+  EXPECT_TRUE(load_image((dir / "lines.exr").string()).ok());
 }
 
 // A texture read whole is budgeted in texels before anything is read: an untiled file by its
